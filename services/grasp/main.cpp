@@ -16,7 +16,9 @@
 
 #include <array>
 #include <condition_variable>
+#include <cstdint>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 namespace {
@@ -167,6 +169,10 @@ int main(int argc, char** argv) {
     msg::GraspEvent event_msg;
     std::vector<grasp::ContactInput> contacts;
     std::uint64_t processed = 0, rejected = 0, events = 0;
+    // The controller's clock: s since the first sample's source stamp. (Epoch
+    // nanoseconds as a double would keep only ~0.24 us at today's epoch, and
+    // the landing event reports times on this clock.)
+    std::optional<std::uint64_t> first_stamp_ns;
     auto handle = [&](const msg::ContactForces& f) {
       Eigen::Isometry3d T_world_palm;
       {
@@ -184,7 +190,11 @@ int main(int argc, char** argv) {
       if (mu) {
         for (auto& c : contacts) c.mu = *mu;
       }
-      const double time_s = static_cast<double>(f.header().source_stamp_ns()) * 1e-9;
+      const std::uint64_t stamp_ns = f.header().source_stamp_ns();
+      if (!first_stamp_ns) first_stamp_ns = stamp_ns;
+      // Signed: a sample stamped before the first one is the controller's to refuse.
+      const double time_s =
+          static_cast<double>(static_cast<std::int64_t>(stamp_ns - *first_stamp_ns)) * 1e-9;
       const auto support = supports.below(dut.object_frame().T_world_object().translation());
       const grasp::GraspOutput* out = nullptr;
       try {

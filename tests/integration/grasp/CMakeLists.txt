@@ -19,3 +19,14 @@ add_dependencies(grasp_pipeline_test vdr_launch svc_glove svc_kinematics svc_col
 add_executable(grasp_pose_design grasp_pose_design.cpp)
 target_link_libraries(grasp_pose_design PRIVATE vdr_kinematics vdr_model)
 target_compile_definitions(grasp_pose_design PRIVATE VDR_MODELS_DIR="${VDR_MODELS_DIR}")
+
+# Exclusive ownership of ObjectState: vdr-grasp, a rival writer with another
+# ownership strength (a process of its own), and the test's reader.
+add_executable(object_state_rival object_state_rival.cpp)
+set_target_properties(object_state_rival PROPERTIES OUTPUT_NAME object-state-rival)
+target_link_libraries(object_state_rival PRIVATE vdr_dds vdr_idl CLI11::CLI11)
+vdr_add_unit_test(grasp_object_ownership_test SOURCES object_ownership_test.cpp
+                  LIBS vdr_test_support vdr_dds vdr_idl LABEL integration)
+target_compile_definitions(grasp_object_ownership_test PRIVATE VDR_TEST_DOMAIN=174
+  VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(grasp_object_ownership_test object_state_rival svc_grasp)
