@@ -179,5 +179,278 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
+    <!-- ==================================================================================
+         Link tiers (docs/qos.md, "Crossing the space link"). A participant on a space link
+         takes "<Topic>.<class>.<tier>.<role>", then "<class>.<tier>.<role>", before the
+         profiles above; its tier is the first whose latest one-way arrival (delay + jitter)
+         covers the link's: geo 0.30 s, iss 0.60 s, moon 1.50 s, etsvii 4.00 s. Only policies
+         that do not take part in matching differ from the base profiles, except the readers'
+         deadline, which is longer than any writer offers (offered <= requested): a participant
+         on the link and one off it still match.
+         ================================================================================== -->
+    <!-- geo: latest one-way arrival 0.30 s, round trip 0.60 s. -->
+    <!-- Stream readers: the deadline tolerates the tier's jitter (20 ms + 2 x 1.5 x jitter). -->
+    <data_reader profile_name="stream.geo.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><nanosec>50000000</nanosec></period></deadline>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <!-- Commands: a HandCommand older than the latest arrival + 50 ms is stale and dropped
+         (lifespan at the reader, against the glove's source stamp) rather than acted on late. -->
+    <data_reader profile_name="HandCommand.stream.geo.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><nanosec>50000000</nanosec></period></deadline>
+        <lifespan><duration><nanosec>350000000</nanosec></duration></lifespan>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <!-- State: every update of the object reaches the other side. History holds
+         rate x (round trip + heartbeat) x 1.5 = 100 Hz x (0.60 + 0.1) s x 1.5 = 110
+         samples on both ends, so nothing is overwritten before it is acknowledged or taken. -->
+    <data_writer profile_name="state.geo.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>110</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>440</max_samples>
+          <max_instances>4</max_instances>
+          <max_samples_per_instance>110</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <ownershipStrength><value>10</value></ownershipStrength>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_reader profile_name="state.geo.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>110</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>440</max_samples>
+          <max_instances>4</max_instances>
+          <max_samples_per_instance>110</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <!-- iss: latest one-way arrival 0.60 s, round trip 1.20 s. -->
+    <!-- Stream readers: the deadline tolerates the tier's jitter (20 ms + 2 x 1.5 x jitter). -->
+    <data_reader profile_name="stream.iss.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><nanosec>170000000</nanosec></period></deadline>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <!-- Commands: a HandCommand older than the latest arrival + 50 ms is stale and dropped
+         (lifespan at the reader, against the glove's source stamp) rather than acted on late. -->
+    <data_reader profile_name="HandCommand.stream.iss.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><nanosec>170000000</nanosec></period></deadline>
+        <lifespan><duration><nanosec>650000000</nanosec></duration></lifespan>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <!-- State: every update of the object reaches the other side. History holds
+         rate x (round trip + heartbeat) x 1.5 = 100 Hz x (1.20 + 0.1) s x 1.5 = 200
+         samples on both ends, so nothing is overwritten before it is acknowledged or taken. -->
+    <data_writer profile_name="state.iss.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>800</max_samples>
+          <max_instances>4</max_instances>
+          <max_samples_per_instance>200</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <ownershipStrength><value>10</value></ownershipStrength>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_reader profile_name="state.iss.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>800</max_samples>
+          <max_instances>4</max_instances>
+          <max_samples_per_instance>200</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <!-- moon: latest one-way arrival 1.50 s, round trip 3.00 s. -->
+    <!-- Stream readers: the deadline tolerates the tier's jitter (20 ms + 2 x 1.5 x jitter). -->
+    <data_reader profile_name="stream.moon.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><nanosec>80000000</nanosec></period></deadline>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <!-- Commands: a HandCommand older than the latest arrival + 50 ms is stale and dropped
+         (lifespan at the reader, against the glove's source stamp) rather than acted on late. -->
+    <data_reader profile_name="HandCommand.stream.moon.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><nanosec>80000000</nanosec></period></deadline>
+        <lifespan><duration><sec>1</sec><nanosec>550000000</nanosec></duration></lifespan>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <!-- State: every update of the object reaches the other side. History holds
+         rate x (round trip + heartbeat) x 1.5 = 100 Hz x (3.00 + 0.1) s x 1.5 = 500
+         samples on both ends, so nothing is overwritten before it is acknowledged or taken. -->
+    <data_writer profile_name="state.moon.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>500</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>2000</max_samples>
+          <max_instances>4</max_instances>
+          <max_samples_per_instance>500</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <ownershipStrength><value>10</value></ownershipStrength>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_reader profile_name="state.moon.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>500</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>2000</max_samples>
+          <max_instances>4</max_instances>
+          <max_samples_per_instance>500</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <!-- etsvii: latest one-way arrival 4.00 s, round trip 8.00 s. -->
+    <!-- Stream readers: the deadline tolerates the tier's jitter (20 ms + 2 x 1.5 x jitter). -->
+    <data_reader profile_name="stream.etsvii.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><nanosec>320000000</nanosec></period></deadline>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <!-- Commands: a HandCommand older than the latest arrival + 50 ms is stale and dropped
+         (lifespan at the reader, against the glove's source stamp) rather than acted on late. -->
+    <data_reader profile_name="HandCommand.stream.etsvii.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><nanosec>320000000</nanosec></period></deadline>
+        <lifespan><duration><sec>4</sec><nanosec>50000000</nanosec></duration></lifespan>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <!-- State: every update of the object reaches the other side. History holds
+         rate x (round trip + heartbeat) x 1.5 = 100 Hz x (8.00 + 0.1) s x 1.5 = 1200
+         samples on both ends, so nothing is overwritten before it is acknowledged or taken. -->
+    <data_writer profile_name="state.etsvii.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1200</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>4800</max_samples>
+          <max_instances>4</max_instances>
+          <max_samples_per_instance>1200</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <ownershipStrength><value>10</value></ownershipStrength>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_reader profile_name="state.etsvii.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1200</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>4800</max_samples>
+          <max_instances>4</max_instances>
+          <max_samples_per_instance>1200</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
   </profiles>
 </dds>

@@ -32,6 +32,7 @@
 #include <mutex>
 #include <set>
 #include <thread>
+#include <vector>
 
 namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
@@ -183,6 +184,8 @@ struct Participant::Impl {
   // True iff the participant applies a space link: its writers and readers
   // then never use data-sharing, which would bypass the link.
   bool link_active{false};
+  // The QoS tier of the link (qos_tier()); empty without a link.
+  std::string qos_tier;
   std::mutex mutex;  // guards topics and the type registrations
   std::map<std::string, fdds::Topic*> topics;
 
@@ -207,19 +210,32 @@ struct Participant::Impl {
     return t;
   }
 
-  // "<Topic>.<class>.<role>" when the file has it, else "<class>.<role>".
+  // The first profile the file has of, with a link of tier <tier>:
+  //   <Topic>.<class>.<tier>.<role>, <class>.<tier>.<role>,
+  // then, with or without a link:
+  //   <Topic>.<class>.<role>, <class>.<role> (which must exist).
+  // `chosen` receives the profile's name.
   template <class Qos, class Entity, class Getter>
   Qos qos_for(Entity* entity, Getter getter, const std::string& topic, QosClass qos_class,
-              const char* role) {
+              const char* role, std::string& chosen) {
     Qos qos;
-    const std::string base = std::string(to_string(qos_class)) + "." + role;
-    std::string short_topic = topic.substr(topic.rfind('/') + 1);
-    if ((entity->*getter)(short_topic + "." + base, qos) == ReturnCode_t::RETCODE_OK) return qos;
-    if ((entity->*getter)(base, qos) != ReturnCode_t::RETCODE_OK) {
-      throw DdsError("QoS profile '" + base + "' not found in '" + profiles_file + "' (topic '" +
-                     topic + "')");
+    const std::string cls(to_string(qos_class));
+    const std::string short_topic = topic.substr(topic.rfind('/') + 1);
+    std::vector<std::string> names;
+    if (!qos_tier.empty()) {
+      names.push_back(short_topic + "." + cls + "." + qos_tier + "." + role);
+      names.push_back(cls + "." + qos_tier + "." + role);
     }
-    return qos;
+    names.push_back(short_topic + "." + cls + "." + role);
+    names.push_back(cls + "." + role);
+    for (const auto& name : names) {
+      if ((entity->*getter)(name, qos) == ReturnCode_t::RETCODE_OK) {
+        chosen = name;
+        return qos;
+      }
+    }
+    throw DdsError("QoS profile '" + names.back() + "' not found in '" + profiles_file +
+                   "' (topic '" + topic + "')");
   }
 };
 
@@ -241,6 +257,7 @@ Participant::Participant(const ParticipantConfig& config) : impl_(std::make_uniq
     const LinkSetup link = resolve_link_setup(config.link, config.segment);
     detail::apply_link_setup(link, config.name, qos);
     impl_->link_active = link.link.has_value();
+    if (link.link) impl_->qos_tier = std::string(dds::qos_tier(*link.link, "the link").name);
   } catch (const LinkError& e) {
     throw DdsError(std::string("participant '") + config.name + "': " + e.what());
   }
@@ -268,6 +285,7 @@ Participant::~Participant() {
 
 int Participant::domain_id() const { return impl_->domain_id; }
 const std::string& Participant::profiles_file() const { return impl_->profiles_file; }
+const std::string& Participant::qos_tier() const { return impl_->qos_tier; }
 
 namespace detail {
 
@@ -279,6 +297,7 @@ struct WriterBase::Impl {
   std::string topic;
   std::atomic<std::uint64_t> written{0};
   std::atomic<std::uint64_t> failures{0};
+  std::string profile;
 };
 
 WriterBase::WriterBase(Participant& participant, const TypeHandle& type, const std::string& topic,
@@ -289,7 +308,8 @@ WriterBase::WriterBase(Participant& participant, const TypeHandle& type, const s
   impl_->topic = topic;
   fdds::Topic* t = p.topic(type, topic);
   auto qos = p.qos_for<fdds::DataWriterQos>(
-      p.publisher, &fdds::Publisher::get_datawriter_qos_from_profile, topic, qos_class, "writer");
+      p.publisher, &fdds::Publisher::get_datawriter_qos_from_profile, topic, qos_class, "writer",
+      impl_->profile);
   if (p.link_active) qos.data_sharing().off();
   impl_->writer = p.publisher->create_datawriter(t, qos, nullptr, fdds::StatusMask::none());
   if (impl_->writer == nullptr) {
@@ -335,6 +355,7 @@ bool WriterBase::wait_for_acknowledgments(std::chrono::milliseconds timeout) con
 }
 
 const std::string& WriterBase::topic() const { return impl_->topic; }
+const std::string& WriterBase::profile() const { return impl_->profile; }
 
 // ------------------------------------------------------------------- Reader
 
@@ -344,6 +365,7 @@ struct ReaderBase::Impl : public fdds::DataReaderListener {
   const TypeHandle* type{nullptr};
   std::string topic;
   ErasedCallback callback;
+  std::string profile;
   std::atomic<std::uint64_t> received{0};
   // Scratch sample for the callback path; only the listener thread touches it.
   std::unique_ptr<fdds::TopicDataType> type_support;
@@ -369,7 +391,8 @@ ReaderBase::ReaderBase(Participant& participant, const TypeHandle& type, const s
   impl_->callback = std::move(callback);
   fdds::Topic* t = p.topic(type, topic);
   auto qos = p.qos_for<fdds::DataReaderQos>(
-      p.subscriber, &fdds::Subscriber::get_datareader_qos_from_profile, topic, qos_class, "reader");
+      p.subscriber, &fdds::Subscriber::get_datareader_qos_from_profile, topic, qos_class, "reader",
+      impl_->profile);
   if (p.link_active) qos.data_sharing().off();
   fdds::DataReaderListener* listener = nullptr;
   fdds::StatusMask mask = fdds::StatusMask::none();
@@ -434,6 +457,7 @@ bool ReaderBase::wait_for_writers(int count, std::chrono::milliseconds timeout) 
 }
 
 const std::string& ReaderBase::topic() const { return impl_->topic; }
+const std::string& ReaderBase::profile() const { return impl_->profile; }
 
 }  // namespace detail
 }  // namespace vdr::dds

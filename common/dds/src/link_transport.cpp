@@ -241,6 +241,25 @@ std::string to_string(const LinkConfig& config) {
          ",seed=" + std::to_string(config.seed);
 }
 
+const std::vector<QosTier>& qos_tiers() {
+  // Each bound is its preset's delay + jitter with some room: GEO 0.28 s,
+  // ISS 0.55 s, Moon 1.30 s, ETS-VII 3.6 s (docs/qos.md).
+  static const std::vector<QosTier> tiers{
+      {"geo", 0.30}, {"iss", 0.60}, {"moon", 1.50}, {"etsvii", 4.00}};
+  return tiers;
+}
+
+const QosTier& qos_tier(const LinkConfig& config, std::string_view origin) {
+  const double arrival_s = config.one_way_delay_s + config.jitter_s;
+  for (const auto& tier : qos_tiers()) {
+    if (arrival_s <= tier.max_arrival_s) return tier;
+  }
+  throw LinkError(std::string(origin) + ": one-way delay + jitter " + number_text(arrival_s) +
+                  " s is beyond the slowest QoS tier (" + std::string(qos_tiers().back().name) +
+                  ", " + number_text(qos_tiers().back().max_arrival_s) +
+                  " s); deploy/qos/vdr_profiles.xml has no profiles for such a link");
+}
+
 LinkSetup resolve_link_setup(const std::optional<LinkConfig>& link, const std::string& segment) {
   LinkSetup setup;
   std::string segment_text = segment;

@@ -10,3 +10,8 @@ target_compile_definitions(link_test PRIVATE VDR_TEST_DOMAIN=181
 vdr_add_unit_test(link_bypass_test SOURCES link_bypass_test.cpp LIBS vdr_dds vdr_idl
   LABEL integration)
 target_compile_definitions(link_bypass_test PRIVATE VDR_TEST_DOMAIN=185)
+
+# The system's own profiles across the link (docs/qos.md): tiers, no lost state
+# or event over the Moon link with loss, stale commands dropped (188..190).
+vdr_add_unit_test(link_qos_test SOURCES link_qos_test.cpp LIBS vdr_dds vdr_idl LABEL integration)
+target_compile_definitions(link_qos_test PRIVATE VDR_TEST_DOMAIN=188)

@@ -120,6 +120,7 @@ class WriterBase {
   bool wait_for_readers(int count, std::chrono::milliseconds timeout) const;
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) const;
   const std::string& topic() const;
+  const std::string& profile() const;
 
  private:
   struct Impl;
@@ -139,6 +140,7 @@ class ReaderBase {
   ReaderStats stats() const;
   bool wait_for_writers(int count, std::chrono::milliseconds timeout) const;
   const std::string& topic() const;
+  const std::string& profile() const;
 
  private:
   struct Impl;
@@ -163,6 +165,8 @@ class Writer {
     return base_.wait_for_acknowledgments(timeout);
   }
   const std::string& topic() const { return base_.topic(); }
+  // The XML profile the writer was made from (see Participant).
+  const std::string& profile() const { return base_.profile(); }
 
  private:
   detail::WriterBase base_;
@@ -193,6 +197,8 @@ class Reader {
     return base_.wait_for_writers(count, timeout);
   }
   const std::string& topic() const { return base_.topic(); }
+  // The XML profile the reader was made from (see Participant).
+  const std::string& profile() const { return base_.profile(); }
 
  private:
   detail::ReaderBase base_;
@@ -209,6 +215,11 @@ class Participant {
 
   int domain_id() const;
   const std::string& profiles_file() const;
+  // The QoS tier of the participant's link ("geo", "iss", "moon", "etsvii";
+  // dds::qos_tier()), empty without a link. Writers and readers then take the
+  // first profile the file has of "<Topic>.<class>.<tier>.<role>",
+  // "<class>.<tier>.<role>", "<Topic>.<class>.<role>", "<class>.<role>".
+  const std::string& qos_tier() const;
 
   struct Impl;
   Impl& impl() { return *impl_; }

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace vdr::dds {
 
@@ -75,6 +76,21 @@ LinkConfig parse_link_config(std::string_view text);
 // "custom:delay=...,jitter=...,loss=...,bw=...,queue=...,seed=..."; parses back
 // to the same values.
 std::string to_string(const LinkConfig& config);
+
+// The QoS tier of a link: the set of crossing-topic profiles tuned for its
+// round trip (deploy/qos/vdr_profiles.xml, docs/qos.md). A link belongs to
+// the first tier whose latest arrival covers the link's latest arrival,
+// one_way_delay_s + jitter_s (queueing behind a bandwidth cap is left out on
+// purpose: a command that waited that long is stale).
+struct QosTier {
+  std::string_view name;        // "geo", "iss", "moon", "etsvii": profile names' suffix
+  double max_arrival_s{0.0};    // latest one-way arrival the tier's profiles are tuned for
+};
+// The tiers, shortest first.
+const std::vector<QosTier>& qos_tiers();
+// The tier of `config` (which must not be transparent). Throws LinkError
+// naming `origin` when the link is slower than the slowest tier.
+const QosTier& qos_tier(const LinkConfig& config, std::string_view origin);
 
 // What a participant does about the link, after the environment fallbacks.
 struct LinkSetup {
