@@ -46,6 +46,8 @@ struct LaunchOptions {
   std::string file;
   int domain = 0;
   bool domain_set = false;
+  std::string link;
+  bool link_set = false;
   std::string run_dir;
   std::string bin_dir;
   std::string models_dir;
@@ -60,6 +62,9 @@ void add_launch_options(CLI::App& command, LaunchOptions& o) {
   command.add_option("deployment", o.file, "Deployment file (YAML)")->required();
   command.add_option("--domain", o.domain, "DDS domain id; overrides the file's 'domain'")
       ->check(CLI::Range(0, kMaxDomainId));
+  command.add_option("--link", o.link,
+                     "Space link for every service ($VDR_LINK): none, geo, iss, moon, etsvii or "
+                     "custom:delay=S,jitter=S,loss=P,bw=BPS; overrides the file's 'link'");
   command.add_option("--run-dir", o.run_dir,
                      "Folder for logs and state.json (default: a new /tmp/vdr-run-<name>-<pid>)");
   command.add_option(
@@ -115,6 +120,7 @@ LaunchSettings make_settings(const LaunchOptions& o, const fs::path& run_dir) {
     return it == settings.environment.end() ? std::string() : it->second;
   };
   if (o.domain_set) settings.domain_override = o.domain;
+  if (o.link_set) settings.link_override = o.link;
   settings.bin_dir = o.bin_dir.empty() ? self_executable().parent_path() : absolute_path(o.bin_dir);
   if (!o.deploy_dir.empty()) {
     settings.deploy_dir = absolute_path(o.deploy_dir);
@@ -517,6 +523,7 @@ int run_cli(int argc, char** argv) {
   for (LaunchOptions* o : {&run_options, &start_options}) {
     CLI::App* command = o == &run_options ? run : start;
     o->domain_set = command->count("--domain") > 0;
+    o->link_set = command->count("--link") > 0;
     o->timeout_set = command->count("--timeout") > 0;
   }
   if (*run) return command_run(run_options);

@@ -18,7 +18,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr std::array<std::string_view, 4> kDeploymentKeys{"name", "domain", "env", "services"};
+constexpr std::array<std::string_view, 5> kDeploymentKeys{"name", "domain", "link", "env",
+                                                          "services"};
 constexpr std::array<std::string_view, 9> kServiceKeys{
     "name",       "program",  "args",          "env",
     "segment",    "critical", "start_after_s", "exit_ends_deployment",
@@ -104,6 +105,10 @@ class Parser {
            "'" + spec.name + "' is not a valid deployment name (letters, digits, '_', '-', '.')");
     }
     if (const YAML::Node domain = root["domain"]; domain) spec.domain = domain_id(domain, "domain");
+    if (const YAML::Node link = root["link"]; link) {
+      spec.link = text(link, "link");
+      if (spec.link->text.empty()) fail(link, "link", "expected a link preset or custom:... text");
+    }
     if (const YAML::Node env = root["env"]; env) spec.env = environment(env, "env");
 
     const YAML::Node services = require(root, "", "deployment", "services");
@@ -377,6 +382,12 @@ DeploymentPlan plan_deployment(const DeploymentSpec& spec, const LaunchSettings&
   Scope deployment_env;
   for (const auto& [key, value] : spec.env)
     deployment_env[key] = expand_variables(value, lookup_in(deployment_scope));
+  if (settings.link_override) {
+    plan.link = *settings.link_override;
+  } else if (spec.link) {
+    plan.link = expand_variables(*spec.link, lookup_in(deployment_scope));
+  }
+  if (!plan.link.empty()) deployment_env["VDR_LINK"] = plan.link;
 
   for (const ServiceSpec& service : spec.services) {
     Scope service_scope = deployment_scope;

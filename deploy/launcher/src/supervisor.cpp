@@ -331,7 +331,9 @@ class Supervision {
     save_state();
     out_.info("deployment " + plan_.name + " (" + plan_.file +
               "): " + std::to_string(plan_.services.size()) + " services, domain " +
-              std::to_string(plan_.domain) + ", run dir " + plan_.run_dir.string());
+              std::to_string(plan_.domain) +
+              (plan_.link.empty() ? std::string() : ", link " + plan_.link) + ", run dir " +
+              plan_.run_dir.string());
 
     while (true) {
       const Clock::time_point now = Clock::now();

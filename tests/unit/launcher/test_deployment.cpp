@@ -100,15 +100,15 @@ TEST(LauncherParseDeployment, RejectsYamlSyntaxErrors) {
 
 TEST(LauncherParseDeployment, RejectsNonMappingDocuments) {
   EXPECT_EQ(parse_error("- a\n- b\n"),
-            "test.yaml: the deployment must be a YAML mapping with keys name, domain, env, "
+            "test.yaml: the deployment must be a YAML mapping with keys name, domain, link, env, "
             "services, got a sequence");
   EXPECT_THAT(parse_error(""), HasSubstr("test.yaml: the deployment must be a YAML mapping"));
 }
 
 TEST(LauncherParseDeployment, RejectsUnknownTopLevelKeys) {
-  EXPECT_EQ(
-      parse_error("name: demo\nservics: []\n"),
-      "test.yaml:2:1: deployment: unknown key 'servics' (known keys: name, domain, env, services)");
+  EXPECT_EQ(parse_error("name: demo\nservics: []\n"),
+            "test.yaml:2:1: deployment: unknown key 'servics' (known keys: name, domain, link, "
+            "env, services)");
 }
 
 TEST(LauncherParseDeployment, RejectsMissingNameAndServices) {
@@ -452,6 +452,55 @@ TEST_F(LauncherPlanDeployment, ResolvesProgramsInBinDirThenPath) {
             dir_ / "path2" / "only-on-path");
   EXPECT_FALSE(resolve_program("only-on-path", dir_ / "bin", "").has_value());
   EXPECT_FALSE(resolve_program("sub/only-on-path", dir_ / "bin", path).has_value());
+}
+
+TEST_F(LauncherPlanDeployment, LinkReachesEveryServiceAsVdrLink) {
+  const std::string yaml =
+      "name: d\n"
+      "link: '${WHICH}'\n"
+      "env: {WHICH: moon}\n"
+      "services:\n"
+      "  - {name: a, program: vdr-tool, segment: ground}\n"
+      "  - {name: b, program: vdr-tool, segment: space}\n"
+      "  - {name: c, program: vdr-tool, env: {VDR_LINK: none}}\n";
+  settings_.environment["WHICH"] = "moon";
+  const DeploymentPlan from_file = plan_deployment(parse_deployment(yaml, "test.yaml"), settings_);
+  EXPECT_EQ(from_file.link, "moon");
+  ASSERT_EQ(from_file.services.size(), 3U);
+  EXPECT_EQ(env_value(from_file.services[0], "VDR_LINK"), "moon");
+  EXPECT_EQ(env_value(from_file.services[1], "VDR_LINK"), "moon");
+  EXPECT_EQ(env_value(from_file.services[2], "VDR_LINK"), "none");  // the service's own env wins
+
+  settings_.link_override = "custom:delay=0.5";
+  const DeploymentPlan overridden = plan_deployment(parse_deployment(yaml, "test.yaml"), settings_);
+  EXPECT_EQ(overridden.link, "custom:delay=0.5");
+  EXPECT_EQ(env_value(overridden.services[1], "VDR_LINK"), "custom:delay=0.5");
+
+  settings_.link_override.reset();
+  const DeploymentPlan none = plan_deployment(
+      parse_deployment("name: d\nservices:\n  - {name: a, program: vdr-tool}\n", "test.yaml"),
+      settings_);
+  EXPECT_EQ(none.link, "");
+  EXPECT_EQ(env_value(none.services[0], "VDR_LINK"), "<unset>");
+}
+
+TEST(LauncherParseDeployment, RejectsAnEmptyOrNonScalarLink) {
+  const auto error = [](const std::string& yaml) {
+    try {
+      parse_deployment(yaml, "test.yaml");
+    } catch (const DeploymentError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error("name: d\nlink: ''\nservices:\n  - {name: a, program: x}\n")
+                .find("test.yaml:2:7: link: expected a link preset or custom:... text"),
+            std::string::npos)
+      << error("name: d\nlink: ''\nservices:\n  - {name: a, program: x}\n");
+  EXPECT_NE(error("name: d\nlink: [moon]\nservices:\n  - {name: a, program: x}\n")
+                .find("test.yaml:2:7: link:"),
+            std::string::npos)
+      << error("name: d\nlink: [moon]\nservices:\n  - {name: a, program: x}\n");
 }
 
 }  // namespace

@@ -54,6 +54,10 @@ struct DeploymentSpec {
   std::string file;  // as given, used in messages
   std::string name;  // [A-Za-z0-9_.-]+ (it names the default run directory)
   int domain = 0;    // DDS domain id, 0..232
+  // The space link between the segments (docs/space_link.md): a preset or "custom:..." text that
+  // every service gets as $VDR_LINK (a service's own env may still set VDR_LINK). Checked by each
+  // service when it creates its participant.
+  std::optional<SourceText> link;
   std::vector<std::pair<std::string, SourceText>> env;
   std::vector<ServiceSpec> services;  // in file order, at least one
 };
@@ -69,6 +73,8 @@ DeploymentSpec parse_deployment_file(const std::filesystem::path& file);
 // Where and how a deployment is started. Paths should be absolute (the plan's are made so).
 struct LaunchSettings {
   std::optional<int> domain_override;
+  // Replaces the file's `link` (e.g. from `vdr-launch run --link moon`).
+  std::optional<std::string> link_override;
   std::filesystem::path bin_dir;     // relative programs are looked up here first
   std::filesystem::path models_dir;  // ${VDR_MODELS}
   std::filesystem::path deploy_dir;  // ${VDR_DEPLOY}
@@ -95,6 +101,7 @@ struct DeploymentPlan {
   std::string file;
   std::string name;
   int domain = 0;
+  std::string link;  // what every service gets as $VDR_LINK; empty: none set by the deployment
   std::filesystem::path run_dir;
   // In start order: by start_after_s, ties in file order.
   std::vector<ServicePlan> services;
@@ -102,8 +109,9 @@ struct DeploymentPlan {
 
 // Expands variables, resolves programs and builds each service's argv and environment.
 // Environment of a service, later entries winning: the launcher's environment, the deployment's
-// env, the service's env, then VDR_DEPLOYMENT, VDR_SERVICE, VDR_DOMAIN, VDR_SEGMENT (if set),
-// VDR_MODELS, VDR_DEPLOY, VDR_RUN_DIR. The file may not set those VDR_* keys itself.
+// env, VDR_LINK from `link` (or settings.link_override), the service's env, then VDR_DEPLOYMENT,
+// VDR_SERVICE, VDR_DOMAIN, VDR_SEGMENT (if set), VDR_MODELS, VDR_DEPLOY, VDR_RUN_DIR. The file may
+// not set those VDR_* keys itself.
 DeploymentPlan plan_deployment(const DeploymentSpec& spec, const LaunchSettings& settings);
 
 // Absolute path of the program: `program` itself when absolute; else <bin_dir>/<program> when that
