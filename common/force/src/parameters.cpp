@@ -1,14 +1,13 @@
 #include <vdr/force/parameters.hpp>
 
+#include <vdr/config/keys.hpp>
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <fstream>
 #include <functional>
-#include <set>
-#include <sstream>
 
 namespace vdr::force {
 namespace {
@@ -16,75 +15,15 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr std::array<std::string_view, 3> kModeNames{"paper", "paper_radial", "exact"};
 
-std::string format_number(double value) {
-  std::ostringstream out;
-  out.precision(15);
-  out << value;
-  return out.str();
-}
-
-// "<source>:<line>: key '<key>': <problem>" (line omitted when unknown).
-[[noreturn]] void fail(std::string_view source, const YAML::Mark& mark, std::string_view key,
-                       std::string_view problem) {
-  std::string message{source};
-  if (mark.line >= 0) message += ":" + std::to_string(mark.line + 1);
-  message += ": key '";
-  message += key;
-  message += "': ";
-  message += problem;
-  throw ParameterError(message);
-}
-
-[[noreturn]] void fail(std::string_view source, std::string_view key, std::string_view problem) {
-  fail(source, YAML::Mark::null_mark(), key, problem);
-}
-
-// Range checks shared by the YAML parser (with line numbers) and
-// validate_parameters() (without).
-enum class Range { kPositive, kNonNegative };
-
-std::optional<std::string> range_problem(double value, Range range) {
-  if (!std::isfinite(value)) return "must be a finite number, got " + format_number(value);
-  if (range == Range::kPositive && !(value > 0.0))
-    return "must be > 0, got " + format_number(value);
-  if (range == Range::kNonNegative && !(value >= 0.0)) {
-    return "must be >= 0, got " + format_number(value);
-  }
-  return std::nullopt;
-}
-
-void check_range(double value, Range range, std::string_view source, std::string_view key) {
-  if (auto problem = range_problem(value, range)) fail(source, key, *problem);
-}
-
-// The value readers report errors at `at`, the mark of the key: a missing
-// value has no useful mark of its own.
-std::string scalar_text(const YAML::Node& node, const YAML::Mark& at, std::string_view source,
-                        std::string_view key) {
-  if (node.IsNull()) fail(source, at, key, "has no value");
-  if (!node.IsScalar()) fail(source, at, key, "must be a scalar");
-  return node.Scalar();
-}
-
-double read_number(const YAML::Node& node, const YAML::Mark& at, Range range,
-                   std::string_view source, std::string_view key) {
-  const std::string text = scalar_text(node, at, source, key);
-  double value = 0.0;
-  try {
-    value = node.as<double>();
-  } catch (const YAML::Exception&) {
-    fail(source, at, key, "must be a number, got '" + text + "'");
-  }
-  if (auto problem = range_problem(value, range)) fail(source, at, key, *problem);
-  return value;
-}
-
-std::string read_name(const YAML::Node& node, const YAML::Mark& at, std::string_view source,
-                      std::string_view key) {
-  std::string name = scalar_text(node, at, source, key);
-  if (name.empty()) fail(source, at, key, "must not be empty");
-  return name;
-}
+using config::check_range;
+using config::fail;
+using config::for_each_entry;
+using config::format_number;
+using config::KeySet;
+using config::Range;
+using config::read_name;
+using config::read_number;
+using config::scalar_text;
 
 Eigen::Vector3d read_axis(const YAML::Node& node, const YAML::Mark& at, std::string_view source,
                           std::string_view key) {
@@ -106,29 +45,6 @@ Eigen::Vector3d read_axis(const YAML::Node& node, const YAML::Mark& at, std::str
   fail(source, at, key, "must be one of +x, -x, +y, -y, +z, -z, got '" + text + "'");
 }
 
-// Calls handler(key, value, key_mark) for each entry of a mapping; refuses a
-// node that is not a mapping (reported at `at`), keys that are not in `known`
-// (when given) and duplicates. `where` prefixes the keys ("friction.mu").
-void for_each_entry(
-    const YAML::Node& map, const YAML::Mark& at, std::string_view source, std::string_view where,
-    const std::set<std::string, std::less<>>* known,
-    const std::function<void(const std::string&, const YAML::Node&, const YAML::Mark&)>& handler) {
-  if (!map.IsMap()) fail(source, at, where.empty() ? "(top level)" : where, "must be a mapping");
-  std::set<std::string, std::less<>> seen;
-  for (const auto& entry : map) {
-    if (!entry.first.IsScalar()) fail(source, entry.first.Mark(), where, "keys must be scalars");
-    const std::string key = entry.first.Scalar();
-    const std::string full_key = where.empty() ? key : std::string{where} + "." + key;
-    if (known != nullptr && known->count(key) == 0) {
-      std::string expected;
-      for (const auto& name : *known) expected += (expected.empty() ? "" : ", ") + name;
-      fail(source, entry.first.Mark(), full_key, "unknown key (expected one of: " + expected + ")");
-    }
-    if (!seen.insert(key).second) fail(source, entry.first.Mark(), full_key, "duplicate key");
-    handler(full_key, entry.second, entry.first.Mark());
-  }
-}
-
 void read_mu_table(const YAML::Node& node, const YAML::Mark& at, std::string_view source,
                    const std::string& key, std::map<std::string, double, std::less<>>& table) {
   table.clear();
@@ -147,7 +63,7 @@ void read_mu_pairs(const YAML::Node& node, const YAML::Mark& at, std::string_vie
   p.mu_by_link_object.clear();
   if (node.IsNull()) return;
   if (!node.IsSequence()) fail(source, at, key, "must be a sequence of {link, object, mu}");
-  static const std::set<std::string, std::less<>> kPairKeys{"link", "object", "mu"};
+  static const KeySet kPairKeys{"link", "object", "mu"};
   for (std::size_t i = 0; i < node.size(); ++i) {
     const YAML::Node item = node[i];
     const std::string item_key = key + "[" + std::to_string(i) + "]";
@@ -176,7 +92,7 @@ void read_mu_pairs(const YAML::Node& node, const YAML::Mark& at, std::string_vie
 
 void read_friction(const YAML::Node& node, const YAML::Mark& at, std::string_view source,
                    Parameters& p) {
-  static const std::set<std::string, std::less<>> kKnown{"mu", "links", "objects", "pairs"};
+  static const KeySet kKnown{"mu", "links", "objects", "pairs"};
   if (node.IsNull()) return;  // an empty section: no overrides
   for_each_entry(node, at, source, "friction", &kKnown,
                  [&](const std::string& key, const YAML::Node& value, const YAML::Mark& mark) {
@@ -227,7 +143,7 @@ void read_top_level(const std::string& key, const YAML::Node& value, const YAML:
 Parameters parse_node(const YAML::Node& root, std::string_view source) {
   Parameters p;
   if (!root.IsNull()) {
-    static const std::set<std::string, std::less<>> kKnown{
+    static const KeySet kKnown{
         "nominal_step_s",         "mass_kg", "damping_n_s_per_m", "stiffness_n_per_m",
         "fingertip_radius_m",     "mode",    "paper_axis",        "max_step_s",
         "max_friction_angle_deg", "friction"};
@@ -270,7 +186,8 @@ double friction_coefficient(const Parameters& parameters, std::string_view link,
   return parameters.mu;
 }
 
-void validate_parameters(const Parameters& p, std::string_view source) {
+namespace {
+void check_parameters(const Parameters& p, std::string_view source) {
   check_range(p.nominal_step_s, Range::kPositive, source, "nominal_step_s");
   check_range(p.mass_kg, Range::kNonNegative, source, "mass_kg");
   check_range(p.damping_n_s_per_m, Range::kNonNegative, source, "damping_n_s_per_m");
@@ -320,26 +237,32 @@ void validate_parameters(const Parameters& p, std::string_view source) {
     check_mu(mu, "friction.pairs " + names.first + "/" + names.second);
   }
 }
+}  // namespace
+
+void validate_parameters(const Parameters& p, std::string_view source) {
+  try {
+    check_parameters(p, source);
+  } catch (const config::KeyError& e) {
+    throw ParameterError(e.what());
+  }
+}
 
 Parameters parse_parameters(std::string_view yaml_text, std::string_view source_name) {
-  YAML::Node root;
   try {
-    root = YAML::Load(std::string{yaml_text});
-  } catch (const YAML::Exception& error) {
-    std::string message{source_name};
-    if (error.mark.line >= 0) message += ":" + std::to_string(error.mark.line + 1);
-    throw ParameterError(message + ": malformed YAML: " + error.msg);
+    return parse_node(config::parse_document(yaml_text, source_name), source_name);
+  } catch (const config::KeyError& e) {
+    throw ParameterError(e.what());
   }
-  return parse_node(root, source_name);
 }
 
 Parameters load_parameters(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) throw ParameterError(path + ": cannot open the force parameter file");
-  std::ostringstream text;
-  text << file.rdbuf();
-  if (file.bad()) throw ParameterError(path + ": cannot read the force parameter file");
-  return parse_parameters(text.str(), path);
+  std::string text;
+  try {
+    text = config::read_file(path, "force parameter file");
+  } catch (const config::KeyError& e) {
+    throw ParameterError(e.what());
+  }
+  return parse_parameters(text, path);
 }
 
 }  // namespace vdr::force

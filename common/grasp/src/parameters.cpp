@@ -1,13 +1,11 @@
 #include <vdr/grasp/parameters.hpp>
 
+#include <vdr/config/keys.hpp>
+
 #include <yaml-cpp/yaml.h>
 
 #include <array>
 #include <cmath>
-#include <fstream>
-#include <functional>
-#include <set>
-#include <sstream>
 
 namespace vdr::grasp {
 namespace {
@@ -16,140 +14,18 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
 constexpr std::array<std::string_view, 2> kGateNames{"literal", "capacity"};
 
-std::string format_number(double value) {
-  std::ostringstream out;
-  out.precision(15);
-  out << value;
-  return out.str();
-}
-
-// "<source>:<line>: key '<key>': <problem>" (line omitted when unknown).
-[[noreturn]] void fail(std::string_view source, const YAML::Mark& mark, std::string_view key,
-                       std::string_view problem) {
-  std::string message{source};
-  if (mark.line >= 0) message += ":" + std::to_string(mark.line + 1);
-  message += ": key '";
-  message += key;
-  message += "': ";
-  message += problem;
-  throw ParameterError(message);
-}
-
-[[noreturn]] void fail(std::string_view source, std::string_view key, std::string_view problem) {
-  fail(source, YAML::Mark::null_mark(), key, problem);
-}
-
-enum class Range { kPositive, kNonNegative };
-
-std::optional<std::string> range_problem(double value, Range range) {
-  if (!std::isfinite(value)) return "must be a finite number, got " + format_number(value);
-  if (range == Range::kPositive && !(value > 0.0)) {
-    return "must be > 0, got " + format_number(value);
-  }
-  if (range == Range::kNonNegative && !(value >= 0.0)) {
-    return "must be >= 0, got " + format_number(value);
-  }
-  return std::nullopt;
-}
-
-void check_range(double value, Range range, std::string_view source, std::string_view key) {
-  if (auto problem = range_problem(value, range)) fail(source, key, *problem);
-}
-
-std::string scalar_text(const YAML::Node& node, const YAML::Mark& at, std::string_view source,
-                        std::string_view key) {
-  if (node.IsNull()) fail(source, at, key, "has no value");
-  if (!node.IsScalar()) fail(source, at, key, "must be a scalar");
-  return node.Scalar();
-}
-
-double read_number(const YAML::Node& node, const YAML::Mark& at, Range range,
-                   std::string_view source, std::string_view key) {
-  const std::string text = scalar_text(node, at, source, key);
-  double value = 0.0;
-  try {
-    value = node.as<double>();
-  } catch (const YAML::Exception&) {
-    fail(source, at, key, "must be a number, got '" + text + "'");
-  }
-  if (auto problem = range_problem(value, range)) fail(source, at, key, *problem);
-  return value;
-}
-
-int read_integer(const YAML::Node& node, const YAML::Mark& at, std::string_view source,
-                 std::string_view key) {
-  const std::string text = scalar_text(node, at, source, key);
-  try {
-    return node.as<int>();
-  } catch (const YAML::Exception&) {
-    fail(source, at, key, "must be an integer, got '" + text + "'");
-  }
-}
-
-bool read_bool(const YAML::Node& node, const YAML::Mark& at, std::string_view source,
-               std::string_view key) {
-  const std::string text = scalar_text(node, at, source, key);
-  try {
-    return node.as<bool>();
-  } catch (const YAML::Exception&) {
-    fail(source, at, key, "must be true or false, got '" + text + "'");
-  }
-}
-
-std::optional<Eigen::Vector3d> read_optional_vector(const YAML::Node& node, const YAML::Mark& at,
-                                                    std::string_view source, std::string_view key) {
-  if (node.IsNull()) return std::nullopt;
-  if (!node.IsSequence() || node.size() != 3) {
-    fail(source, at, key, "must be null or a sequence of 3 numbers [x, y, z]");
-  }
-  Eigen::Vector3d v;
-  for (std::size_t i = 0; i < 3; ++i) {
-    const std::string element_key = std::string{key} + "[" + std::to_string(i) + "]";
-    const YAML::Node element = node[i];
-    const std::string text = scalar_text(element, at, source, element_key);
-    double value = 0.0;
-    try {
-      value = element.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(source, at, element_key, "must be a number, got '" + text + "'");
-    }
-    if (!std::isfinite(value))
-      fail(source, at, element_key, "must be a finite number, got " + text);
-    v(static_cast<Eigen::Index>(i)) = value;
-  }
-  return v;
-}
-
-using Handler = std::function<void(const std::string&, const YAML::Node&, const YAML::Mark&)>;
-
-// Calls handler(full_key, value, key_mark) for each entry of a mapping;
-// refuses a node that is not a mapping, keys not in `known`, and duplicates.
-void for_each_entry(const YAML::Node& map, const YAML::Mark& at, std::string_view source,
-                    std::string_view where, const std::set<std::string, std::less<>>& known,
-                    const Handler& handler) {
-  if (!map.IsMap()) fail(source, at, where.empty() ? "(top level)" : where, "must be a mapping");
-  std::set<std::string, std::less<>> seen;
-  for (const auto& entry : map) {
-    if (!entry.first.IsScalar()) fail(source, entry.first.Mark(), where, "keys must be scalars");
-    const std::string key = entry.first.Scalar();
-    const std::string full_key = where.empty() ? key : std::string{where} + "." + key;
-    if (known.count(key) == 0) {
-      std::string expected;
-      for (const auto& name : known) expected += (expected.empty() ? "" : ", ") + name;
-      fail(source, entry.first.Mark(), full_key, "unknown key (expected one of: " + expected + ")");
-    }
-    if (!seen.insert(key).second) fail(source, entry.first.Mark(), full_key, "duplicate key");
-    handler(full_key, entry.second, entry.first.Mark());
-  }
-}
-
-// A section: a mapping of known keys, or empty (null).
-void read_section(const YAML::Node& node, const YAML::Mark& at, std::string_view source,
-                  std::string_view section, const std::set<std::string, std::less<>>& known,
-                  const Handler& handler) {
-  if (node.IsNull()) return;
-  for_each_entry(node, at, source, section, known, handler);
-}
+using config::check_range;
+using config::fail;
+using config::for_each_entry;
+using config::format_number;
+using config::KeySet;
+using config::Range;
+using config::read_bool;
+using config::read_integer;
+using config::read_number;
+using config::read_optional_vector;
+using config::read_section;
+using config::scalar_text;
 
 Parameters parse_node(const YAML::Node& root, std::string_view source) {
   Parameters p;
@@ -166,11 +42,11 @@ Parameters parse_node(const YAML::Node& root, std::string_view source) {
   const auto positive = number(Range::kPositive);
   const auto non_negative = number(Range::kNonNegative);
 
-  static const std::set<std::string, std::less<>> kTop{
+  static const KeySet kTop{
       "palm_link", "min_contact_force_n", "min_contacts", "default_mu", "plane", "balance",
       "wrench",    "hysteresis",          "timing",       "segments",   "fall"};
   for_each_entry(
-      root, root.Mark(), source, "", kTop,
+      root, root.Mark(), source, "", &kTop,
       [&](const std::string& key, const YAML::Node& value, const YAML::Mark& mark) {
         if (key == "palm_link") {
           p.palm_link = scalar_text(value, mark, source, key);
@@ -295,7 +171,8 @@ std::optional<BalanceGate> balance_gate_from_string(std::string_view text) {
   return std::nullopt;
 }
 
-void validate_parameters(const Parameters& p, std::string_view source) {
+namespace {
+void check_parameters(const Parameters& p, std::string_view source) {
   if (p.palm_link.empty()) fail(source, "palm_link", "must not be empty");
   check_range(p.min_contact_force_n, Range::kNonNegative, source, "min_contact_force_n");
   if (p.min_contacts < 2 || p.min_contacts > 64) {
@@ -370,26 +247,32 @@ void validate_parameters(const Parameters& p, std::string_view source) {
 
   check_range(p.gravity_mps2, Range::kPositive, source, "fall.gravity_mps2");
 }
+}  // namespace
+
+void validate_parameters(const Parameters& p, std::string_view source) {
+  try {
+    check_parameters(p, source);
+  } catch (const config::KeyError& e) {
+    throw ParameterError(e.what());
+  }
+}
 
 Parameters parse_parameters(std::string_view yaml_text, std::string_view source_name) {
-  YAML::Node root;
   try {
-    root = YAML::Load(std::string{yaml_text});
-  } catch (const YAML::Exception& error) {
-    std::string message{source_name};
-    if (error.mark.line >= 0) message += ":" + std::to_string(error.mark.line + 1);
-    throw ParameterError(message + ": malformed YAML: " + error.msg);
+    return parse_node(config::parse_document(yaml_text, source_name), source_name);
+  } catch (const config::KeyError& e) {
+    throw ParameterError(e.what());
   }
-  return parse_node(root, source_name);
 }
 
 Parameters load_parameters(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) throw ParameterError(path + ": cannot open the grasp parameter file");
-  std::ostringstream text;
-  text << file.rdbuf();
-  if (file.bad()) throw ParameterError(path + ": cannot read the grasp parameter file");
-  return parse_parameters(text.str(), path);
+  std::string text;
+  try {
+    text = config::read_file(path, "grasp parameter file");
+  } catch (const config::KeyError& e) {
+    throw ParameterError(e.what());
+  }
+  return parse_parameters(text, path);
 }
 
 }  // namespace vdr::grasp
