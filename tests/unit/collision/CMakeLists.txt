@@ -11,4 +11,4 @@ vdr_add_unit_test(test_collision
 # Its own binary: it replaces the global operator new to count allocations.
 vdr_add_unit_test(test_collision_no_allocation
   SOURCES test_no_allocation.cpp
-  LIBS vdr_collision vdr_kinematics)
+  LIBS vdr_collision vdr_kinematics vdr_counting_new)

@@ -1,40 +1,28 @@
 // A cycle of update() + find_contacts() must not touch the heap once the
 // output has grown, for scenes whose pairs that pass the broad phase are all
-// exact (a sphere against a primitive or a mesh): this binary replaces the
-// global operator new with a counting one.
+// exact (a sphere against a primitive or a mesh): this binary links a counting
+// global operator new (tests/unit/support).
 
 #include <vdr/collision/collision_scene.hpp>
 #include <vdr/kinematics/forward_kinematics.hpp>
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include "counting_new.hpp"
+
 #include <string>
 #include <vector>
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* block = std::malloc(size == 0 ? 1 : size)) {
-    return block;
-  }
-  throw std::bad_alloc();
-}
-void operator delete(void* block) noexcept { std::free(block); }
-void operator delete(void* block, std::size_t) noexcept { std::free(block); }
 
 namespace vdr::collision {
 namespace {
 
 TEST(CollisionHeap, CounterSeesAnAllocation) {
-  const long before = g_allocations.load();
-  auto* block = new std::vector<double>(16);
-  const long after = g_allocations.load();
+  const long before = test::allocation_count();
+  // volatile: the compiler may not elide the new-expression of an object
+  // whose address escapes.
+  std::vector<double>* volatile block = new std::vector<double>(16);
+  const long after = test::allocation_count();
   delete block;
   EXPECT_GE(after - before, 2);
 }
@@ -67,7 +55,7 @@ TEST(CollisionHeap, NoAllocationPerCycleForExactPairs) {
     set.links_in_contact.reserve(8);
     dut.update(ws, poses);
     dut.find_contacts(set);  // warm-up: scratch buffers reach their size
-    const long before = g_allocations.load();
+    const long before = test::allocation_count();
     std::size_t found = 0;
     for (int cycle = 0; cycle < 200; ++cycle) {
       // Push the spheres in and out by up to 1 mm.
@@ -77,7 +65,7 @@ TEST(CollisionHeap, NoAllocationPerCycleForExactPairs) {
       dut.find_contacts(set);
       found += set.contacts.size();
     }
-    EXPECT_EQ(g_allocations.load() - before, 0);
+    EXPECT_EQ(test::allocation_count() - before, 0);
     EXPECT_GE(found, 200u);  // the work was done
   }
 }

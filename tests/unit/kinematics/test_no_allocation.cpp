@@ -1,37 +1,25 @@
-// forward_kinematics must not touch the heap: this binary replaces the global
-// operator new with a counting one and runs the whole hand.
+// forward_kinematics must not touch the heap: this binary links a counting
+// global operator new (tests/unit/support) and runs the whole hand.
 
 #include <vdr/kinematics/forward_kinematics.hpp>
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include "counting_new.hpp"
+
 #include <string>
 #include <vector>
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* block = std::malloc(size == 0 ? 1 : size)) {
-    return block;
-  }
-  throw std::bad_alloc();
-}
-void operator delete(void* block) noexcept { std::free(block); }
-void operator delete(void* block, std::size_t) noexcept { std::free(block); }
 
 namespace vdr::kinematics {
 namespace {
 
 TEST(ForwardKinematicsHeap, CounterSeesAnAllocation) {
-  const long before = g_allocations.load();
-  std::vector<double>* block = new std::vector<double>(16);
-  const long after = g_allocations.load();
+  const long before = test::allocation_count();
+  // volatile: the compiler may not elide the new-expression of an object
+  // whose address escapes.
+  std::vector<double>* volatile block = new std::vector<double>(16);
+  const long after = test::allocation_count();
   delete block;
   EXPECT_GE(after - before, 2);  // the vector object and its buffer
 }
@@ -44,12 +32,12 @@ TEST(ForwardKinematicsHeap, NoAllocationPerCall) {
   Eigen::Isometry3d T_world_palm = Eigen::Isometry3d::Identity();
   T_world_palm.translation() = Eigen::Vector3d(0.1, 0.2, 0.3);
 
-  const long before = g_allocations.load();
+  const long before = test::allocation_count();
   for (int n = 0; n < 100; ++n) {
     q[0] = 0.001 * n;
     forward_kinematics(model, T_world_palm, q, ws);
   }
-  const long allocations = g_allocations.load() - before;
+  const long allocations = test::allocation_count() - before;
   EXPECT_EQ(allocations, 0);
   // The work was done: the last call moved the index finger.
   EXPECT_GT(
