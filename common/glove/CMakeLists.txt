@@ -3,6 +3,7 @@ add_library(vdr_glove STATIC
   src/datagram.cpp
   src/glove_model.cpp
   src/mapping.cpp
+  src/operator_source.cpp
   src/pose.cpp
   src/reject.cpp
   src/replay_source.cpp

@@ -2,6 +2,7 @@
 
 #include <vdr/service/common.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace vdr::glove_service {
@@ -24,6 +25,19 @@ void to_hand_command(const glove::GloveSample& sample, const std::string& source
   }
   out.segment(static_cast<msg::Segment>(static_cast<int>(sample.segment)));
   out.closure(std::isnan(sample.closure) ? -1.0 : sample.closure);
+}
+
+double fingertip_force_n(const msg::ContactForces& forces, const std::string& object,
+                         const std::vector<std::string>& fingertip_links) {
+  double sum_n = 0.0;
+  for (const auto& f : forces.forces()) {
+    if (f.object() != object) continue;
+    const std::string link = f.link().to_string();
+    if (std::find(fingertip_links.begin(), fingertip_links.end(), link) != fingertip_links.end()) {
+      sum_n += f.normal_force_n();
+    }
+  }
+  return sum_n;
 }
 
 }  // namespace vdr::glove_service

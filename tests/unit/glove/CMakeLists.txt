@@ -6,6 +6,7 @@ vdr_add_unit_test(vdr_glove_unit_tests
     test_datagram.cpp
     test_udp_source.cpp
     test_examples.cpp
+    test_operator_source.cpp
   LIBS vdr_glove)
 
 # The example configuration against the real hand model, once that exists.

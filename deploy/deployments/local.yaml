@@ -1,0 +1,60 @@
+# Reference topology "local" of the space-link experiment (docs/experiments.md), the paper's idea:
+# the whole virtual environment (glove, kinematics, collision, force, grasp) runs on the ground
+# beside the operator, who grasps the virtual object with undelayed feedback; only the commands
+# travel to the robot in space, which receives them a one-way delay later.
+#
+# The robot stands in as `robot`, a vdr-monitor in the space segment: a consumer of HandCommand
+# (and of the other topics) across the link that measures what arrives there, written to
+# robot.json in the run directory. (A second vdr-kinematics would be the more literal robot, but
+# its HandState would reach the ground collision and grasp services, which take every HandState
+# they receive whatever its source.)
+#
+# The glove is the closed-loop operator model (deploy/glove/operator_cylinder.yaml,
+# docs/operator_model.md); it ends the deployment once it has perceived the feedback of its last
+# command. Stream topics use the `stream` class. The link comes from VDR_LINK in the launcher's
+# environment (docs/space_link.md):
+#   VDR_LINK=custom:delay=0.5,jitter=0.02,loss=0.01 \
+#     build/<dir>/bin/vdr-launch run deploy/deployments/local.yaml --domain 42 &
+#   VDR_SEGMENT=ground VDR_LINK=custom:delay=0.5,jitter=0.02,loss=0.01 \
+#     build/<dir>/bin/vdr-monitor --domain 42 --until-quiet 5
+# The glove waits for three HandCommand readers: kinematics, the robot and one more (the monitor
+# above, or the recorder of vdr-experiment, which runs this file for every delay).
+name: local
+domain: 0
+services:
+  - name: grasp
+    program: vdr-grasp
+    args: ["--scene", "${VDR_DEPLOY}/scenes/cylinder_on_table.yaml", "--models-dir", "${VDR_MODELS}",
+           "--config", "${VDR_DEPLOY}/config/grasp.yaml", "--qos", "stream"]
+    segment: ground
+
+  - name: force
+    program: vdr-force
+    args: ["--object", "${VDR_MODELS}/cylinder.urdf", "--config", "${VDR_DEPLOY}/config/force.yaml",
+           "--qos", "stream"]
+    segment: ground
+
+  - name: collision
+    program: vdr-collision
+    args: ["--scene", "${VDR_DEPLOY}/scenes/cylinder_on_table.yaml", "--models-dir", "${VDR_MODELS}",
+           "--qos", "stream"]
+    segment: ground
+
+  - name: kinematics
+    program: vdr-kinematics
+    args: ["--model", "${VDR_MODELS}/vdr_hand.urdf", "--qos", "stream", "--report-period", "0"]
+    segment: ground
+
+  - name: robot
+    program: vdr-monitor
+    args: ["--source-id", "robot", "--interval", "5", "--json", "${VDR_RUN_DIR}/robot.json"]
+    segment: space
+    critical: false
+
+  - name: glove
+    program: vdr-glove
+    args: ["--source", "operator", "--operator", "${VDR_DEPLOY}/glove/operator_cylinder.yaml",
+           "--rate", "100", "--qos", "stream", "--wait-readers", "3", "--wait-timeout", "120",
+           "--report-period", "0"]
+    segment: ground
+    exit_ends_deployment: true

@@ -1,0 +1,109 @@
+#pragma once
+// What one run of the space-link experiment recorded (in plain types, no DDS)
+// and the figures computed from it: force and penetration overshoot, time to
+// a stable grasp, success, spurious grasp transitions. docs/experiments.md
+// defines each.
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace vdr::experiment {
+
+// One ContactForces sample: the fingertip contact force of one glove sample.
+struct ForceRecord {
+  std::uint64_t sequence{0};      // glove sample it derives from
+  std::int64_t stamp_ns{0};       // that sample's source stamp, ns since the Unix epoch
+  double fingertip_force_n{0.0};  // sum of the normal forces of the fingertips on the object, N
+};
+
+struct TipDepth {
+  std::string link;     // a fingertip link
+  double depth_m{0.0};  // its overlap with the object, m (the deepest, if it has several contacts)
+};
+
+// One ContactSet sample, reduced to the fingertips on the object.
+struct ContactRecord {
+  std::uint64_t sequence{0};
+  std::int64_t stamp_ns{0};
+  std::vector<TipDepth> tips;  // the fingertips touching the object, each once
+  double max_depth_m() const;  // deepest of them, m; 0 when none
+};
+
+enum class EventKind { kSegmentChanged, kAttached, kDetached, kObjectResting };
+
+struct EventRecord {
+  std::uint64_t sequence{0};
+  std::int64_t stamp_ns{0};
+  EventKind kind{EventKind::kSegmentChanged};
+};
+
+struct ObjectRecord {
+  std::uint64_t sequence{0};                            // 0: the grasp service's initial state
+  Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};  // T_world_object's origin
+  std::string parent_frame;                             // "world" or a hand link
+  bool attached{false};
+  bool resting{false};
+};
+
+struct RunRecording {
+  std::vector<ForceRecord> forces;      // in arrival order
+  std::vector<ContactRecord> contacts;  // in arrival order
+  std::vector<EventRecord> events;      // in arrival order
+  std::vector<ObjectRecord> objects;    // in arrival order (the initial state first, normally)
+};
+
+// What the operator was told to do, from its parameter file.
+struct RunTask {
+  double target_force_n{0.0};  // the operator's target fingertip force, N
+  // Where the object should end, relative to where it started: the carry
+  // (the lift and the place cancel), world frame, m.
+  Eigen::Vector3d commanded_displacement_m{Eigen::Vector3d::Zero()};
+  // Largest distance between the displacement reached and the commanded one, m.
+  double displacement_tolerance_m{0.002};
+};
+
+// Every figure is NaN when the run gives no value for it (e.g. no attach).
+struct RunMetrics {
+  // Largest fingertip force of the run, and that minus the target, N.
+  double peak_force_n{0.0};
+  double force_overshoot_n{0.0};
+  // Deepest fingertip overlap of the run, m.
+  double max_depth_m{0.0};
+  // The deepest overlap in the ContactSet of the first sample whose force
+  // reached the target, m.
+  double depth_at_target_m{0.0};
+  // How much deeper a fingertip went after the force first reached the
+  // target: over the fingertips, the largest of (its deepest overlap after
+  // that sample - its overlap at that sample, 0 if it was not touching), m.
+  double penetration_overshoot_m{0.0};
+  // First fingertip contact -> first ATTACHED event, on the glove samples'
+  // source stamps, s.
+  double time_to_stable_s{0.0};
+  // Source stamp of the first ContactSet with a fingertip on the object.
+  std::optional<std::int64_t> first_contact_stamp_ns;
+  int attach_count{0};
+  int detach_count{0};
+  // Attach and detach events beyond the one pair.
+  int spurious_transitions{0};
+  // Final object state against its initial state.
+  bool object_resting{false};
+  bool object_under_world{false};
+  Eigen::Vector3d displacement_m{
+      Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN())};
+  double displacement_error_m{0.0};  // |displacement - commanded|
+  // Resting under the world, displaced as commanded within the tolerance,
+  // attached exactly once.
+  bool success{false};
+  std::string failure;  // why not success; empty on success
+};
+
+// Throws std::invalid_argument for a non-finite or non-positive target or a
+// negative tolerance.
+RunMetrics compute_metrics(const RunRecording& recording, const RunTask& task);
+
+}  // namespace vdr::experiment

@@ -1,0 +1,440 @@
+// vdr-experiment: the space-link experiment. For every topology (deployment),
+// one-way delay and repeat it runs the deployment with vdr-launch under
+// VDR_LINK, records the virtual environment's truth next to the grasp
+// service, and computes the run's figures; then it writes runs.csv,
+// summary.csv and one SVG per figure. docs/experiments.md.
+
+#include "recorder.hpp"
+
+#include <vdr/dds/link.hpp>
+#include <vdr/dds/shutdown.hpp>
+#include <vdr/experiment/metrics.hpp>
+#include <vdr/experiment/sweep.hpp>
+#include <vdr/glove/error.hpp>
+#include <vdr/glove/operator_source.hpp>
+#include <vdr/launcher/deployment.hpp>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace vdr;
+using Clock = std::chrono::steady_clock;
+constexpr const char* kProgram = "vdr-experiment";
+constexpr int kExitBadInput = 2;
+
+struct Options {
+  std::string delays{"0,0.1,0.27,0.5,1.28,3.5"};
+  std::string topologies{"direct,local"};
+  int repeats{3};
+  std::optional<double> jitter_s;
+  double loss{0.01};
+  std::string out;
+  std::string bin_dir;
+  std::string deploy_dir{VDR_EXPERIMENT_DEFAULT_DEPLOY_DIR};
+  std::string models_dir;
+  int domain_base{100};
+  double timeout_s{240.0};
+};
+
+// What a topology's deployment says about the experiment.
+struct Topology {
+  std::string name;              // as given on the command line
+  fs::path file;                 // the deployment
+  std::string recorder_segment;  // the grasp service's
+  fs::path operator_file;        // the glove's --operator
+  glove::OperatorConfig op;
+  experiment::RunTask task;
+};
+
+fs::path self_executable() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path(kProgram) : p;
+}
+
+std::map<std::string, std::string> environment_map() {
+  std::map<std::string, std::string> env;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry(*e);
+    const auto eq = entry.find('=');
+    if (eq != std::string::npos) env[entry.substr(0, eq)] = entry.substr(eq + 1);
+  }
+  return env;
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Resolves a topology (a name in <deploy>/deployments/ or a .yaml path) and
+// checks that it is an operator experiment: a vdr-glove with --source
+// operator --operator FILE, and a vdr-grasp with a segment.
+Topology load_topology(const std::string& name, const Options& o, const fs::path& bin_dir) {
+  Topology t;
+  t.name = name;
+  const bool is_path = name.find('/') != std::string::npos ||
+                       (name.size() > 5 && name.compare(name.size() - 5, 5, ".yaml") == 0);
+  t.file = is_path ? fs::absolute(name) : fs::path(o.deploy_dir) / "deployments" / (name + ".yaml");
+  if (!fs::is_regular_file(t.file)) {
+    throw experiment::OptionError("--topologies: no deployment '" + name + "' (" + t.file.string() +
+                                  " does not exist)");
+  }
+  const launcher::DeploymentSpec spec = launcher::parse_deployment_file(t.file);
+  launcher::LaunchSettings settings;
+  settings.bin_dir = bin_dir;
+  settings.deploy_dir = fs::absolute(o.deploy_dir);
+  settings.models_dir =
+      o.models_dir.empty() ? settings.deploy_dir / "models" : fs::absolute(o.models_dir);
+  settings.run_dir = fs::absolute(o.out) / "runs" / "check";
+  settings.environment = environment_map();
+  // A marker in place of the run's link: every service must get it unchanged.
+  const std::string link_marker = "custom:delay=0.123456789";
+  settings.environment["VDR_LINK"] = link_marker;
+  const launcher::DeploymentPlan plan = launcher::plan_deployment(spec, settings);
+  const launcher::ServicePlan* glove = nullptr;
+  const launcher::ServicePlan* grasp = nullptr;
+  for (const auto& s : plan.services) {
+    const std::string program = s.executable.filename().string();
+    if (program == "vdr-glove") glove = &s;
+    if (program == "vdr-grasp") grasp = &s;
+  }
+  const std::string where = t.file.string() + ": ";
+  for (const auto& s : plan.services) {
+    if (std::find(s.environment.begin(), s.environment.end(), "VDR_LINK=" + link_marker) ==
+        s.environment.end()) {
+      throw experiment::OptionError(where + "service " + s.name +
+                                    " gets its VDR_LINK from the deployment; the experiment sets "
+                                    "the link of each run (remove the deployment's link)");
+    }
+  }
+  if (!glove || !grasp) throw experiment::OptionError(where + "needs a vdr-glove and a vdr-grasp");
+  if (!glove->exit_ends_deployment) {
+    throw experiment::OptionError(where + "service " + glove->name +
+                                  " must end the deployment (exit_ends_deployment: true)");
+  }
+  if (!grasp->segment) {
+    throw experiment::OptionError(where + "service " + grasp->name + " has no segment");
+  }
+  t.recorder_segment = std::string(launcher::to_string(*grasp->segment));
+  for (std::size_t i = 0; i + 1 < glove->argv.size(); ++i) {
+    if (glove->argv[i] == "--operator") t.operator_file = glove->argv[i + 1];
+  }
+  const bool operator_source =
+      std::find(glove->argv.begin(), glove->argv.end(), "operator") != glove->argv.end();
+  if (t.operator_file.empty() || !operator_source) {
+    throw experiment::OptionError(where + "service " + glove->name +
+                                  " is not the operator model (--source operator --operator FILE)");
+  }
+  t.op = glove::OperatorConfig::from_yaml_file(t.operator_file.string());
+  t.task.target_force_n = t.op.target_force_n;
+  t.task.commanded_displacement_m = t.op.carry.offset_m;
+  return t;
+}
+
+// A child process (vdr-launch) with its output in a file.
+class Child {
+ public:
+  Child(const std::vector<std::string>& argv, const std::vector<std::string>& env,
+        const fs::path& log) {
+    std::vector<char*> args, envp;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    for (const auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
+    envp.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    const int rc = posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), envp.data());
+    posix_spawn_file_actions_destroy(&actions);
+    if (rc != 0) {
+      throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));
+    }
+  }
+  ~Child() {
+    if (!status_) {
+      kill(pid_, SIGKILL);
+      wait_until(Clock::now() + std::chrono::seconds(5));
+    }
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  bool running() {
+    poll();
+    return !status_;
+  }
+  // The exit status once it has ended (-1: killed by a signal).
+  std::optional<int> wait_until(Clock::time_point deadline) {
+    while (!poll() && Clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return status_;
+  }
+  void signal(int sig) {
+    if (!status_) kill(pid_, sig);
+  }
+
+ private:
+  bool poll() {
+    if (status_) return true;
+    int status = 0;
+    const pid_t r = waitpid(pid_, &status, WNOHANG);
+    if (r == pid_) status_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return status_.has_value();
+  }
+  pid_t pid_{-1};
+  std::optional<int> status_;
+};
+
+// The HandCommand latency in the space segment: the recorder's own when it
+// is there, else the robot monitor's (robot.json in the run directory).
+double uplink_latency_s(experiment::Recorder& recorder, const Topology& t,
+                        const fs::path& run_dir) {
+  if (t.recorder_segment == "space") return recorder.median_command_latency_s();
+  const fs::path json = run_dir / "robot.json";
+  if (!fs::exists(json)) return std::nan("");
+  try {
+    const auto j = nlohmann::json::parse(read_text(json));
+    return j.at("vdr/HandCommand").at("e2e_latency_ms").at("p50").get<double>() * 1e-3;
+  } catch (const std::exception&) {
+    return std::nan("");
+  }
+}
+
+experiment::RunResult run_one(const experiment::PlannedRun& run, const Topology& t,
+                              const Options& o, const fs::path& launch, const fs::path& bin_dir) {
+  experiment::RunResult result;
+  result.run = run;
+  result.operator_outcome = "unknown";
+  result.stop_closure = result.feedback_delay_s = result.uplink_latency_s = result.time_to_lift_s =
+      std::nan("");
+  const fs::path run_dir = fs::absolute(o.out) / "runs" / run.name;
+  fs::create_directories(run_dir);
+  const std::string link = experiment::link_string(run);
+
+  experiment::RecorderConfig rc;
+  rc.domain = run.domain;
+  rc.segment = t.recorder_segment;
+  rc.link = dds::parse_link_config(link);
+  rc.object = t.op.object;
+  rc.fingertip_links = t.op.fingertip_links;
+  experiment::Recorder recorder(rc);
+
+  std::vector<std::string> env;
+  for (const auto& [k, v] : environment_map()) {
+    if (k != "VDR_LINK" && k != "VDR_SEGMENT") env.push_back(k + "=" + v);
+  }
+  env.push_back("VDR_LINK=" + link);
+  std::ostringstream timeout;
+  timeout << o.timeout_s;
+  std::vector<std::string> argv{launch.string(),
+                                "run",
+                                t.file.string(),
+                                "--domain",
+                                std::to_string(run.domain),
+                                "--run-dir",
+                                run_dir.string(),
+                                "--bin-dir",
+                                bin_dir.string(),
+                                "--deploy-dir",
+                                fs::absolute(o.deploy_dir).string(),
+                                "--timeout",
+                                timeout.str(),
+                                "--quiet"};
+  if (!o.models_dir.empty()) {
+    argv.push_back("--models-dir");
+    argv.push_back(fs::absolute(o.models_dir).string());
+  }
+  const auto started = Clock::now();
+  Child launcher(argv, env, run_dir / "launcher.log");
+  // The launcher's --timeout ends the deployment; this deadline is the
+  // backstop should the launcher itself hang.
+  const auto deadline = started + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(o.timeout_s + 30.0));
+  const auto missing = recorder.wait_for_writers(
+      deadline, [&] { return launcher.running() && !dds::shutdown_requested(); });
+  if (missing.empty()) {
+    recorder.open_command_gate();
+  } else if (launcher.running()) {
+    std::string m;
+    for (const auto& topic : missing) m += (m.empty() ? "" : ", ") + topic;
+    result.note = "no writer of " + m;
+  }
+  std::optional<int> status;
+  while (!status && Clock::now() < deadline) {
+    status = launcher.wait_until(std::min(deadline, Clock::now() + std::chrono::milliseconds(200)));
+    if (!status && dds::shutdown_requested()) {
+      launcher.signal(SIGTERM);
+      status = launcher.wait_until(Clock::now() + std::chrono::seconds(20));
+      break;
+    }
+  }
+  if (!status) {
+    launcher.signal(SIGTERM);
+    status = launcher.wait_until(Clock::now() + std::chrono::seconds(20));
+    result.note += std::string(result.note.empty() ? "" : "; ") + "vdr-launch did not end";
+  }
+  result.wall_s = std::chrono::duration<double>(Clock::now() - started).count();
+  result.launcher_exit = status.value_or(-1);
+  result.ended = status && *status == 0;
+  result.timed_out = status && *status == 5;
+  if (status && *status != 0 && !result.timed_out) {
+    result.note += std::string(result.note.empty() ? "" : "; ") + "vdr-launch exited with " +
+                   std::to_string(*status) + " (see " + (run_dir / "launcher.log").string() + ")";
+  }
+
+  const experiment::RunRecording recording = recorder.recording();
+  result.force_samples = recording.forces.size();
+  result.contact_samples = recording.contacts.size();
+  result.metrics = experiment::compute_metrics(recording, t.task);
+  experiment::write_trace_csv(run_dir / "trace.csv", recording);
+  if (const auto g = experiment::parse_glove_summary(read_text(run_dir / "glove.log"))) {
+    result.operator_outcome = g->outcome;
+    result.stop_closure = g->stop_closure;
+    result.feedback_delay_s = g->feedback_delay_s;
+    if (result.metrics.first_contact_stamp_ns) {
+      result.time_to_lift_s =
+          g->lift_s -
+          static_cast<double>(*result.metrics.first_contact_stamp_ns - g->start_stamp_ns) * 1e-9;
+    }
+  }
+  result.uplink_latency_s = uplink_latency_s(recorder, t, run_dir);
+  return result;
+}
+
+void write_outputs(const fs::path& out, const std::vector<experiment::RunResult>& results) {
+  experiment::write_runs_csv(out / "runs.csv", results);
+  const auto rows = experiment::summarize(results);
+  experiment::write_summary_csv(out / "summary.csv", rows);
+  experiment::write_plots(out, rows);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "The space-link experiment: runs each topology (deployment) at each one-way delay with "
+      "vdr-launch and VDR_LINK, records the virtual environment next to the grasp service and "
+      "writes runs.csv, summary.csv and SVG plots (docs/experiments.md).",
+      kProgram};
+  Options o;
+  double jitter_s = -1.0;
+  app.add_option("--delays", o.delays, "One-way delays, s, comma-separated")->capture_default_str();
+  app.add_option("--topologies", o.topologies,
+                 "Deployments: names in <deploy-dir>/deployments/ or .yaml paths")
+      ->capture_default_str();
+  app.add_option("--repeats", o.repeats, "Runs per topology and delay")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  app.add_option("--jitter", jitter_s,
+                 "Jitter half-width, s (default: 5 % of each delay, at most 0.02 s; never more "
+                 "than the delay)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--loss", o.loss, "Loss probability per datagram")
+      ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
+  app.add_option("--out", o.out, "Output folder: runs.csv, summary.csv, *.svg, runs/<run>/ logs")
+      ->required();
+  app.add_option("--bin-dir", o.bin_dir,
+                 "Where vdr-launch and the services are (default: beside vdr-experiment)");
+  app.add_option("--deploy-dir", o.deploy_dir, "The deploy folder (${VDR_DEPLOY})")
+      ->capture_default_str();
+  app.add_option("--models-dir", o.models_dir, "Models (${VDR_MODELS}; default <deploy>/models)");
+  app.add_option("--domain-base", o.domain_base, "DDS domains used: this .. this + 9, in turn")
+      ->check(CLI::Range(0, launcher::kMaxDomainId - 9))
+      ->capture_default_str();
+  app.add_option("--timeout", o.timeout_s, "Hard limit of one run, s")
+      ->check(CLI::Range(10.0, 3600.0))
+      ->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : kExitBadInput;
+  }
+  if (jitter_s >= 0.0) o.jitter_s = jitter_s;
+
+  dds::install_shutdown_handlers();
+  std::vector<experiment::PlannedRun> runs;
+  std::map<std::string, Topology> topologies;
+  fs::path bin_dir, launch;
+  try {
+    const auto delays = experiment::parse_delays(o.delays, "--delays");
+    const auto names = experiment::parse_names(o.topologies, "--topologies");
+    bin_dir = o.bin_dir.empty() ? self_executable().parent_path() : fs::absolute(o.bin_dir);
+    launch = bin_dir / "vdr-launch";
+    if (access(launch.c_str(), X_OK) != 0) {
+      throw experiment::OptionError("--bin-dir: no executable vdr-launch in " + bin_dir.string());
+    }
+    for (const auto& n : names) topologies.emplace(n, load_topology(n, o, bin_dir));
+    runs = experiment::plan_runs(names, delays, o.repeats, o.jitter_s, o.loss, o.domain_base);
+    for (const auto& r : runs) dds::parse_link_config(experiment::link_string(r));
+    fs::create_directories(o.out);
+  } catch (const std::exception& e) {
+    std::cerr << kProgram << ": " << e.what() << "\n";
+    return kExitBadInput;
+  }
+
+  std::cout << kProgram << ": " << runs.size() << " runs (" << topologies.size() << " topologies x "
+            << runs.size() / topologies.size() / o.repeats << " delays x " << o.repeats
+            << " repeats), results in " << fs::absolute(o.out).string() << std::endl;
+  std::vector<experiment::RunResult> results;
+  bool all_ended = true;
+  for (const auto& run : runs) {
+    if (dds::shutdown_requested()) break;
+    experiment::RunResult r;
+    try {
+      r = run_one(run, topologies.at(run.topology), o, launch, bin_dir);
+    } catch (const std::exception& e) {
+      r.run = run;
+      r.operator_outcome = "unknown";
+      r.stop_closure = r.feedback_delay_s = r.uplink_latency_s = r.time_to_lift_s = std::nan("");
+      r.note = e.what();
+      r.metrics = experiment::compute_metrics({}, topologies.at(run.topology).task);
+    }
+    all_ended = all_ended && r.ended;
+    results.push_back(r);
+    std::cout << experiment::progress_line(r, static_cast<int>(runs.size())) << std::endl;
+    try {
+      write_outputs(o.out, results);
+    } catch (const std::exception& e) {
+      std::cerr << kProgram << ": " << e.what() << "\n";
+      return 1;
+    }
+  }
+  if (dds::shutdown_requested()) {
+    std::cout << kProgram << ": interrupted after " << results.size() << " of " << runs.size()
+              << " runs" << std::endl;
+    return 130;
+  }
+  std::cout << kProgram << ": wrote " << (fs::path(o.out) / "runs.csv").string() << ", "
+            << (fs::path(o.out) / "summary.csv").string() << " and the plots" << std::endl;
+  return all_ended ? 0 : 1;
+}
