@@ -325,10 +325,8 @@ void expect_complete(const std::vector<T>& samples, std::uint64_t published, con
 
 void expect_every_stage_complete(const RunResult& r) {
   // Every tick of the scenario at 100 Hz was published, or skipped by a
-  // late glove (then the source time jumps, the sequence does not; the
-  // glove's count may include ticks past the scenario's end).
-  ASSERT_LE(r.published, r.ticks);
-  ASSERT_GE(r.published + r.skipped, r.ticks);
+  // late glove (then the source time jumps, the sequence does not).
+  ASSERT_EQ(r.published + r.skipped, r.ticks);
   ASSERT_GT(r.published, r.ticks / 2);
   if (r.skipped > 0) std::cout << "glove skipped " << r.skipped << " ticks\n";
   expect_complete(r.commands, r.published, "HandCommand");

@@ -112,7 +112,7 @@ TEST(Pipeline, EveryCommandArrivesInOrderAndHandStateEqualsForwardKinematics) {
   ASSERT_TRUE(std::regex_search(glove_text, m, published_re)) << glove_text;
   const std::size_t published = std::stoul(m[1]);
   const std::size_t skipped = std::stoul(m[2]);
-  EXPECT_GE(published + skipped, expected) << glove_text;
+  EXPECT_EQ(published + skipped, expected) << glove_text;
   // Not vacuous: most ticks were served even on a loaded machine.
   ASSERT_GE(published, expected / 2) << "the glove skipped most of its ticks:\n" << glove_text;
 
