@@ -1,0 +1,30 @@
+#pragma once
+// The nine channels vdr-viz advertises (docs/viz.md): ids, topics, schema
+// names and JSON Schemas, and how each one queues.
+
+#include <vdr/viz/hub.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace vdr::viz {
+
+// Channel ids, fixed so that logs and tests can name them.
+enum ChannelId : std::uint32_t {
+  kTfChannel = 1,             // /tf                  foxglove.FrameTransforms
+  kSceneChannel = 2,          // /scene               foxglove.SceneUpdate
+  kHandStateChannel = 3,      // /vdr/hand_state      vdr.HandState
+  kContactSetChannel = 4,     // /vdr/contact_set     vdr.ContactSet
+  kContactForcesChannel = 5,  // /vdr/contact_forces  vdr.ContactForces
+  kGraspStatusChannel = 6,    // /vdr/grasp_status    vdr.GraspStatus
+  kGraspEventChannel = 7,     // /vdr/grasp_event     vdr.GraspEvent (queued, never coalesced)
+  kObjectStateChannel = 8,    // /vdr/object_state    vdr.ObjectState
+  kTopicStatsChannel = 9,     // /vdr/topic_stats     vdr.TopicStats
+};
+
+// Every channel, in id order. Events queue; every other channel coalesces
+// and is latched (a new subscriber gets its last frame at once: the current
+// state of the scene, the hand and the grasp).
+std::vector<HubChannel> channel_table();
+
+}  // namespace vdr::viz

@@ -1,0 +1,55 @@
+#pragma once
+// IDL samples -> the JSON payloads of the channels (docs/viz.md). Every
+// timestamp is the glove sample's source stamp, as Foxglove's {sec, nsec}.
+
+#include <vdr_idl/contact.h>
+#include <vdr_idl/force.h>
+#include <vdr_idl/grasp.h>
+#include <vdr_idl/hand.h>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+
+namespace vdr::viz {
+
+// {"sec": s, "nsec": ns} of a time in ns since the Unix epoch.
+nlohmann::json to_time_json(std::uint64_t stamp_ns);
+// {"x","y","z"} / {"x","y","z","w"} / {"position","orientation"}.
+nlohmann::json to_json(const msg::Vector3& v);
+nlohmann::json to_json(const msg::Quaternion& q);
+nlohmann::json to_json(const msg::Pose& pose);
+nlohmann::json pose_to_json(const Eigen::Isometry3d& T);
+
+// "idle" ... "release"; "invalid(<n>)" for a value outside the enum.
+std::string segment_name(msg::Segment segment);
+// "segment_changed", "attached", "detached", "object_resting"; "invalid(<n>)" otherwise.
+std::string event_kind_name(msg::GraspEventKind kind);
+
+// One foxglove.FrameTransform.
+nlohmann::json frame_transform(std::uint64_t stamp_ns, const std::string& parent_frame,
+                               const std::string& child_frame, const msg::Pose& T_parent_child);
+nlohmann::json frame_transform(std::uint64_t stamp_ns, const std::string& parent_frame,
+                               const std::string& child_frame,
+                               const Eigen::Isometry3d& T_parent_child);
+// world -> link for every link of the sample, in its order.
+nlohmann::json hand_transforms(const msg::HandState& s);
+// parent frame -> object with T_parent_object.
+nlohmann::json object_transform(const msg::ObjectState& s);
+
+// The vdr.* payloads.
+nlohmann::json hand_state_json(const msg::HandState& s);
+nlohmann::json contact_set_json(const msg::ContactSet& s);
+nlohmann::json contact_forces_json(const msg::ContactForces& s);
+nlohmann::json grasp_status_json(const msg::GraspStatus& s);
+nlohmann::json grasp_event_json(const msg::GraspEvent& s);
+nlohmann::json object_state_json(const msg::ObjectState& s);
+
+// The payload text of a channel. Names from the wire that are not UTF-8
+// are written with U+FFFD in place of the bad bytes rather than refused;
+// NaN and infinities become null.
+std::string dump_payload(const nlohmann::json& payload);
+
+}  // namespace vdr::viz

@@ -1,0 +1,200 @@
+// vdr-viz: every topic of the system for people and tools, on one port:
+// the web viewer (static files of services/viz/web, three.js, the models'
+// meshes) over HTTP, and the Foxglove WebSocket protocol v1 with the hand's
+// and the objects' frames (/tf), their geometry (/scene, links in contact in
+// red) and the vdr topics as JSON. The DDS readers (monitor QoS class;
+// ObjectState and GraspEvent: their own classes, see below) only
+// convert and hand samples to the hub; a client that reads slowly, or not
+// at all, fills only its own bounded queue (docs/viz.md).
+
+#include <vdr/dds/shutdown.hpp>
+#include <vdr/dds/topics.hpp>
+#include <vdr/model/model.hpp>
+#include <vdr/scene/scene.hpp>
+#include <vdr/service/common.hpp>
+#include <vdr/viz/channels.hpp>
+#include <vdr/viz/exporter.hpp>
+#include <vdr/viz/hub.hpp>
+#include <vdr/viz/scene_builder.hpp>
+#include <vdr/viz/server.hpp>
+#include <vdr/viz/static_files.hpp>
+
+#include <vdr_idl/contact.h>
+#include <vdr_idl/force.h>
+#include <vdr_idl/glove.h>
+#include <vdr_idl/grasp.h>
+#include <vdr_idl/hand.h>
+
+#include <chrono>
+#include <filesystem>
+#include <sstream>
+
+namespace {
+constexpr const char* kProgram = "vdr-viz";
+constexpr auto kTopicStatsPeriod = std::chrono::milliseconds(500);  // /vdr/topic_stats at 2 Hz
+
+std::string client_line(const std::vector<vdr::viz::ClientStats>& clients) {
+  std::ostringstream line;
+  line << "clients " << clients.size();
+  for (const auto& c : clients) {
+    line << " | #" << c.id << " " << c.remote << " subscriptions " << c.subscriptions << " queued "
+         << c.queued << " sent " << c.sent_frames << " replaced " << c.replaced << " dropped "
+         << c.dropped;
+  }
+  return line.str();
+}
+
+// The address to print for people: a wildcard bind is reachable on loopback.
+std::string shown_host(const std::string& bind) {
+  if (bind == "0.0.0.0" || bind == "::") return "127.0.0.1";
+  if (bind.find(':') != std::string::npos) return "[" + bind + "]";
+  return bind;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace vdr;
+  CLI::App app{
+      "Visualization export: the web viewer and the Foxglove WebSocket protocol (frames, scene "
+      "geometry, every vdr topic as JSON) on one HTTP + WebSocket port.",
+      kProgram};
+  int port = 8080;
+  std::string bind_address = "127.0.0.1";
+  std::string web_root = VDR_VIZ_WEB_ROOT;
+  std::string model_path;
+  std::string scene_path;
+  std::string models_dir = std::string(VDR_SOURCE_DIR) + "/deploy/models";
+  double max_rate_hz = 60.0;
+  int queue_limit = 64;
+  double report_period_s = 0.0;
+  service::DdsOptions dds_options;
+  app.add_option("--port", port, "HTTP and WebSocket port (0: any free one, printed at start)")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  app.add_option("--bind", bind_address, "Address to listen on (0.0.0.0: every interface)")
+      ->capture_default_str();
+  auto* web_root_option = app.add_option("--web-root", web_root,
+                                         "Folder of the web page (index.html, node_modules/three)")
+                              ->capture_default_str();
+  app.add_option("--model", model_path, "Hand URDF (default: the scene's hand)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--scene", scene_path, "Scene file (YAML): the objects and supports shown")
+      ->check(CLI::ExistingFile);
+  app.add_option("--models-dir", models_dir,
+                 "Folder that relative model paths refer to; served under /models/")
+      ->capture_default_str();
+  app.add_option("--max-rate-hz", max_rate_hz, "Sending rounds per second and client, at most")
+      ->check(CLI::Range(0.1, 1000.0))
+      ->capture_default_str();
+  app.add_option("--queue-limit", queue_limit,
+                 "Frames that may wait per client; beyond it the oldest are dropped")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--report-period", report_period_s,
+                 "Seconds between lines with every client's counters (0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  // --qos is accepted like everywhere, but the readers always use the
+  // monitor class: they must not change what any writer does.
+  service::add_dds_options(app, dds_options, "viz");
+  if (const int code = service::parse_command_line(app, argc, argv); code >= 0) return code;
+
+  dds::install_shutdown_handlers();
+  try {
+    namespace fs = std::filesystem;
+    scene::Scene world;
+    if (!scene_path.empty()) world = scene::load_scene(scene_path, models_dir);
+    if (model_path.empty()) model_path = world.hand_model_path;
+    if (model_path.empty()) {
+      throw std::invalid_argument("no hand model: give --model, or --scene with a 'hand' key");
+    }
+    const model::Model hand = model::Model::from_urdf_file(model_path);
+    if (!fs::is_directory(web_root)) {
+      if (web_root_option->count() > 0) {
+        throw std::invalid_argument("--web-root '" + web_root + "': not a folder");
+      }
+      service::log(kProgram, "no web page in '" + web_root +
+                                 "': the viewer's routes answer 404 (Foxglove clients work)");
+    }
+    const viz::SceneBuilder scene_builder(hand, world, models_dir);
+    viz::Hub hub(viz::channel_table(), static_cast<std::size_t>(queue_limit));
+    viz::Exporter exporter(hub, scene_builder, static_cast<std::int64_t>(service::now_ns()));
+    const viz::StaticFileResolver files(web_root, models_dir);
+
+    dds::Participant participant(dds_options.participant_config(kProgram));
+    const auto qos = dds::QosClass::kMonitor;
+    using dds::SampleInfo;
+    dds::Reader<msg::HandCommand> commands(participant, dds::topics::kHandCommand, qos,
+                                           [&](const msg::HandCommand& s, const SampleInfo& i) {
+                                             exporter.on_hand_command(s, i.reception_stamp_ns);
+                                           });
+    dds::Reader<msg::HandState> states(participant, dds::topics::kHandState, qos,
+                                       [&](const msg::HandState& s, const SampleInfo& i) {
+                                         exporter.on_hand_state(s, i.reception_stamp_ns);
+                                       });
+    dds::Reader<msg::ContactSet> contacts(participant, dds::topics::kContactSet, qos,
+                                          [&](const msg::ContactSet& s, const SampleInfo& i) {
+                                            exporter.on_contact_set(s, i.reception_stamp_ns);
+                                          });
+    dds::Reader<msg::ContactForces> forces(participant, dds::topics::kContactForces, qos,
+                                           [&](const msg::ContactForces& s, const SampleInfo& i) {
+                                             exporter.on_contact_forces(s, i.reception_stamp_ns);
+                                           });
+    dds::Reader<msg::GraspStatus> statuses(participant, dds::topics::kGraspStatus, qos,
+                                           [&](const msg::GraspStatus& s, const SampleInfo& i) {
+                                             exporter.on_grasp_status(s, i.reception_stamp_ns);
+                                           });
+    // Events are all queued to the clients, so none may be lost on the way
+    // in: a best-effort reader drops samples when its socket buffer
+    // overflows under load. The event writer keeps every event (docs/qos.md),
+    // so a reliable reader never holds it back.
+    dds::Reader<msg::GraspEvent> events(participant, dds::topics::kGraspEvent,
+                                        dds::QosClass::kEvent,
+                                        [&](const msg::GraspEvent& s, const SampleInfo& i) {
+                                          exporter.on_grasp_event(s, i.reception_stamp_ns);
+                                        });
+    // ObjectState's ownership is exclusive and ownership kinds must match:
+    // tools read it with the state class (docs/qos.md). Keep last 1, so it
+    // never holds the grasp service back either.
+    dds::Reader<msg::ObjectState> objects(participant, dds::topics::kObjectState,
+                                          dds::QosClass::kState,
+                                          [&](const msg::ObjectState& s, const SampleInfo& i) {
+                                            exporter.on_object_state(s, i.reception_stamp_ns);
+                                          });
+
+    viz::ServerConfig server_config;
+    server_config.bind_address = bind_address;
+    server_config.port = static_cast<std::uint16_t>(port);
+    server_config.max_rate_hz = max_rate_hz;
+    server_config.name = kProgram;
+    server_config.session_id = std::to_string(service::now_ns());
+    viz::Server server(server_config, hub, files);
+    service::log(kProgram, "domain " + std::to_string(participant.domain_id()) + ", " +
+                               std::to_string(hand.links().size()) + " hand links, " +
+                               std::to_string(world.objects.size()) + " objects, " +
+                               std::to_string(world.supports.size()) + " supports, web root " +
+                               web_root);
+    service::log(kProgram, "viewer at http://" + shown_host(bind_address) + ":" +
+                               std::to_string(server.port()) + "/");
+
+    auto last_report = std::chrono::steady_clock::now();
+    while (!dds::sleep_or_shutdown(kTopicStatsPeriod)) {
+      exporter.publish_topic_stats(static_cast<std::int64_t>(service::now_ns()));
+      if (report_period_s > 0 && std::chrono::steady_clock::now() - last_report >=
+                                     std::chrono::duration<double>(report_period_s)) {
+        last_report = std::chrono::steady_clock::now();
+        service::log(kProgram, client_line(hub.stats()));
+      }
+    }
+    server.stop();
+    const viz::HubTotals t = hub.totals();
+    std::ostringstream line;
+    line << "summary: clients=" << t.clients << " published=" << t.published
+         << " sent=" << t.sent_frames << " replaced=" << t.replaced << " dropped=" << t.dropped;
+    service::log(kProgram, line.str());
+  } catch (const std::exception& e) {
+    service::log(kProgram, std::string("error: ") + e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,547 @@
+#include <vdr/viz/server.hpp>
+
+#include <vdr/viz/protocol.hpp>
+
+#include <boost/asio.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <functional>
+#include <future>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <variant>
+#include <vector>
+
+namespace vdr::viz {
+namespace {
+
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace websocket = beast::websocket;
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+using namespace std::chrono_literals;
+
+constexpr std::size_t kMaxClientMessageBytes =
+    64 * 1024;  // a subscribe to every channel is < 1 KiB
+constexpr std::size_t kMaxRequestBodyBytes = 64 * 1024;
+constexpr std::size_t kMaxControlBacklog =
+    64;  // status replies waiting for a client that does not read
+constexpr auto kHttpIdle = 30s;
+constexpr auto kStopGrace = 2s;  // for clients to answer the close frame
+
+std::string endpoint_text(const tcp::endpoint& e) {
+  const auto a = e.address();
+  return (a.is_v6() ? "[" + a.to_string() + "]" : a.to_string()) + ":" + std::to_string(e.port());
+}
+
+// Sec-WebSocket-Protocol is a comma-separated list of tokens.
+bool offers_subprotocol(beast::string_view header) {
+  std::size_t start = 0;
+  while (start <= header.size()) {
+    std::size_t end = header.find(',', start);
+    if (end == beast::string_view::npos) end = header.size();
+    beast::string_view token = header.substr(start, end - start);
+    while (!token.empty() && (token.front() == ' ' || token.front() == '\t'))
+      token.remove_prefix(1);
+    while (!token.empty() && (token.back() == ' ' || token.back() == '\t')) token.remove_suffix(1);
+    if (token == kSubprotocol) return true;
+    start = end + 1;
+  }
+  return false;
+}
+
+// Every session can be told to close when the server stops.
+class Closable {
+ public:
+  virtual ~Closable() = default;
+  virtual void shutdown() = 0;
+};
+
+// What the sessions share. Every member is used on the I/O thread only,
+// except `hub` and `stats` (thread-safe).
+struct Context {
+  Hub& hub;
+  const StaticFileResolver& files;
+  ServerConfig config;
+  std::chrono::nanoseconds round_period{0};
+  std::function<nlohmann::json()> stats;
+  std::vector<std::weak_ptr<Closable>> sessions;
+  bool stopping{false};
+};
+
+// One Foxglove WebSocket client. All of its handlers run on the one I/O
+// thread, so it needs no lock. Invariants: at most one write and one read
+// in flight; `writing_` is true while a write is; `round_` holds the frames
+// of the round being written, `round_pos_` the next one.
+class WsSession : public Closable, public std::enable_shared_from_this<WsSession> {
+ public:
+  WsSession(tcp::socket&& socket, Context& ctx)
+      : ws_(std::move(socket)), timer_(ws_.get_executor()), ctx_(ctx) {}
+  ~WsSession() override {
+    if (client_ != 0) ctx_.hub.remove_client(client_);
+  }
+
+  void run(http::request<http::string_body> req) {
+    auto& socket = beast::get_lowest_layer(ws_).socket();
+    beast::error_code ec;
+    remote_ = endpoint_text(socket.remote_endpoint(ec));
+    socket.set_option(tcp::no_delay(true), ec);
+    if (ctx_.config.send_buffer_bytes > 0) {
+      socket.set_option(net::socket_base::send_buffer_size(ctx_.config.send_buffer_bytes), ec);
+    }
+    beast::get_lowest_layer(ws_).expires_never();
+    ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+    ws_.set_option(websocket::stream_base::decorator([](websocket::response_type& res) {
+      res.set(http::field::server, "vdr-viz");
+      res.set(http::field::sec_websocket_protocol, kSubprotocol);
+    }));
+    ws_.read_message_max(kMaxClientMessageBytes);
+    ws_.auto_fragment(false);
+    ws_.async_accept(req, beast::bind_front_handler(&WsSession::on_accept, shared_from_this()));
+  }
+
+  void shutdown() override {
+    closing_ = true;
+    timer_.cancel();
+    if (writing_ || client_ == 0) {
+      // A write that has not finished may never finish (a client that does
+      // not read), and a handshake in progress cannot be closed: no close
+      // handshake for them.
+      fail();
+    } else {
+      start_close();
+    }
+  }
+
+ private:
+  void on_accept(beast::error_code ec) {
+    if (ec || ctx_.stopping) return;
+    client_ = ctx_.hub.add_client(remote_);
+    std::vector<Channel> channels;
+    for (const auto& c : ctx_.hub.channels()) channels.push_back(c.channel);
+    control_.push_back(server_info_message(ctx_.config.name, ctx_.config.session_id));
+    control_.push_back(advertise_message(channels));
+    write_next();
+    do_read();
+    schedule_round();
+  }
+
+  void do_read() {
+    ws_.async_read(in_, beast::bind_front_handler(&WsSession::on_read, shared_from_this()));
+  }
+
+  void on_read(beast::error_code ec, std::size_t) {
+    if (ec) return fail();
+    const std::string text = beast::buffers_to_string(in_.data());
+    in_.consume(in_.size());
+    if (ws_.got_text()) {
+      handle_text(text);
+    } else {
+      send_status(
+          "binary client messages are not supported: this server advertises no "
+          "clientPublish capability");
+    }
+    do_read();
+  }
+
+  void handle_text(const std::string& text) {
+    ClientOp op;
+    try {
+      op = parse_client_op(text);
+    } catch (const ProtocolError& e) {
+      return send_status(e.what());
+    }
+    if (const auto* sub = std::get_if<SubscribeOp>(&op)) {
+      for (const auto& s : sub->subscriptions) {
+        try {
+          ctx_.hub.subscribe(client_, s.id, s.channel_id);
+        } catch (const HubError& e) {
+          send_status(std::string("subscribe: ") + e.what());
+        }
+      }
+    } else if (const auto* unsub = std::get_if<UnsubscribeOp>(&op)) {
+      for (const auto id : unsub->subscription_ids) {
+        try {
+          ctx_.hub.unsubscribe(client_, id);
+        } catch (const HubError& e) {
+          send_status(std::string("unsubscribe: ") + e.what());
+        }
+      }
+    }
+  }
+
+  void send_status(const std::string& message) {
+    if (closing_ || control_.size() >= kMaxControlBacklog) return;
+    control_.push_back(status_message(StatusLevel::kError, message));
+    if (!writing_) write_next();
+  }
+
+  void schedule_round() {
+    // Rounds start at least one period apart: at most max_rate_hz a second.
+    timer_.expires_after(ctx_.round_period);
+    timer_.async_wait(beast::bind_front_handler(&WsSession::on_round, shared_from_this()));
+  }
+
+  void on_round(beast::error_code ec) {
+    if (ec || closed_ || closing_) return;
+    // A round still being written holds this one back: meanwhile the hub
+    // coalesces (and, past the limit, drops) this client's frames.
+    if (!writing_) {
+      ctx_.hub.take_round(client_, round_);
+      if (!round_.empty()) write_next();
+    }
+    schedule_round();
+  }
+
+  void write_next() {
+    if (closed_) return;
+    if (!control_.empty() && !closing_) {
+      writing_ = true;
+      ws_.text(true);
+      ws_.async_write(
+          net::buffer(control_.front()),
+          beast::bind_front_handler(&WsSession::on_control_written, shared_from_this()));
+      return;
+    }
+    if (round_pos_ < round_.size() && !closing_) {
+      writing_ = true;
+      const OutgoingFrame& f = round_[round_pos_];
+      header_ = message_data_header(f.subscription_id, f.timestamp_ns);
+      const std::array<net::const_buffer, 2> buffers{net::buffer(header_), net::buffer(*f.payload)};
+      ws_.binary(true);
+      ws_.async_write(buffers,
+                      beast::bind_front_handler(&WsSession::on_frame_written, shared_from_this()));
+      return;
+    }
+    writing_ = false;
+    round_.clear();
+    round_pos_ = 0;
+    if (closing_) start_close();
+  }
+
+  void on_control_written(beast::error_code ec, std::size_t) {
+    if (ec) return fail();
+    control_.pop_front();
+    write_next();
+  }
+
+  void on_frame_written(beast::error_code ec, std::size_t bytes) {
+    if (ec) return fail();
+    ctx_.hub.record_sent(client_, 1, bytes);
+    ++round_pos_;
+    write_next();
+  }
+
+  void start_close() {
+    if (close_started_ || closed_) return;
+    close_started_ = true;
+    ws_.async_close(websocket::close_code::going_away,
+                    beast::bind_front_handler(&WsSession::on_close, shared_from_this()));
+  }
+
+  void on_close(beast::error_code) { fail(); }
+
+  // Ends the connection: every operation in flight completes with an error
+  // and lets go of the session.
+  void fail() {
+    if (closed_) return;
+    closed_ = true;
+    timer_.cancel();
+    beast::error_code ec;
+    beast::get_lowest_layer(ws_).socket().shutdown(tcp::socket::shutdown_both, ec);
+    beast::get_lowest_layer(ws_).socket().close(ec);
+  }
+
+  websocket::stream<beast::tcp_stream> ws_;
+  beast::flat_buffer in_;
+  net::steady_timer timer_;
+  Context& ctx_;
+  std::uint64_t client_{0};  // 0 until the handshake is done
+  std::string remote_;
+  std::deque<std::string> control_;  // text messages to send before any frame
+  std::vector<OutgoingFrame> round_;
+  std::size_t round_pos_{0};
+  std::array<std::uint8_t, kMessageDataHeaderBytes> header_{};  // of the frame being written
+  bool writing_{false};
+  bool closing_{false};        // the server stops: no new writes, close once idle
+  bool close_started_{false};  // a close frame is on its way
+  bool closed_{false};         // the socket is closed
+};
+
+template <class Body>
+void common_headers(http::response<Body>& res, bool keep_alive) {
+  res.set(http::field::server, "vdr-viz");
+  res.set(http::field::cache_control, "no-cache");
+  res.keep_alive(keep_alive);
+}
+
+// One HTTP connection: static files, /stats, and the WebSocket upgrade.
+class HttpSession : public Closable, public std::enable_shared_from_this<HttpSession> {
+ public:
+  HttpSession(tcp::socket&& socket, Context& ctx) : stream_(std::move(socket)), ctx_(ctx) {}
+
+  void run() { do_read(); }
+
+  void shutdown() override {
+    beast::error_code ec;
+    stream_.socket().shutdown(tcp::socket::shutdown_both, ec);
+    stream_.socket().close(ec);
+  }
+
+ private:
+  using Request = http::request<http::string_body>;
+
+  void do_read() {
+    parser_.emplace();
+    parser_->body_limit(kMaxRequestBodyBytes);
+    stream_.expires_after(kHttpIdle);
+    http::async_read(stream_, buffer_, *parser_,
+                     beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
+  }
+
+  void on_read(beast::error_code ec, std::size_t) {
+    if (ec == http::error::end_of_stream) return do_close();
+    if (ec || ctx_.stopping) return;
+    if (websocket::is_upgrade(parser_->get())) {
+      if (!offers_subprotocol(parser_->get()[http::field::sec_websocket_protocol])) {
+        return send(text(parser_->get(), http::status::bad_request,
+                         std::string("vdr-viz speaks the Foxglove WebSocket protocol: offer the "
+                                     "subprotocol ") +
+                             kSubprotocol + "\n",
+                         false));
+      }
+      auto ws = std::make_shared<WsSession>(stream_.release_socket(), ctx_);
+      ctx_.sessions.push_back(ws);
+      ws->run(parser_->release());
+      return;
+    }
+    handle(parser_->release());
+  }
+
+  http::response<http::string_body> text(const Request& req, http::status status, std::string body,
+                                         bool keep_alive,
+                                         const char* type = "text/plain; charset=utf-8") {
+    http::response<http::string_body> res{status, req.version()};
+    common_headers(res, keep_alive);
+    res.set(http::field::content_type, type);
+    if (req.method() != http::verb::head) {
+      res.body() = std::move(body);
+      res.prepare_payload();
+    } else {
+      res.content_length(body.size());
+    }
+    return res;
+  }
+
+  void handle(Request req) {
+    const bool keep_alive = req.keep_alive();
+    if (req.method() != http::verb::get && req.method() != http::verb::head) {
+      auto res = text(req, http::status::method_not_allowed, "only GET and HEAD\n", keep_alive);
+      res.set(http::field::allow, "GET, HEAD");
+      return send(std::move(res));
+    }
+    const beast::string_view target = req.target();
+    const std::string_view path(target.data(), target.substr(0, target.find('?')).size());
+    if (path == "/stats") {
+      return send(
+          text(req, http::status::ok, ctx_.stats().dump(2) + "\n", keep_alive, "application/json"));
+    }
+    const StaticFile file = ctx_.files.resolve(std::string_view(target.data(), target.size()));
+    if (file.status != 200) {
+      const auto status = file.status == 400 ? http::status::bad_request : http::status::not_found;
+      return send(text(req, status, file.reason + "\n", keep_alive));
+    }
+    http::file_body::value_type body;
+    beast::error_code ec;
+    body.open(file.path.c_str(), beast::file_mode::scan, ec);
+    if (ec) return send(text(req, http::status::not_found, "not readable\n", keep_alive));
+    const auto size = body.size();
+    if (req.method() == http::verb::head) {
+      http::response<http::empty_body> res{http::status::ok, req.version()};
+      common_headers(res, keep_alive);
+      res.set(http::field::content_type, file.content_type);
+      res.content_length(size);
+      return send(std::move(res));
+    }
+    http::response<http::file_body> res{std::piecewise_construct, std::make_tuple(std::move(body)),
+                                        std::make_tuple(http::status::ok, req.version())};
+    common_headers(res, keep_alive);
+    res.set(http::field::content_type, file.content_type);
+    res.content_length(size);
+    send(std::move(res));
+  }
+
+  template <class Body>
+  void send(http::response<Body>&& res) {
+    auto message = std::make_shared<http::response<Body>>(std::move(res));
+    response_ = message;
+    http::async_write(
+        stream_, *message,
+        beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), message->need_eof()));
+  }
+
+  void on_write(bool close, beast::error_code ec, std::size_t) {
+    if (ec) return;
+    if (close) return do_close();
+    response_.reset();
+    do_read();
+  }
+
+  void do_close() {
+    beast::error_code ec;
+    stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+  }
+
+  beast::tcp_stream stream_;
+  beast::flat_buffer buffer_;
+  std::optional<http::request_parser<http::string_body>> parser_;
+  std::shared_ptr<void> response_;  // the response being written
+  Context& ctx_;
+};
+
+}  // namespace
+
+struct Server::Impl {
+  Impl(ServerConfig config, Hub& hub, const StaticFileResolver& files)
+      : ctx{hub, files, std::move(config), {}, {}, {}, false} {}
+
+  void do_accept() {
+    acceptor->async_accept([this](beast::error_code ec, tcp::socket socket) {
+      if (ec == net::error::operation_aborted || !acceptor->is_open()) return;
+      if (!ec) {
+        auto& s = ctx.sessions;
+        s.erase(std::remove_if(s.begin(), s.end(), [](const auto& w) { return w.expired(); }),
+                s.end());
+        auto session = std::make_shared<HttpSession>(std::move(socket), ctx);
+        s.push_back(session);
+        session->run();
+      }
+      do_accept();
+    });
+  }
+
+  // Declared before the io_context: sessions still refer to it while the
+  // io_context destroys the handlers that own them.
+  Context ctx;
+  // Both reset by stop(), the acceptor first: destroying the io_context
+  // destroys every session still held by a pending handler, so that no
+  // connection outlives stop().
+  std::unique_ptr<net::io_context> ioc{std::make_unique<net::io_context>(1)};
+  std::unique_ptr<tcp::acceptor> acceptor{std::make_unique<tcp::acceptor>(*ioc)};
+  std::uint16_t port{0};
+  std::thread thread;
+  std::promise<void> finished;
+  std::future<void> finished_future{finished.get_future()};
+  std::atomic<std::uint64_t> handler_errors{0};
+  std::chrono::steady_clock::time_point started{std::chrono::steady_clock::now()};
+  std::mutex stop_mutex;
+  bool stopped{false};  // guarded by stop_mutex
+};
+
+Server::Server(ServerConfig config, Hub& hub, const StaticFileResolver& files) {
+  if (!(config.max_rate_hz > 0.0) || !std::isfinite(config.max_rate_hz)) {
+    throw std::invalid_argument("max rate must be a positive number of rounds per second, not " +
+                                std::to_string(config.max_rate_hz));
+  }
+  impl_ = std::make_unique<Impl>(std::move(config), hub, files);
+  Impl& s = *impl_;
+  s.ctx.round_period = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(1.0 / s.ctx.config.max_rate_hz));
+  s.ctx.stats = [this] { return stats(); };
+
+  const std::string where = s.ctx.config.bind_address + ":" + std::to_string(s.ctx.config.port);
+  beast::error_code ec;
+  const auto address = net::ip::make_address(s.ctx.config.bind_address, ec);
+  if (ec)
+    throw ServerError("cannot listen on " + where + ": '" + s.ctx.config.bind_address +
+                      "' is not an IP address");
+  const tcp::endpoint endpoint(address, s.ctx.config.port);
+  s.acceptor->open(endpoint.protocol(), ec);
+  if (!ec) s.acceptor->set_option(net::socket_base::reuse_address(true), ec);
+  if (!ec) s.acceptor->bind(endpoint, ec);
+  if (!ec) s.acceptor->listen(net::socket_base::max_listen_connections, ec);
+  if (ec) throw ServerError("cannot listen on " + where + ": " + ec.message());
+  s.port = s.acceptor->local_endpoint().port();
+  s.do_accept();
+  s.thread = std::thread([&s] {
+    for (;;) {
+      try {
+        s.ioc->run();
+        break;
+      } catch (const std::exception&) {
+        // One handler failed (counted in /stats); its connection is gone,
+        // the others go on.
+        ++s.handler_errors;
+      }
+    }
+    s.finished.set_value();
+  });
+}
+
+Server::~Server() { stop(); }
+
+std::uint16_t Server::port() const { return impl_->port; }
+
+void Server::stop() {
+  Impl& s = *impl_;
+  std::lock_guard<std::mutex> lock(s.stop_mutex);
+  if (s.stopped) return;
+  s.stopped = true;
+  net::post(*s.ioc, [&s] {
+    s.ctx.stopping = true;
+    beast::error_code ec;
+    s.acceptor->close(ec);
+    for (auto& w : s.ctx.sessions) {
+      if (auto session = w.lock()) session->shutdown();
+    }
+    s.ctx.sessions.clear();
+  });
+  // Once every connection is closed the I/O thread runs out of work.
+  if (s.finished_future.wait_for(kStopGrace) != std::future_status::ready) s.ioc->stop();
+  s.thread.join();
+  s.acceptor.reset();
+  s.ioc.reset();
+}
+
+nlohmann::json Server::stats() const {
+  const Impl& s = *impl_;
+  nlohmann::json clients = nlohmann::json::array();
+  for (const auto& c : s.ctx.hub.stats()) {
+    clients.push_back({{"id", c.id},
+                       {"remote", c.remote},
+                       {"subscriptions", c.subscriptions},
+                       {"queued", c.queued},
+                       {"pushed", c.pushed},
+                       {"replaced", c.replaced},
+                       {"dropped", c.dropped},
+                       {"rounds", c.rounds},
+                       {"sent_frames", c.sent_frames},
+                       {"sent_bytes", c.sent_bytes}});
+  }
+  const HubTotals t = s.ctx.hub.totals();
+  return {{"name", s.ctx.config.name},
+          {"session_id", s.ctx.config.session_id},
+          {"max_rate_hz", s.ctx.config.max_rate_hz},
+          {"queue_limit", s.ctx.hub.queue_limit()},
+          {"uptime_s",
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - s.started).count()},
+          {"handler_errors", s.handler_errors.load()},
+          {"totals",
+           {{"clients", t.clients},
+            {"published", t.published},
+            {"replaced", t.replaced},
+            {"dropped", t.dropped},
+            {"sent_frames", t.sent_frames}}},
+          {"clients", clients}};
+}
+
+}  // namespace vdr::viz

@@ -1,0 +1,297 @@
+// The data window (the paper's Fig. 9, right): joint angles, contact forces with their plot,
+// the grasp segment and conditions (a)-(c), force closure, the object's parent frame, recent
+// grasp events and the DDS topics' rates and latencies. Everything shown comes from the
+// server's channels; text from the server is only ever set as textContent.
+
+import { ForcePlot } from './force_plot.js';
+
+const MAX_EVENTS = 30;
+const RAD_TO_DEG = 180 / Math.PI;
+
+function number(value, digits) {
+  return Number.isFinite(value) ? value.toFixed(digits) : '–';
+}
+
+function yesNo(value) {
+  return value === true ? 'yes' : value === false ? 'no' : '–';
+}
+
+function cell(row, text, className = '') {
+  const td = document.createElement('td');
+  td.textContent = text;
+  if (className) td.className = className;
+  row.appendChild(td);
+  return td;
+}
+
+// The newest value of a quantity that several channels report (the segment, the parent frame,
+// whether the object is attached), by the source stamp of the sample it came from: coalesced
+// streams and the queued event channel can arrive in either order.
+class Latest {
+  constructor(initial) {
+    this.initial_ = initial;
+    this.reset();
+  }
+
+  reset() {
+    this.value = this.initial_;
+    this.stampNs_ = -1n;
+  }
+
+  // Returns true when the value was taken (not older than the current one).
+  offer(value, stampNs) {
+    if (stampNs < this.stampNs_) return false;
+    this.stampNs_ = stampNs;
+    this.value = value;
+    return true;
+  }
+}
+
+export class DataPanel {
+  constructor(doc = document) {
+    const $ = (id) => doc.getElementById(id);
+    this.el_ = {
+      status: $('status'), segment: $('segment'), object: $('object'), parentFrame: $('parent-frame'),
+      objectPosition: $('object-position'), resting: $('resting'), stable: $('stable'), attached: $('attached'),
+      forceClosure: $('force-closure'), epsilon: $('epsilon'), contactCount: $('contact-count'),
+      contactLinks: $('contact-links'), forces: $('forces').tBodies[0], joints: $('joints').tBodies[0],
+      clampedCount: $('clamped-count'), events: $('events'), topics: $('topics').tBodies[0],
+    };
+    this.conditions_ = {};
+    for (const name of ['coplanar_axis', 'force_balance', 'friction_cone']) {
+      const row = $(`cond-${name}`);
+      this.conditions_[name] = { row, sat: row.querySelector('.sat'), margin: row.querySelector('.margin') };
+    }
+    this.plot = new ForcePlot($('force-plot'), { windowS: 10 });
+    this.segment_ = new Latest(null);
+    this.parentFrame_ = new Latest(null);
+    this.attached_ = new Latest(false);
+    this.everAttached_ = false; // an attach was seen in this server session
+    this.pending_ = new Map();   // topic -> newest message not yet written into the page
+    this.factsDirty_ = false;    // the trackers changed since showFacts_()
+    this.jointRows_ = new Map(); // joint -> { row, deg, rad, clamped }
+    this.topicRows_ = new Map(); // topic -> { received, rate, p50, last }
+  }
+
+  // A new server session: everything shown so far belongs to another run.
+  reset() {
+    this.segment_.reset();
+    this.parentFrame_.reset();
+    this.attached_.reset();
+    this.everAttached_ = false;
+    this.pending_.clear();
+    this.plot.clear();
+    for (const e of [this.el_.forces, this.el_.joints, this.el_.events, this.el_.topics]) e.replaceChildren();
+    this.jointRows_.clear();
+    this.topicRows_.clear();
+    this.el_.contactLinks.textContent = '';
+    for (const key of ['object', 'objectPosition', 'resting', 'stable', 'forceClosure', 'epsilon',
+      'contactCount']) this.el_[key].textContent = '–';
+    for (const c of Object.values(this.conditions_)) {
+      c.sat.textContent = '–';
+      c.margin.textContent = '–';
+      delete c.row.dataset.satisfied;
+    }
+    this.showFacts_();
+  }
+
+  // "grasped" while the object is attached to the palm, "released" once it was detached,
+  // "free" before any attach.
+  statusText() {
+    if (this.attached_.value) return 'grasped';
+    return this.everAttached_ ? 'released' : 'free';
+  }
+
+  // #status, #attached, #segment and #parent-frame from the trackers.
+  showFacts_() {
+    const text = this.statusText();
+    this.el_.status.textContent = text;
+    this.el_.status.dataset.state = text;
+    this.el_.attached.textContent = yesNo(this.attached_.value);
+    this.el_.segment.textContent = this.segment_.value ?? '–';
+    this.el_.segment.dataset.segment = this.segment_.value ?? '';
+    this.el_.parentFrame.textContent = this.parentFrame_.value ?? '–';
+  }
+
+  offerAttached_(attached, stampNs) {
+    if (typeof attached !== 'boolean') return;
+    if (this.attached_.offer(attached, stampNs) && attached) this.everAttached_ = true;
+    this.factsDirty_ = true;
+  }
+
+  offerSegment_(segment, stampNs) {
+    if (typeof segment !== 'string' || !segment) return;
+    if (this.segment_.offer(segment, stampNs)) this.factsDirty_ = true;
+  }
+
+  offerParentFrame_(frame, stampNs) {
+    if (typeof frame !== 'string' || !frame) return;
+    if (this.parentFrame_.offer(frame, stampNs)) this.factsDirty_ = true;
+  }
+
+  // Takes one message; stampNs: BigInt source stamp of the sample. What decides the status,
+  // the events and the force history is taken in at once; the tables are written by draw(),
+  // once per frame, from the newest message of each topic.
+  handle(topic, message, stampNs) {
+    switch (topic) {
+      case '/vdr/grasp_status':
+        this.offerSegment_(message.segment, stampNs);
+        this.offerParentFrame_(message.parent_frame, stampNs);
+        this.offerAttached_(message.attached, stampNs);
+        break;
+      case '/vdr/object_state':
+        this.offerParentFrame_(message.parent_frame, stampNs);
+        this.offerAttached_(message.attached, stampNs);
+        break;
+      case '/vdr/grasp_event':
+        this.graspEvent_(message, stampNs);
+        return;
+      case '/vdr/contact_forces':
+        this.plot.add(Number(stampNs) * 1e-9, Array.isArray(message.forces) ? message.forces : []);
+        break;
+      case '/vdr/hand_state':
+      case '/vdr/contact_set':
+      case '/vdr/topic_stats':
+        break;
+      default:
+        return;
+    }
+    this.pending_.set(topic, message);
+  }
+
+  // Writes what came since the last call into the page.
+  draw() {
+    for (const [topic, m] of this.pending_) {
+      switch (topic) {
+        case '/vdr/hand_state': this.handState_(m); break;
+        case '/vdr/contact_set': this.contactSet_(m); break;
+        case '/vdr/contact_forces': this.contactForces_(m); break;
+        case '/vdr/grasp_status': this.graspStatus_(m); break;
+        case '/vdr/object_state': this.objectState_(m); break;
+        case '/vdr/topic_stats': this.topicStats_(m); break;
+        default: break;
+      }
+    }
+    this.pending_.clear();
+    if (this.factsDirty_) {
+      this.factsDirty_ = false;
+      this.showFacts_();
+    }
+    this.plot.draw();
+  }
+
+  handState_(m) {
+    for (const j of m.joints ?? []) {
+      if (typeof j?.joint !== 'string') continue;
+      let r = this.jointRows_.get(j.joint);
+      if (!r) {
+        const row = document.createElement('tr');
+        cell(row, j.joint);
+        r = { row, deg: cell(row, '', 'num'), rad: cell(row, '', 'num'), clamped: cell(row, '') };
+        this.jointRows_.set(j.joint, r);
+        this.el_.joints.appendChild(row);
+      }
+      r.deg.textContent = number(j.position_rad * RAD_TO_DEG, 1);
+      r.rad.textContent = number(j.position_rad, 3);
+      r.clamped.textContent = j.clamped ? 'clamped' : '';
+      r.row.classList.toggle('clamped', j.clamped === true);
+    }
+    this.el_.clampedCount.textContent = Number.isFinite(m.clamped_count) && m.clamped_count > 0
+      ? `${m.clamped_count} at a limit` : '';
+  }
+
+  contactSet_(m) {
+    const links = Array.isArray(m.links_in_contact) ? m.links_in_contact.filter((l) => typeof l === 'string') : [];
+    this.el_.contactLinks.textContent = [...links].sort().join(', ');
+  }
+
+  contactForces_(m) {
+    const forces = Array.isArray(m.forces) ? m.forces : [];
+    const body = this.el_.forces;
+    // Rows are kept and rewritten: no new elements for every sample.
+    while (body.rows.length > forces.length) body.deleteRow(-1);
+    while (body.rows.length < forces.length) {
+      const row = body.insertRow();
+      for (let i = 0; i < 8; ++i) cell(row, '', i > 0 && i < 7 ? 'num' : '');
+    }
+    forces.forEach((f, i) => {
+      const c = body.rows[i].cells;
+      c[0].textContent = `${f.link ?? '?'}`;
+      c[1].textContent = number(f.normal_force_n, 2);
+      c[2].textContent = number(f.total_force_n, 2);
+      c[3].textContent = number(f.theta_rad * RAD_TO_DEG, 1);
+      c[4].textContent = number(f.x_m * 1e3, 2);
+      c[5].textContent = number(f.xdot_mps * 1e3, 1);
+      c[6].textContent = number(f.mu, 2);
+      c[7].textContent = f.cone_satisfied === true ? 'inside' : f.cone_satisfied === false ? 'outside' : '–';
+      if (typeof f.cone_satisfied === 'boolean') c[7].dataset.satisfied = String(f.cone_satisfied);
+      else delete c[7].dataset.satisfied;
+    });
+  }
+
+  graspStatus_(m) {
+    for (const [name, c] of Object.entries(this.conditions_)) {
+      const condition = m[name] ?? {};
+      c.sat.textContent = yesNo(condition.satisfied);
+      c.margin.textContent = number(condition.margin, 4);
+      if (typeof condition.satisfied === 'boolean') c.row.dataset.satisfied = String(condition.satisfied);
+    }
+    this.el_.object.textContent = typeof m.object === 'string' && m.object ? m.object : '–';
+    this.el_.stable.textContent = yesNo(m.stable);
+    this.el_.forceClosure.textContent = yesNo(m.force_closure);
+    this.el_.epsilon.textContent = number(m.epsilon_quality, 4);
+    this.el_.contactCount.textContent = Number.isFinite(m.contact_count) ? String(m.contact_count) : '–';
+  }
+
+  graspEvent_(m, stampNs) {
+    if (m.kind === 'attached') this.offerAttached_(true, stampNs);
+    if (m.kind === 'detached') this.offerAttached_(false, stampNs);
+    if (m.kind === 'segment_changed') this.offerSegment_(m.to_segment, stampNs);
+    const item = document.createElement('li');
+    item.dataset.kind = String(m.kind ?? '');
+    const part = (text, className) => {
+      const span = document.createElement('span');
+      span.className = className;
+      span.textContent = text;
+      item.appendChild(span);
+    };
+    part(`#${m.sequence ?? '?'}`, 'seq');
+    part(String(m.kind ?? '?'), 'kind');
+    if (m.from_segment || m.to_segment) part(`${m.from_segment ?? '?'} → ${m.to_segment ?? '?'}`, 'segments');
+    if (m.object) part(String(m.object), 'object');
+    if (m.reason) {
+      part(String(m.reason), 'reason');
+      item.title = String(m.reason);
+    }
+    this.el_.events.prepend(item);
+    while (this.el_.events.children.length > MAX_EVENTS) this.el_.events.lastElementChild.remove();
+  }
+
+  objectState_(m) {
+    if (typeof m.object_id === 'string' && m.object_id) this.el_.object.textContent = m.object_id;
+    const p = m.T_world_object?.position;
+    if (p && [p.x, p.y, p.z].every(Number.isFinite)) {
+      this.el_.objectPosition.textContent = `x ${(p.x * 1e3).toFixed(1)}, y ${(p.y * 1e3).toFixed(1)}, z ${(p.z * 1e3).toFixed(1)}`;
+    }
+    this.el_.resting.textContent = yesNo(m.resting);
+  }
+
+  topicStats_(m) {
+    for (const t of m.topics ?? []) {
+      if (typeof t?.topic !== 'string') continue;
+      let r = this.topicRows_.get(t.topic);
+      if (!r) {
+        const row = document.createElement('tr');
+        row.dataset.topic = t.topic;
+        cell(row, t.topic);
+        r = { received: cell(row, '', 'num'), rate: cell(row, '', 'num'), p50: cell(row, '', 'num'), last: cell(row, '', 'num') };
+        this.topicRows_.set(t.topic, r);
+        this.el_.topics.appendChild(row);
+      }
+      r.received.textContent = Number.isFinite(t.received) ? String(t.received) : '–';
+      r.rate.textContent = number(t.rate_hz, 1);
+      r.p50.textContent = number(t.latency_ms_p50, 1);
+      r.last.textContent = number(t.latency_ms_last, 1);
+    }
+  }
+}
