@@ -8,6 +8,7 @@ add_library(vdr_glove STATIC
   src/reject.cpp
   src/replay_source.cpp
   src/scenario_source.cpp
+  src/scenario_yaml.cpp
   src/udp_source.cpp
   src/yaml_util.cpp)
 target_include_directories(vdr_glove PUBLIC include PRIVATE src)

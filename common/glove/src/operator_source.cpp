@@ -3,6 +3,7 @@
 #include <vdr/glove/error.hpp>
 
 #include "pose.hpp"
+#include "scenario_yaml.hpp"
 #include "yaml_util.hpp"
 
 #include <algorithm>
@@ -11,7 +12,6 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
-#include <unordered_map>
 
 namespace vdr::glove {
 namespace {
@@ -44,22 +44,6 @@ double closure_in(const detail::YamlReader& r, const YAML::Node& node, const std
            "closure " + format(c) + " outside [" + format(lo) + ", " + format(hi) + "]");
   }
   return c;
-}
-
-// Reads a wrist target; keys absent keep the values passed in.
-void read_wrist(const detail::YamlReader& r, const YAML::Node& node, const std::string& path,
-                bool require_all, Eigen::Vector3d& position_m, Eigen::Quaterniond& orientation) {
-  r.check_keys(node, path, {"position_m", "rpy_rad"});
-  if (require_all) {
-    r.require(node, path, "position_m");
-    r.require(node, path, "rpy_rad");
-  } else if (node.size() == 0) {
-    r.fail(node, path, "give position_m, rpy_rad or both (omit wrist to keep the previous pose)");
-  }
-  if (node["position_m"]) position_m = r.vector3(node["position_m"], path + ".position_m");
-  if (node["rpy_rad"]) {
-    orientation = detail::quaternion_from_rpy(r.vector3(node["rpy_rad"], path + ".rpy_rad"));
-  }
 }
 
 WristMotion read_motion(const detail::YamlReader& r, const YAML::Node& root, const char* key,
@@ -137,53 +121,17 @@ OperatorConfig OperatorConfig::from_yaml_string(const std::string& yaml,
   OperatorConfig c;
   c.source = source_name;
 
-  if (const YAML::Node p = root["profile"]; p) {
-    const std::string name = r.text(p, "profile");
-    if (name == "minimum_jerk") {
-      c.profile = Profile::kMinimumJerk;
-    } else if (name == "smoothstep") {
-      c.profile = Profile::kSmoothstep;
-    } else {
-      r.fail(p, "profile", "unknown profile '" + name + "' (expected minimum_jerk or smoothstep)");
-    }
-  }
-
+  c.profile = detail::read_profile(r, root, c.profile);
   // Hand poses, as in a scenario file.
-  const YAML::Node hand = r.require(root, "", "hand");
-  r.check_keys(hand, "hand", {"open", "closed"});
-  const YAML::Node open = r.require(hand, "hand", "open");
-  const YAML::Node closed = r.require(hand, "hand", "closed");
-  r.check_unique_keys(open, "hand.open");
-  r.check_unique_keys(closed, "hand.closed");
-  if (open.size() == 0) r.fail(open, "hand.open", "at least one joint is required");
-  std::unordered_map<std::string, std::size_t> joint_index;
-  for (const auto& entry : open) {
-    const std::string joint = entry.first.Scalar();
-    joint_index.emplace(joint, c.joints.size());
-    c.joints.push_back(joint);
-    c.open_rad.push_back(r.number(entry.second, "hand.open." + joint));
-  }
-  c.closed_rad.assign(c.joints.size(), 0.0);
-  for (const auto& entry : closed) {
-    const std::string joint = entry.first.Scalar();
-    const auto it = joint_index.find(joint);
-    if (it == joint_index.end()) {
-      r.fail(entry.first, "hand.closed." + joint, "joint is not in hand.open");
-    }
-    c.closed_rad[it->second] = r.number(entry.second, "hand.closed." + joint);
-  }
-  if (closed.size() != open.size()) {
-    for (const auto& joint : c.joints) {
-      if (!closed[joint]) {
-        r.fail(closed, "hand.closed", "joint '" + joint + "' of hand.open is missing");
-      }
-    }
-  }
+  detail::HandPoses poses = detail::read_hand_poses(r, root);
+  c.joints = std::move(poses.joints);
+  c.open_rad = std::move(poses.open_rad);
+  c.closed_rad = std::move(poses.closed_rad);
 
   const YAML::Node initial = r.require(root, "", "initial");
   r.check_keys(initial, "initial", {"wrist", "closure"});
-  read_wrist(r, r.require(initial, "initial", "wrist"), "initial.wrist", true, c.initial_position_m,
-             c.initial_orientation);
+  detail::read_wrist(r, r.require(initial, "initial", "wrist"), "initial.wrist", true,
+                     c.initial_position_m, c.initial_orientation);
   c.initial_closure =
       closure_in(r, r.require(initial, "initial", "closure"), "initial.closure", 0.0, 1.0);
 
@@ -210,7 +158,7 @@ OperatorConfig OperatorConfig::from_yaml_string(const std::string& yaml,
     step.duration_s =
         positive(r, r.require(item, path, "duration_s"), path + ".duration_s", "duration (s)");
     if (const YAML::Node w = item["wrist"]; w) {
-      read_wrist(r, w, path + ".wrist", false, position_m, orientation);
+      detail::read_wrist(r, w, path + ".wrist", false, position_m, orientation);
     }
     if (const YAML::Node cl = item["closure"]; cl) {
       closure = closure_in(r, cl, path + ".closure", 0.0, 1.0);

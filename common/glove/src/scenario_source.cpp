@@ -3,13 +3,13 @@
 #include <vdr/glove/error.hpp>
 
 #include "pose.hpp"
+#include "scenario_yaml.hpp"
 #include "yaml_util.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
-#include <unordered_map>
 
 namespace vdr::glove {
 namespace {
@@ -24,23 +24,6 @@ double closure_value(const detail::YamlReader& r, const YAML::Node& node, const 
     r.fail(node, path, problem.str());
   }
   return c;
-}
-
-// Reads a wrist target into position/orientation; keys absent keep the
-// values passed in. `require_all`: both keys must be present.
-void read_wrist(const detail::YamlReader& r, const YAML::Node& node, const std::string& path,
-                bool require_all, Eigen::Vector3d& position_m, Eigen::Quaterniond& orientation) {
-  r.check_keys(node, path, {"position_m", "rpy_rad"});
-  if (require_all) {
-    r.require(node, path, "position_m");
-    r.require(node, path, "rpy_rad");
-  } else if (node.size() == 0) {
-    r.fail(node, path, "give position_m, rpy_rad or both (omit wrist to keep the previous pose)");
-  }
-  if (node["position_m"]) position_m = r.vector3(node["position_m"], path + ".position_m");
-  if (node["rpy_rad"]) {
-    orientation = detail::quaternion_from_rpy(r.vector3(node["rpy_rad"], path + ".rpy_rad"));
-  }
 }
 
 }  // namespace
@@ -68,53 +51,17 @@ ScenarioSource ScenarioSource::from_yaml_string(const std::string& yaml,
 
   ScenarioSource dut;
   dut.source_ = source_name;
-  if (const YAML::Node p = root["profile"]; p) {
-    const std::string name = r.text(p, "profile");
-    if (name == "minimum_jerk") {
-      dut.profile_ = Profile::kMinimumJerk;
-    } else if (name == "smoothstep") {
-      dut.profile_ = Profile::kSmoothstep;
-    } else {
-      r.fail(p, "profile", "unknown profile '" + name + "' (expected minimum_jerk or smoothstep)");
-    }
-  }
-
-  // Hand poses.
-  const YAML::Node hand = r.require(root, "", "hand");
-  r.check_keys(hand, "hand", {"open", "closed"});
-  const YAML::Node open = r.require(hand, "hand", "open");
-  const YAML::Node closed = r.require(hand, "hand", "closed");
-  r.check_unique_keys(open, "hand.open");
-  r.check_unique_keys(closed, "hand.closed");
-  if (open.size() == 0) r.fail(open, "hand.open", "at least one joint is required");
-  std::unordered_map<std::string, std::size_t> joint_index;
-  for (const auto& entry : open) {
-    const std::string joint = entry.first.Scalar();
-    joint_index.emplace(joint, dut.joints_.size());
-    dut.joints_.push_back(joint);
-    dut.open_rad_.push_back(r.number(entry.second, "hand.open." + joint));
-  }
-  dut.closed_rad_.assign(dut.joints_.size(), 0.0);
-  for (const auto& entry : closed) {
-    const std::string joint = entry.first.Scalar();
-    const auto it = joint_index.find(joint);
-    if (it == joint_index.end()) {
-      r.fail(entry.first, "hand.closed." + joint, "joint is not in hand.open");
-    }
-    dut.closed_rad_[it->second] = r.number(entry.second, "hand.closed." + joint);
-  }
-  if (closed.size() != open.size()) {
-    for (const auto& joint : dut.joints_) {
-      if (!closed[joint])
-        r.fail(closed, "hand.closed", "joint '" + joint + "' of hand.open is missing");
-    }
-  }
+  dut.profile_ = detail::read_profile(r, root, dut.profile_);
+  detail::HandPoses poses = detail::read_hand_poses(r, root);
+  dut.joints_ = std::move(poses.joints);
+  dut.open_rad_ = std::move(poses.open_rad);
+  dut.closed_rad_ = std::move(poses.closed_rad);
 
   // Initial state.
   const YAML::Node initial = r.require(root, "", "initial");
   r.check_keys(initial, "initial", {"wrist", "closure"});
-  read_wrist(r, r.require(initial, "initial", "wrist"), "initial.wrist", true,
-             dut.initial_.position_m, dut.initial_.orientation);
+  detail::read_wrist(r, r.require(initial, "initial", "wrist"), "initial.wrist", true,
+                     dut.initial_.position_m, dut.initial_.orientation);
   dut.initial_.closure =
       closure_value(r, r.require(initial, "initial", "closure"), "initial.closure");
   dut.initial_.joint_closure.assign(dut.joints_.size(), dut.initial_.closure);
@@ -151,7 +98,7 @@ ScenarioSource ScenarioSource::from_yaml_string(const std::string& yaml,
 
     seg.end = *previous;
     if (const YAML::Node w = item["wrist"]; w) {
-      read_wrist(r, w, path + ".wrist", false, seg.end.position_m, seg.end.orientation);
+      detail::read_wrist(r, w, path + ".wrist", false, seg.end.position_m, seg.end.orientation);
     }
     const bool has_closure = static_cast<bool>(item["closure"]);
     if (has_closure) seg.end.closure = closure_value(r, item["closure"], path + ".closure");

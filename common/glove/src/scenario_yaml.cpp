@@ -1,0 +1,68 @@
+#include "scenario_yaml.hpp"
+
+#include "pose.hpp"
+
+#include <unordered_map>
+
+namespace vdr::glove::detail {
+
+Profile read_profile(const YamlReader& r, const YAML::Node& root, Profile fallback) {
+  const YAML::Node p = root["profile"];
+  if (!p) return fallback;
+  const std::string name = r.text(p, "profile");
+  if (name == "minimum_jerk") return Profile::kMinimumJerk;
+  if (name == "smoothstep") return Profile::kSmoothstep;
+  r.fail(p, "profile", "unknown profile '" + name + "' (expected minimum_jerk or smoothstep)");
+}
+
+HandPoses read_hand_poses(const YamlReader& r, const YAML::Node& root) {
+  const YAML::Node hand = r.require(root, "", "hand");
+  r.check_keys(hand, "hand", {"open", "closed"});
+  const YAML::Node open = r.require(hand, "hand", "open");
+  const YAML::Node closed = r.require(hand, "hand", "closed");
+  r.check_unique_keys(open, "hand.open");
+  r.check_unique_keys(closed, "hand.closed");
+  if (open.size() == 0) r.fail(open, "hand.open", "at least one joint is required");
+  HandPoses poses;
+  std::unordered_map<std::string, std::size_t> joint_index;
+  for (const auto& entry : open) {
+    const std::string joint = entry.first.Scalar();
+    joint_index.emplace(joint, poses.joints.size());
+    poses.joints.push_back(joint);
+    poses.open_rad.push_back(r.number(entry.second, "hand.open." + joint));
+  }
+  poses.closed_rad.assign(poses.joints.size(), 0.0);
+  for (const auto& entry : closed) {
+    const std::string joint = entry.first.Scalar();
+    const auto it = joint_index.find(joint);
+    if (it == joint_index.end()) {
+      r.fail(entry.first, "hand.closed." + joint, "joint is not in hand.open");
+    }
+    poses.closed_rad[it->second] = r.number(entry.second, "hand.closed." + joint);
+  }
+  if (closed.size() != open.size()) {
+    for (const auto& joint : poses.joints) {
+      if (!closed[joint]) {
+        r.fail(closed, "hand.closed", "joint '" + joint + "' of hand.open is missing");
+      }
+    }
+  }
+  return poses;
+}
+
+void read_wrist(const YamlReader& r, const YAML::Node& node, const std::string& path,
+                bool require_all, Eigen::Vector3d& position_m, Eigen::Quaterniond& orientation) {
+  r.check_keys(node, path, {"position_m", "rpy_rad"});
+  if (require_all) {
+    r.require(node, path, "position_m");
+    r.require(node, path, "rpy_rad");
+  } else if (node.size() == 0) {
+    r.fail(node, path, "give position_m, rpy_rad or both (omit wrist to keep the previous pose)");
+  }
+  if (node["position_m"]) position_m = r.vector3(node["position_m"], path + ".position_m");
+  if (node["rpy_rad"]) {
+    orientation = quaternion_from_rpy(r.vector3(node["rpy_rad"], path + ".rpy_rad"));
+  }
+}
+
+}  // namespace vdr::glove::detail

@@ -1,0 +1,32 @@
+#pragma once
+// What scenario files and operator files share: the motion profile, the
+// open and closed hand poses, and wrist targets. Private to vdr_glove.
+
+#include <vdr/glove/scenario_source.hpp>
+
+#include "yaml_util.hpp"
+
+#include <Eigen/Geometry>
+
+#include <string>
+#include <vector>
+
+namespace vdr::glove::detail {
+
+// root["profile"]: minimum_jerk or smoothstep; `fallback` when absent.
+Profile read_profile(const YamlReader& r, const YAML::Node& root, Profile fallback);
+
+// root["hand"]: {open: {joint: rad, ...}, closed: {...}} with the same joints.
+struct HandPoses {
+  std::vector<std::string> joints;  // in the order of hand.open
+  std::vector<double> open_rad;
+  std::vector<double> closed_rad;
+};
+HandPoses read_hand_poses(const YamlReader& r, const YAML::Node& root);
+
+// A wrist target {position_m, rpy_rad} into position/orientation; keys absent
+// keep the values passed in. `require_all`: both keys must be present.
+void read_wrist(const YamlReader& r, const YAML::Node& node, const std::string& path,
+                bool require_all, Eigen::Vector3d& position_m, Eigen::Quaterniond& orientation);
+
+}  // namespace vdr::glove::detail
