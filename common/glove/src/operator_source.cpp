@@ -36,16 +36,6 @@ double positive(const detail::YamlReader& r, const YAML::Node& node, const std::
   return v;
 }
 
-double closure_in(const detail::YamlReader& r, const YAML::Node& node, const std::string& path,
-                  double lo, double hi) {
-  const double c = r.number(node, path);
-  if (c < lo || c > hi) {
-    r.fail(node, path,
-           "closure " + format(c) + " outside [" + format(lo) + ", " + format(hi) + "]");
-  }
-  return c;
-}
-
 WristMotion read_motion(const detail::YamlReader& r, const YAML::Node& root, const char* key,
                         bool with_offset) {
   WristMotion m;
@@ -128,12 +118,7 @@ OperatorConfig OperatorConfig::from_yaml_string(const std::string& yaml,
   c.open_rad = std::move(poses.open_rad);
   c.closed_rad = std::move(poses.closed_rad);
 
-  const YAML::Node initial = r.require(root, "", "initial");
-  r.check_keys(initial, "initial", {"wrist", "closure"});
-  detail::read_wrist(r, r.require(initial, "initial", "wrist"), "initial.wrist", true,
-                     c.initial_position_m, c.initial_orientation);
-  c.initial_closure =
-      closure_in(r, r.require(initial, "initial", "closure"), "initial.closure", 0.0, 1.0);
+  c.initial_closure = detail::read_initial(r, root, c.initial_position_m, c.initial_orientation);
 
   // The reach: scripted steps from the initial state to the pre-grasp pose.
   const YAML::Node reach = r.require(root, "", "reach");
@@ -161,7 +146,7 @@ OperatorConfig OperatorConfig::from_yaml_string(const std::string& yaml,
       detail::read_wrist(r, w, path + ".wrist", false, position_m, orientation);
     }
     if (const YAML::Node cl = item["closure"]; cl) {
-      closure = closure_in(r, cl, path + ".closure", 0.0, 1.0);
+      closure = detail::read_closure(r, cl, path + ".closure");
     }
     step.position_m = position_m;
     step.orientation = orientation;

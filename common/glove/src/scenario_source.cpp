@@ -16,16 +16,6 @@ namespace {
 
 constexpr const char* kSegmentNames = "move, approach, grasp, translate, place, release";
 
-double closure_value(const detail::YamlReader& r, const YAML::Node& node, const std::string& path) {
-  const double c = r.number(node, path);
-  if (c < 0.0 || c > 1.0) {
-    std::ostringstream problem;
-    problem << "closure " << c << " outside [0, 1]";
-    r.fail(node, path, problem.str());
-  }
-  return c;
-}
-
 }  // namespace
 
 double profile_value(Profile profile, double tau) {
@@ -58,12 +48,8 @@ ScenarioSource ScenarioSource::from_yaml_string(const std::string& yaml,
   dut.closed_rad_ = std::move(poses.closed_rad);
 
   // Initial state.
-  const YAML::Node initial = r.require(root, "", "initial");
-  r.check_keys(initial, "initial", {"wrist", "closure"});
-  detail::read_wrist(r, r.require(initial, "initial", "wrist"), "initial.wrist", true,
-                     dut.initial_.position_m, dut.initial_.orientation);
   dut.initial_.closure =
-      closure_value(r, r.require(initial, "initial", "closure"), "initial.closure");
+      detail::read_initial(r, root, dut.initial_.position_m, dut.initial_.orientation);
   dut.initial_.joint_closure.assign(dut.joints_.size(), dut.initial_.closure);
 
   // Segments.
@@ -101,7 +87,7 @@ ScenarioSource ScenarioSource::from_yaml_string(const std::string& yaml,
       detail::read_wrist(r, w, path + ".wrist", false, seg.end.position_m, seg.end.orientation);
     }
     const bool has_closure = static_cast<bool>(item["closure"]);
-    if (has_closure) seg.end.closure = closure_value(r, item["closure"], path + ".closure");
+    if (has_closure) seg.end.closure = detail::read_closure(r, item["closure"], path + ".closure");
 
     // Per joint: longest matching prefix override, else the segment's closure
     // (when given), else the previous value.
@@ -112,7 +98,7 @@ ScenarioSource ScenarioSource::from_yaml_string(const std::string& yaml,
       r.check_unique_keys(by_prefix, ppath);
       for (const auto& entry : by_prefix) {
         const std::string prefix = entry.first.Scalar();
-        const double c = closure_value(r, entry.second, detail::join_path(ppath, prefix));
+        const double c = detail::read_closure(r, entry.second, detail::join_path(ppath, prefix));
         bool matched = false;
         for (std::size_t j = 0; j < dut.joints_.size(); ++j) {
           if (dut.joints_[j].compare(0, prefix.size(), prefix) != 0) continue;

@@ -2,6 +2,7 @@
 
 #include "pose.hpp"
 
+#include <sstream>
 #include <unordered_map>
 
 namespace vdr::glove::detail {
@@ -63,6 +64,25 @@ void read_wrist(const YamlReader& r, const YAML::Node& node, const std::string& 
   if (node["rpy_rad"]) {
     orientation = quaternion_from_rpy(r.vector3(node["rpy_rad"], path + ".rpy_rad"));
   }
+}
+
+double read_closure(const YamlReader& r, const YAML::Node& node, const std::string& path) {
+  const double c = r.number(node, path);
+  if (c < 0.0 || c > 1.0) {
+    std::ostringstream problem;
+    problem << "closure " << c << " outside [0, 1]";
+    r.fail(node, path, problem.str());
+  }
+  return c;
+}
+
+double read_initial(const YamlReader& r, const YAML::Node& root, Eigen::Vector3d& position_m,
+                    Eigen::Quaterniond& orientation) {
+  const YAML::Node initial = r.require(root, "", "initial");
+  r.check_keys(initial, "initial", {"wrist", "closure"});
+  read_wrist(r, r.require(initial, "initial", "wrist"), "initial.wrist", true, position_m,
+             orientation);
+  return read_closure(r, r.require(initial, "initial", "closure"), "initial.closure");
 }
 
 }  // namespace vdr::glove::detail

@@ -24,6 +24,13 @@ struct HandPoses {
 };
 HandPoses read_hand_poses(const YamlReader& r, const YAML::Node& root);
 
+// A closure, 0 (open) .. 1 (closed).
+double read_closure(const YamlReader& r, const YAML::Node& node, const std::string& path);
+
+// root["initial"]: {wrist: {position_m, rpy_rad}, closure}; returns the closure.
+double read_initial(const YamlReader& r, const YAML::Node& root, Eigen::Vector3d& position_m,
+                    Eigen::Quaterniond& orientation);
+
 // A wrist target {position_m, rpy_rad} into position/orientation; keys absent
 // keep the values passed in. `require_all`: both keys must be present.
 void read_wrist(const YamlReader& r, const YAML::Node& node, const std::string& path,
