@@ -280,9 +280,9 @@ export class SceneView {
     const material = makeMaterial(model.color);
     materials.push(material);
     // A stand-in mesh keeps the material findable (linkColor) until the file has loaded.
-    const placeholder = new THREE.Mesh(EMPTY_GEOMETRY, material);
-    holder.add(placeholder);
-    meshes.push(placeholder);
+    const standIn = new THREE.Mesh(EMPTY_GEOMETRY, material);
+    holder.add(standIn);
+    meshes.push(standIn);
     const key = model.url ? model.url : `inline:${entity.id}:${meshes.length}`;
     let template = this.meshCache_.get(key);
     if (!template) {
@@ -304,10 +304,10 @@ export class SceneView {
         first ??= node;
       });
       holder.add(copy);
-      holder.remove(placeholder);
+      holder.remove(standIn);
       this.dirty_ = true;
       // linkColor reads the material the mesh is drawn with.
-      const i = meshes.indexOf(placeholder);
+      const i = meshes.indexOf(standIn);
       if (i >= 0 && first) meshes[i] = first;
     }).catch((error) => {
       this.onProblem_(`/scene: entity ${entity.id}: cannot load ${model.url || 'inline model'} (${mediaType || 'unknown media type'}): ${error.message}`);
