@@ -31,15 +31,11 @@ constexpr int kTierDomain = VDR_TEST_DOMAIN;          // 188
 constexpr int kMoonLossDomain = VDR_TEST_DOMAIN + 1;  // 189
 constexpr int kLifespanDomain = VDR_TEST_DOMAIN + 2;  // 190
 
+// The system's own profiles (deploy/qos/vdr_profiles.xml).
 ParticipantConfig config(const std::string& name, int domain, const std::string& segment,
                          const std::string& link) {
-  ParticipantConfig c;
-  c.domain_id = domain;
-  c.name = name;
-  c.segment = segment;
-  c.link = parse_link_config(link);
-  c.profiles_file = default_profiles_file();
-  return c;
+  return link_test::participant_config(name, domain, segment, link, default_profiles_file(),
+                                       "vdr.participant");
 }
 
 std::string read_file(const std::string& path) {
