@@ -12,6 +12,17 @@ endif()
 option(VDR_BUILD_TESTS "Build the unit, integration and validation tests" ON)
 option(VDR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(VDR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# OFF (default): types go on the wire by name only, as Cyclone DDS and other
+# vendors expect. ON: every participant also announces XTypes TypeInformation
+# and TypeObjects, for dynamic-type tools; Cyclone DDS 0.10 then refuses every
+# endpoint. docs/topics.md, "Type registration".
+option(VDR_TYPE_INTROSPECTION "Generate and announce XTypes TypeObjects (breaks Cyclone DDS interop)" OFF)
+
+# ccache, when the machine has it, makes rebuilds of several checkouts cheap.
+find_program(VDR_CCACHE ccache)
+if(VDR_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${VDR_CCACHE})
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(VdrWarnings)

@@ -52,22 +52,25 @@ void to_contact_set(const collision::ContactSet& contacts,
                     const std::string& source_id, const msg::Header& header, msg::ContactSet& out) {
   out.source_id(source_id);
   out.header(header);
+  // Filled in place: resize keeps the elements' storage, fields are assigned.
   auto& list = out.contacts();
-  list.clear();
-  for (const auto& c : contacts.contacts) {
-    msg::Contact m;
-    m.link(std::string(c.link));
-    m.object(std::string(c.object));
-    m.point_world_m(service::to_msg(c.point_world_m));
-    m.normal_world(service::to_msg(c.normal_world));
+  list.resize(contacts.contacts.size());
+  for (std::size_t i = 0; i < contacts.contacts.size(); ++i) {
+    const auto& c = contacts.contacts[i];
+    auto& m = list[i];
+    service::assign_name(m.link(), c.link);
+    service::assign_name(m.object(), c.object);
+    service::to_msg(c.point_world_m, m.point_world_m());
+    service::to_msg(c.normal_world, m.normal_world());
     m.depth_m(c.depth_m);
-    m.T_object_link(service::to_msg(c.T_object_link));
-    m.T_world_object(service::to_msg(T_world_body[static_cast<std::size_t>(c.object_index)]));
-    list.push_back(m);
+    service::to_msg(c.T_object_link, m.T_object_link());
+    service::to_msg(T_world_body[static_cast<std::size_t>(c.object_index)], m.T_world_object());
   }
   auto& red = out.links_in_contact();
-  red.clear();
-  for (const auto& name : contacts.links_in_contact) red.push_back(std::string(name));
+  red.resize(contacts.links_in_contact.size());
+  for (std::size_t i = 0; i < contacts.links_in_contact.size(); ++i) {
+    service::assign_name(red[i], contacts.links_in_contact[i]);
+  }
 }
 
 }  // namespace vdr::collision_service

@@ -12,14 +12,17 @@ bool is_fingertip(const std::string& link) {
 
 void to_samples(const msg::ContactSet& set, const SurfaceDistances& surface_distances,
                 std::vector<force::ContactSample>& out) {
-  out.clear();
+  // Filled in place: `out` keeps its elements (and their strings' storage)
+  // from one cycle to the next; only the count changes.
   const double time_s = static_cast<double>(set.header().source_stamp_ns()) * 1e-9;
+  std::size_t n = 0;
   for (const auto& c : set.contacts()) {
     const auto it = surface_distances.find(c.object().c_str());
     if (it == surface_distances.end()) continue;  // a support, not a grasped object
-    force::ContactSample s;
-    s.link = c.link().to_string();
-    s.object = c.object().to_string();
+    if (n == out.size()) out.emplace_back();
+    force::ContactSample& s = out[n++];
+    s.link.assign(c.link().c_str());
+    s.object.assign(c.object().c_str());
     s.time_s = time_s;
     s.exact_depth_m = c.depth_m();
     s.T_object_link = service::from_msg(c.T_object_link());
@@ -31,8 +34,8 @@ void to_samples(const msg::ContactSet& set, const SurfaceDistances& surface_dist
             ? Eigen::Vector3d::UnitZ()
             : Eigen::Vector3d(-(s.T_object_link.linear().transpose() * s.normal_object));
     s.object_surface_distance_m = it->second;
-    out.push_back(std::move(s));
   }
+  out.resize(n);
 }
 
 void to_contact_forces(const msg::ContactSet& set, const std::vector<force::ContactSample>& samples,
@@ -41,8 +44,9 @@ void to_contact_forces(const msg::ContactSet& set, const std::vector<force::Cont
   out.source_id(source_id);
   out.header(set.header());
   auto& forces = out.forces();
-  forces.clear();
-  // samples[i] came from the i-th hand contact of `set`, in order.
+  // samples[i] came from the i-th hand contact of `set`, in order; at most
+  // samples.size() forces come out.
+  forces.resize(samples.size());
   std::size_t i = 0;
   for (const auto& c : set.contacts()) {
     if (i >= samples.size() || samples[i].link != c.link().c_str() ||
@@ -51,13 +55,13 @@ void to_contact_forces(const msg::ContactSet& set, const std::vector<force::Cont
     }
     const auto& r = results[i];
     const Eigen::Isometry3d T_world_object = service::from_msg(c.T_world_object());
-    msg::ContactForce f;
+    msg::ContactForce& f = forces[i];
     f.link(c.link());
     f.object(c.object());
     f.point_world_m(c.point_world_m());
     f.normal_world(c.normal_world());
-    f.pushing_axis_world(
-        service::to_msg(Eigen::Vector3d(T_world_object.linear() * r.pushing_axis_object)));
+    service::to_msg(Eigen::Vector3d(T_world_object.linear() * r.pushing_axis_object),
+                    f.pushing_axis_world());
     f.x_m(r.x_m);
     f.xdot_mps(r.xdot_mps);
     f.xddot_mps2(r.xddot_mps2);
@@ -67,9 +71,9 @@ void to_contact_forces(const msg::ContactSet& set, const std::vector<force::Cont
     f.mu(r.mu);
     f.cone_satisfied(r.cone_satisfied);
     f.samples(static_cast<std::uint32_t>(r.samples));
-    forces.push_back(f);
     ++i;
   }
+  forces.resize(i);
 }
 
 }  // namespace vdr::force_service

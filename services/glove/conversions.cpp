@@ -11,12 +11,12 @@ void to_hand_command(const glove::GloveSample& sample, const std::string& source
                      std::uint64_t sequence_number, std::uint64_t source_stamp_ns,
                      std::uint64_t publish_stamp_ns, msg::HandCommand& out) {
   out.source_id(source_id);
-  msg::Header header;
+  auto& header = out.header();
   header.sequence_number(sequence_number);
   header.source_stamp_ns(source_stamp_ns);
+  header.stages() = msg::StageStamps();
   header.stages().glove_ns(publish_stamp_ns);
-  out.header(header);
-  out.T_world_wrist(service::to_msg(sample.T_world_wrist));
+  service::to_msg(sample.T_world_wrist, out.T_world_wrist());
   auto& joints = out.joints();
   joints.resize(sample.joints.size());
   for (std::size_t i = 0; i < sample.joints.size(); ++i) {

@@ -6,20 +6,20 @@ namespace vdr::grasp_service {
 namespace {
 msg::Segment to_msg(core::Segment s) { return static_cast<msg::Segment>(static_cast<int>(s)); }
 
-msg::Condition condition(bool satisfied, double margin) {
-  msg::Condition c;
+void set_condition(msg::Condition& c, bool satisfied, double margin) {
   c.satisfied(satisfied);
   c.margin(margin);
-  return c;
 }
 }  // namespace
 
 void to_contact_inputs(const msg::ContactForces& forces, std::vector<grasp::ContactInput>& out) {
-  out.clear();
+  // Filled in place: elements and their strings' storage are kept.
+  out.resize(forces.forces().size());
+  std::size_t i = 0;
   for (const auto& f : forces.forces()) {
-    grasp::ContactInput c;
-    c.link = f.link().to_string();
-    c.object = f.object().to_string();
+    grasp::ContactInput& c = out[i++];
+    c.link.assign(f.link().c_str());
+    c.object.assign(f.object().c_str());
     c.point_world = service::from_msg(f.point_world_m());
     c.normal_world = service::from_msg(f.normal_world());
     c.normal_force_n = f.normal_force_n();
@@ -27,7 +27,6 @@ void to_contact_inputs(const msg::ContactForces& forces, std::vector<grasp::Cont
     c.theta_rad = f.theta_rad();
     c.mu = f.mu();
     c.cone_satisfied = f.cone_satisfied();
-    out.push_back(std::move(c));
   }
 }
 
@@ -41,11 +40,11 @@ void to_grasp_status(const grasp::GraspOutput& o, const std::string& source_id,
   // spread in rad) is reported; docs/topics.md gives the units.
   const double plane_margin =
       std::min({c.plane.count_margin, c.plane.plane_margin_m, c.plane.spread_margin_rad});
-  out.coplanar_axis(condition(c.plane.satisfied, plane_margin));
-  out.force_balance(condition(c.balance.satisfied, c.balance.gate == grasp::BalanceGate::kCapacity
-                                                       ? c.balance.capacity_margin_n
-                                                       : c.balance.literal_margin_n));
-  out.friction_cone(condition(c.friction.satisfied, c.friction.margin));
+  set_condition(out.coplanar_axis(), c.plane.satisfied, plane_margin);
+  set_condition(out.force_balance(), c.balance.satisfied,
+                c.balance.gate == grasp::BalanceGate::kCapacity ? c.balance.capacity_margin_n
+                                                                : c.balance.literal_margin_n);
+  set_condition(out.friction_cone(), c.friction.satisfied, c.friction.margin);
   out.force_closure(o.force_closure);
   out.epsilon_quality(o.epsilon);
   out.stable(o.stable);
@@ -77,7 +76,7 @@ void to_grasp_event(const grasp::GraspEvent& e, const std::string& source_id,
   out.to_segment(to_msg(e.to));
   out.object(object);
   // The reason is bounded (string<160>); keep its start, which names the guard.
-  out.reason(e.reason.substr(0, 160));
+  service::assign_name(out.reason(), e.reason);
 }
 
 void to_object_state(const grasp::ObjectState& s, const std::string& source_id,
@@ -86,9 +85,9 @@ void to_object_state(const grasp::ObjectState& s, const std::string& source_id,
   out.source_id(source_id);
   out.header(header);
   out.parent_frame(s.parent);
-  out.T_parent_object(service::to_msg(s.T_parent_object));
-  out.T_world_object(service::to_msg(s.T_world_object));
-  out.linear_velocity_mps(service::to_msg(s.linear_velocity_world_mps));
+  service::to_msg(s.T_parent_object, out.T_parent_object());
+  service::to_msg(s.T_world_object, out.T_world_object());
+  service::to_msg(s.linear_velocity_world_mps, out.linear_velocity_mps());
   out.attached(s.attached);
   out.resting(s.resting);
 }

@@ -56,27 +56,30 @@ std::optional<CommandError> CommandMapper::apply(const msg::HandCommand& command
 
 void to_hand_state(const model::Model& model, const kinematics::Workspace& ws,
                    const std::vector<bool>& clamped, msg::HandState& out) {
+  // Filled in place: after the first sample the sequences keep their size
+  // and the names are already there, so a cycle assigns numbers only.
   auto& joints = out.joints();
-  joints.clear();
+  std::size_t n = 0;
+  for (const auto& joint : model.joints()) n += joint.type == model::JointType::kFixed ? 0 : 1;
+  joints.resize(n);
   std::uint32_t clamped_count = 0;
+  std::size_t i = 0;
   for (const auto& joint : model.joints()) {
     if (joint.type == model::JointType::kFixed) continue;
-    msg::JointPosition jp;
-    jp.joint(joint.name);
+    auto& jp = joints[i++];
+    if (!(jp.joint() == joint.name)) jp.joint() = joint.name;
     jp.position_rad(ws.joint_positions[joint.index]);
     const bool c = joint.q_index >= 0 && clamped[static_cast<std::size_t>(joint.q_index)];
     jp.clamped(c);
     clamped_count += c ? 1 : 0;
-    joints.push_back(jp);
   }
   out.clamped_count(clamped_count);
   auto& links = out.links();
-  links.clear();
+  links.resize(model.links().size());
   for (const auto& link : model.links()) {
-    msg::LinkPose lp;
-    lp.link(link.name);
-    lp.T_world_link(service::to_msg(ws.T_world_link[static_cast<std::size_t>(link.index)]));
-    links.push_back(lp);
+    auto& lp = links[static_cast<std::size_t>(link.index)];
+    if (!(lp.link() == link.name)) lp.link() = link.name;
+    service::to_msg(ws.T_world_link[static_cast<std::size_t>(link.index)], lp.T_world_link());
   }
 }
 

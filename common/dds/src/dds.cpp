@@ -13,16 +13,23 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#ifndef VDR_TYPE_INTROSPECTION
+#define VDR_TYPE_INTROSPECTION 0
+#endif
+
 #include <vdr_idl/contactPubSubTypes.h>
-#include <vdr_idl/contactTypeObject.h>
 #include <vdr_idl/forcePubSubTypes.h>
-#include <vdr_idl/forceTypeObject.h>
 #include <vdr_idl/glovePubSubTypes.h>
-#include <vdr_idl/gloveTypeObject.h>
 #include <vdr_idl/graspPubSubTypes.h>
-#include <vdr_idl/graspTypeObject.h>
 #include <vdr_idl/handPubSubTypes.h>
+#if VDR_TYPE_INTROSPECTION
+#include <vdr_idl/commonTypeObject.h>
+#include <vdr_idl/contactTypeObject.h>
+#include <vdr_idl/forceTypeObject.h>
+#include <vdr_idl/gloveTypeObject.h>
+#include <vdr_idl/graspTypeObject.h>
 #include <vdr_idl/handTypeObject.h>
+#endif
 
 #include <array>
 #include <cstdlib>
@@ -65,6 +72,8 @@ VDR_DDS_TYPE(ObjectState)
 
 namespace {
 
+constexpr bool kTypeIntrospection = VDR_TYPE_INTROSPECTION != 0;
+
 constexpr std::array<std::string_view, 5> kQosNames{"stream", "state", "event", "lockstep",
                                                     "monitor"};
 
@@ -78,10 +87,14 @@ eprosima::fastrtps::Duration_t to_duration(std::chrono::nanoseconds d) {
                                         static_cast<std::uint32_t>(ns % 1'000'000'000LL));
 }
 
-// Registers the TypeObjects of every IDL file once per process, so that
-// tools without compiled types (fastdds monitors, dynamic-type readers) can
-// introspect every topic.
+// With VDR_TYPE_INTROSPECTION, registers the TypeObjects of every IDL file
+// once per process (before any participant: discovering endpoints that carry
+// TypeObjects without them can crash Fast DDS), so that tools without
+// compiled types (dynamic-type readers) can introspect every topic. Without
+// it there is nothing to register: types are announced by name only, which
+// is what Cyclone DDS 0.10 and other vendors accept (docs/topics.md).
 void register_type_objects() {
+#if VDR_TYPE_INTROSPECTION
   static std::once_flag once;
   std::call_once(once, [] {
     registercommonTypes();
@@ -91,6 +104,7 @@ void register_type_objects() {
     registerforceTypes();
     registergraspTypes();
   });
+#endif
 }
 
 // Fast DDS keeps loaded profiles in a process-wide registry: load each file once.
@@ -200,6 +214,10 @@ struct Participant::Impl {
     }
     if (participant->find_type(type.name).empty()) {
       fdds::TypeSupport support(type.make());
+      // Without TypeObjects there is no TypeInformation to send either; say
+      // so explicitly rather than rely on the factory's lookup finding none.
+      support->auto_fill_type_information(kTypeIntrospection);
+      support->auto_fill_type_object(kTypeIntrospection);
       if (support.register_type(participant) != ReturnCode_t::RETCODE_OK) {
         throw DdsError("cannot register type " + type.name);
       }
@@ -307,9 +325,9 @@ WriterBase::WriterBase(Participant& participant, const TypeHandle& type, const s
   impl_->owner = &p;
   impl_->topic = topic;
   fdds::Topic* t = p.topic(type, topic);
-  auto qos = p.qos_for<fdds::DataWriterQos>(
-      p.publisher, &fdds::Publisher::get_datawriter_qos_from_profile, topic, qos_class, "writer",
-      impl_->profile);
+  auto qos =
+      p.qos_for<fdds::DataWriterQos>(p.publisher, &fdds::Publisher::get_datawriter_qos_from_profile,
+                                     topic, qos_class, "writer", impl_->profile);
   if (p.link_active) qos.data_sharing().off();
   impl_->writer = p.publisher->create_datawriter(t, qos, nullptr, fdds::StatusMask::none());
   if (impl_->writer == nullptr) {
@@ -390,9 +408,9 @@ ReaderBase::ReaderBase(Participant& participant, const TypeHandle& type, const s
   impl_->topic = topic;
   impl_->callback = std::move(callback);
   fdds::Topic* t = p.topic(type, topic);
-  auto qos = p.qos_for<fdds::DataReaderQos>(
-      p.subscriber, &fdds::Subscriber::get_datareader_qos_from_profile, topic, qos_class, "reader",
-      impl_->profile);
+  auto qos = p.qos_for<fdds::DataReaderQos>(p.subscriber,
+                                            &fdds::Subscriber::get_datareader_qos_from_profile,
+                                            topic, qos_class, "reader", impl_->profile);
   if (p.link_active) qos.data_sharing().off();
   fdds::DataReaderListener* listener = nullptr;
   fdds::StatusMask mask = fdds::StatusMask::none();

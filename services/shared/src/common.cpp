@@ -50,16 +50,25 @@ std::uint64_t now_ns() {
                                         .count());
 }
 
+void to_msg(const Eigen::Isometry3d& T, msg::Pose& out) {
+  to_msg(Eigen::Vector3d(T.translation()), out.position_m());
+  const Eigen::Quaterniond q(T.rotation());
+  auto& o = out.orientation();
+  o.x(q.x());
+  o.y(q.y());
+  o.z(q.z());
+  o.w(q.w());
+}
+
+void to_msg(const Eigen::Vector3d& v, msg::Vector3& out) {
+  out.x(v.x());
+  out.y(v.y());
+  out.z(v.z());
+}
+
 msg::Pose to_msg(const Eigen::Isometry3d& T) {
   msg::Pose pose;
-  pose.position_m(to_msg(Eigen::Vector3d(T.translation())));
-  const Eigen::Quaterniond q(T.rotation());
-  msg::Quaternion mq;
-  mq.x(q.x());
-  mq.y(q.y());
-  mq.z(q.z());
-  mq.w(q.w());
-  pose.orientation(mq);
+  to_msg(T, pose);
   return pose;
 }
 
@@ -75,9 +84,7 @@ Eigen::Isometry3d from_msg(const msg::Pose& pose) {
 
 msg::Vector3 to_msg(const Eigen::Vector3d& v) {
   msg::Vector3 m;
-  m.x(v.x());
-  m.y(v.y());
-  m.z(v.z());
+  to_msg(v, m);
   return m;
 }
 

@@ -9,8 +9,10 @@
 #include <CLI/CLI.hpp>
 #include <Eigen/Geometry>
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 namespace vdr::service {
 
@@ -35,6 +37,22 @@ int parse_command_line(CLI::App& app, int argc, char** argv);
 
 // System clock, ns since the Unix epoch (the stage stamps of msg::Header).
 std::uint64_t now_ns();
+
+// In place: every field of `out` is assigned, nothing is allocated, no
+// temporary of a generated type is made. The value-returning forms are for
+// code off the per-sample path.
+void to_msg(const Eigen::Isometry3d& T, msg::Pose& out);
+void to_msg(const Eigen::Vector3d& v, msg::Vector3& out);
+// A bounded IDL string (msg::Name, string<N>) from any text, without a
+// temporary std::string; text longer than the bound is cut at the bound.
+template <std::size_t N>
+void assign_name(eprosima::fastrtps::fixed_string<N>& out, std::string_view text) {
+  char buffer[N + 1];
+  const std::size_t n = text.size() < N ? text.size() : N;
+  text.copy(buffer, n);
+  buffer[n] = '\0';
+  out = static_cast<const char*>(buffer);
+}
 
 msg::Pose to_msg(const Eigen::Isometry3d& T);
 Eigen::Isometry3d from_msg(const msg::Pose& pose);
