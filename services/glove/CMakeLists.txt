@@ -4,6 +4,10 @@ add_library(vdr_glove_conversions STATIC conversions.cpp)
 target_include_directories(vdr_glove_conversions PUBLIC ${VDR_SOURCE_DIR}/services)
 target_link_libraries(vdr_glove_conversions PUBLIC vdr_service vdr_glove)
 
+# The service as a library (run()), for its process and for vdr-compose.
+add_library(vdr_glove_service STATIC service.cpp)
+target_link_libraries(vdr_glove_service PUBLIC vdr_glove_conversions)
+
 add_executable(svc_glove main.cpp)
 set_target_properties(svc_glove PROPERTIES OUTPUT_NAME vdr-glove)
-target_link_libraries(svc_glove PRIVATE vdr_glove_conversions)
+target_link_libraries(svc_glove PRIVATE vdr_glove_service)

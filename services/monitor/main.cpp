@@ -260,8 +260,9 @@ int main(int argc, char** argv) {
           monitor.record(dds::topics::kContactSet, s.source_id().to_string(), s.header(),
                          s.header().stages().collision_ns(), 2, i);
         });
-    dds::Reader<msg::ContactForces> forces(participant, dds::topics::kContactForces, stream,
-                                           [&](const msg::ContactForces& s, const SampleInfo& i) {
+    dds::Reader<msg::ContactForces> forces(
+        participant, dds::topics::kContactForces, stream,
+        [&](const msg::ContactForces& s, const SampleInfo& i) {
           monitor.record(dds::topics::kContactForces, s.source_id().to_string(), s.header(),
                          s.header().stages().force_ns(), 3, i);
           std::ostringstream f;

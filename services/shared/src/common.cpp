@@ -91,7 +91,13 @@ msg::Vector3 to_msg(const Eigen::Vector3d& v) {
 Eigen::Vector3d from_msg(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
 
 void log(const std::string& program, const std::string& message) {
-  std::cerr << "[" << program << "] " << message << std::endl;
+  // One write per line: services composed into one process (vdr-compose)
+  // log from several threads, and their lines must not interleave.
+  std::string line;
+  line.reserve(program.size() + message.size() + 4);
+  line.append("[").append(program).append("] ").append(message).append("\n");
+  std::cerr.write(line.data(), static_cast<std::streamsize>(line.size()));
+  std::cerr.flush();
 }
 
 }  // namespace vdr::service

@@ -8,11 +8,13 @@ vdr_add_unit_test(grasp_scenario_geometry_test SOURCES scenario_geometry_test.cp
 
 vdr_add_unit_test(grasp_pipeline_test SOURCES grasp_pipeline_test.cpp
                   LIBS vdr_test_support vdr_dds vdr_launcher vdr_glove Eigen3::Eigen LABEL integration)
-# One DDS domain per test case: VDR_TEST_DOMAIN, + 1, + 2 (171..173).
+# One DDS domain per test case: VDR_TEST_DOMAIN, + 1, + 2 (171..173), and the
+# composed run's.
 target_compile_definitions(grasp_pipeline_test PRIVATE VDR_TEST_DOMAIN=171
+  VDR_TEST_DOMAIN_COMPOSED=100
   VDR_LAUNCH="$<TARGET_FILE:vdr_launch>" VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(grasp_pipeline_test vdr_launch svc_glove svc_kinematics svc_collision svc_force
-                 svc_grasp)
+                 svc_grasp svc_compose)
 
 # How the grasp pose of the scenarios was found (run by hand, not a test):
 # build/<dir>/bin/grasp_pose_design prints the wrist pose and the closed joints.

@@ -89,7 +89,12 @@ struct Variant {
   std::string scenario;      // file under deploy/glove/
   std::optional<double> mu;  // friction for force (a config in the test's folder) and grasp
   int domain{0};
+  // Kinematics, collision, force and grasp in one vdr-compose process (the
+  // deployment service "stages"), instead of one process each.
+  bool composed{false};
 };
+
+constexpr const char* kComposedService = "stages";
 
 // The demo deployment with the variant's scenario and friction, written to
 // `path`. The glove is neither critical nor the end of the deployment: the
@@ -130,6 +135,33 @@ void write_deployment(const Variant& v, const std::string& dir, const std::strin
     }
   }
   EXPECT_EQ(names, (std::set<std::string>{"glove", "kinematics", "collision", "force", "grasp"}));
+  if (v.composed) {
+    // One service whose program hosts the four stages, each with the
+    // arguments it has in the deployment: "grasp ARGS + force ARGS + ...".
+    launcher::ServiceSpec stages;
+    std::vector<launcher::ServiceSpec> rest;
+    for (auto& s : spec.services) {
+      if (s.name == "glove") {
+        rest.push_back(s);
+        continue;
+      }
+      if (stages.name.empty()) {
+        stages = s;
+        stages.name = kComposedService;
+        stages.program.text = "vdr-compose";
+        stages.args.clear();
+        // The launcher's --domain would reach the last stage only; every stage
+        // takes the domain from $VDR_DOMAIN, which the launcher sets.
+        stages.pass_domain = false;
+      } else {
+        stages.args.push_back({"+", ""});
+      }
+      stages.args.push_back({s.name, ""});
+      stages.args.insert(stages.args.end(), s.args.begin(), s.args.end());
+    }
+    rest.insert(rest.begin(), stages);
+    spec.services = rest;
+  }
   std::ofstream f(path);
   f << "name: " << spec.name << "-test\ndomain: " << v.domain << "\nservices:\n";
   for (const auto& s : spec.services) {
@@ -138,6 +170,7 @@ void write_deployment(const Variant& v, const std::string& dir, const std::strin
     f << "]\n    critical: " << (s.critical ? "true" : "false")
       << "\n    exit_ends_deployment: " << (s.exit_ends_deployment ? "true" : "false") << "\n";
     if (s.segment) f << "    segment: " << launcher::to_string(*s.segment) << "\n";
+    if (!s.pass_domain) f << "    pass_domain: false\n";
   }
 }
 
@@ -170,6 +203,7 @@ struct RunResult {
   }
 
   std::string dir;
+  bool composed{false};
   std::uint64_t published{0};  // glove samples, from the glove's summary
   std::uint64_t skipped{0};    // glove ticks skipped (late by more than a period)
   std::uint64_t ticks{0};      // the scenario's ticks at 100 Hz: duration * 100 + 1
@@ -182,8 +216,10 @@ struct RunResult {
   std::vector<msg::GraspEvent> events;
   std::vector<msg::ObjectState> objects;
 
+  // The log of the process that ran `service` (composed: the stages share one).
   std::string log(const std::string& service) const {
-    return read_file(dir + "/run/" + service + ".log");
+    const std::string process = composed && service != "glove" ? kComposedService : service;
+    return read_file(dir + "/run/" + process + ".log");
   }
 };
 
@@ -192,6 +228,7 @@ struct RunResult {
 void run_variant(const Variant& v, RunResult& out) {
   const auto shm_before = test::fastdds_shm_entries();
   out.dir = test::make_temp_dir("vdr-grasp-test");
+  out.composed = v.composed;
   const std::string deployment = out.dir + "/grasp.yaml";
   write_deployment(v, out.dir, deployment);
 
@@ -307,7 +344,8 @@ void run_variant(const Variant& v, RunResult& out) {
   }
   // Every service ended cleanly (its summary line) and left nothing in /dev/shm.
   for (const std::string s : {"glove", "kinematics", "collision", "force", "grasp"}) {
-    EXPECT_NE(out.log(s).find("summary:"), std::string::npos) << s << ":\n" << out.log(s);
+    EXPECT_NE(out.log(s).find("[vdr-" + s + "] summary:"), std::string::npos) << s << ":\n"
+                                                                              << out.log(s);
   }
   EXPECT_EQ(test::fastdds_shm_entries(), shm_before);
 }
@@ -516,11 +554,26 @@ void expect_collision_uses_the_held_pose(const RunResult& r, std::uint64_t from_
 
 // --- The runs --------------------------------------------------------------
 
+// The grasp, carry and put-down of scenario_cylinder.yaml, exactly.
+void expect_grasp_carry_and_put_down(const RunResult& r);
+
 TEST(GraspPipeline, CylinderIsGraspedCarriedAndPutDownWithThreeFingertips) {
   RunResult r;
   run_variant({"scenario_cylinder.yaml", std::nullopt, VDR_TEST_DOMAIN}, r);
+  expect_grasp_carry_and_put_down(r);
+}
+
+// The same run with the four stages in one vdr-compose process: the same
+// topics, the same outcome, every sample, through intraprocess delivery.
+TEST(GraspPipeline, ComposedStagesGraspCarryAndPutDownTheSame) {
+  RunResult r;
+  run_variant({"scenario_cylinder.yaml", std::nullopt, VDR_TEST_DOMAIN_COMPOSED, true}, r);
+  expect_grasp_carry_and_put_down(r);
+}
+
+void expect_grasp_carry_and_put_down(const RunResult& r) {
   SCOPED_TRACE("logs in " + r.dir);
-  ASSERT_FALSE(HasFatalFailure());
+  ASSERT_FALSE(::testing::Test::HasFatalFailure());
   ASSERT_NO_FATAL_FAILURE(expect_every_stage_complete(r));
   std::cout << "events:\n";
   print_event_log(r);

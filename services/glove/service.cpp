@@ -1,0 +1,384 @@
+// vdr-glove: reads a glove source (recorded replay, scripted scenario, live
+// UDP, closed-loop operator model) and publishes HandCommand at a fixed rate
+// on absolute deadlines. The operator model perceives the ContactForces and
+// GraspStatus this participant receives (across the space link, when the
+// virtual environment runs in the other segment).
+
+#include "conversions.hpp"
+
+#include <vdr/dds/shutdown.hpp>
+#include <vdr/dds/topics.hpp>
+#include <vdr/glove/error.hpp>
+#include <vdr/glove/operator_source.hpp>
+#include <vdr/glove/replay_source.hpp>
+#include <vdr/glove/scenario_source.hpp>
+#include <vdr/glove/udp_source.hpp>
+#include <vdr/service/common.hpp>
+
+#include <vdr_idl/force.h>
+#include <vdr_idl/grasp.h>
+
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <vector>
+
+namespace {
+constexpr const char* kProgram = "vdr-glove";
+
+struct Options {
+  std::string source;
+  std::string scenario;
+  std::string operator_file;
+  std::string recording;
+  std::string calibration;
+  std::string mapping;
+  std::string udp_address{"127.0.0.1"};
+  int udp_port{9870};
+  double rate_hz{100.0};
+  double duration_s{0.0};
+  double time_scale{1.0};
+  int wait_readers{0};
+  double wait_timeout_s{10.0};
+  double report_period_s{1.0};
+  double linger_s{2.0};
+};
+
+std::unique_ptr<vdr::glove::Source> make_source(const Options& o) {
+  using namespace vdr::glove;
+  if (o.source == "scenario") {
+    if (o.scenario.empty()) throw GloveError("--source scenario needs --scenario FILE");
+    return std::make_unique<ScenarioSource>(ScenarioSource::from_yaml_file(o.scenario));
+  }
+  if (o.source == "operator") {
+    if (o.operator_file.empty()) throw GloveError("--source operator needs --operator FILE");
+    return std::make_unique<OperatorSource>(OperatorSource::from_yaml_file(o.operator_file));
+  }
+  if (o.calibration.empty() || o.mapping.empty()) {
+    throw GloveError("--source " + o.source + " needs --calibration FILE and --mapping FILE");
+  }
+  GloveModel model(Calibration::from_yaml_file(o.calibration), Mapping::from_yaml_file(o.mapping));
+  if (o.source == "replay") {
+    if (o.recording.empty()) throw GloveError("--source replay needs --recording FILE");
+    return std::make_unique<ReplaySource>(
+        ReplaySource::from_csv_file(o.recording, std::move(model)));
+  }
+  UdpOptions udp;
+  udp.address = o.udp_address;
+  udp.port = static_cast<std::uint16_t>(o.udp_port);
+  return std::make_unique<UdpSource>(std::move(model), udp);
+}
+
+timespec add_ns(timespec t, std::int64_t ns) {
+  t.tv_sec += static_cast<time_t>(ns / 1'000'000'000LL);
+  t.tv_nsec += static_cast<long>(ns % 1'000'000'000LL);
+  if (t.tv_nsec >= 1'000'000'000L) {
+    t.tv_nsec -= 1'000'000'000L;
+    ++t.tv_sec;
+  }
+  return t;
+}
+
+std::int64_t diff_ns(const timespec& a, const timespec& b) {
+  return (static_cast<std::int64_t>(a.tv_sec) - b.tv_sec) * 1'000'000'000LL +
+         (a.tv_nsec - b.tv_nsec);
+}
+
+std::int64_t monotonic_ns() {
+  timespec now{};
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000LL + now.tv_nsec;
+}
+
+// Feedback for the operator model, filled by the readers' callbacks (the
+// middleware's threads) and drained by the publishing loop, which alone uses
+// the model. Times are on the source clock: s since the first tick.
+class PerceptionInbox {
+ public:
+  // Before start(), nothing is perceived: no command has been sent yet.
+  void start(std::int64_t start_monotonic_ns, std::uint64_t start_system_ns) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    start_monotonic_ns_ = start_monotonic_ns;
+    start_system_ns_ = start_system_ns;
+    started_ = true;
+  }
+  // `source_stamp_ns`: the header's stamp of the glove sample the feedback derives from.
+  void add(std::uint64_t source_stamp_ns, std::optional<double> force_n,
+           std::optional<bool> attached) {
+    const std::int64_t arrival_ns = monotonic_ns();
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!started_) return;
+    vdr::glove::Perception p;
+    p.arrival_s = static_cast<double>(arrival_ns - start_monotonic_ns_) * 1e-9;
+    p.command_time_s =
+        static_cast<double>(static_cast<std::int64_t>(source_stamp_ns - start_system_ns_)) * 1e-9;
+    p.fingertip_force_n = force_n;
+    p.attached = attached;
+    pending_.push_back(p);
+    if (delays_s_.size() < kMaxDelays) delays_s_.push_back(p.arrival_s - p.command_time_s);
+  }
+  // Median of arrival - command time over the feedback so far: the round trip
+  // the operator lives with (link both ways plus the stages), s; NaN if none.
+  double median_delay_s() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (delays_s_.empty()) return std::numeric_limits<double>::quiet_NaN();
+    auto mid = delays_s_.begin() + static_cast<std::ptrdiff_t>(delays_s_.size() / 2);
+    std::nth_element(delays_s_.begin(), mid, delays_s_.end());
+    return *mid;
+  }
+  void drain_into(vdr::glove::OperatorSource& model) {
+    std::vector<vdr::glove::Perception> batch;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      batch.swap(pending_);
+    }
+    for (const auto& p : batch) model.perceive(p);
+  }
+
+ private:
+  std::mutex mutex_;                    // guards every member below
+  bool started_{false};                 // set once by start(); feedback before it is dropped
+  std::int64_t start_monotonic_ns_{0};  // CLOCK_MONOTONIC at source time 0
+  std::uint64_t start_system_ns_{0};    // system clock at source time 0 (the first tick's stamp)
+  std::vector<vdr::glove::Perception> pending_;  // not yet handed to the model, arrival order
+  static constexpr std::size_t kMaxDelays = 1'000'000;
+  std::vector<double> delays_s_;  // arrival - command time of each perception, s; <= kMaxDelays
+};
+}  // namespace
+
+namespace vdr::glove_service {
+
+// The whole service; main.cpp calls it, and vdr-compose runs it in a thread
+// beside others (docs/performance.md, "Composition").
+int run(int argc, char** argv) {
+  using namespace vdr;
+  CLI::App app{
+      "Glove service: reads a glove source and publishes HandCommand (wrist pose and "
+      "joint targets) at a fixed rate.",
+      kProgram};
+  Options o;
+  service::DdsOptions dds_options;
+  app.add_option("--source", o.source, "scenario | replay | udp | operator")
+      ->required()
+      ->check(CLI::IsMember({"scenario", "replay", "udp", "operator"}));
+  app.add_option("--scenario", o.scenario, "Scenario file (YAML), for --source scenario")
+      ->check(CLI::ExistingFile);
+  app.add_option("--operator", o.operator_file,
+                 "Operator model parameters (YAML, docs/operator_model.md), for --source operator")
+      ->check(CLI::ExistingFile);
+  app.add_option("--recording", o.recording, "Recorded glove CSV, for --source replay")
+      ->check(CLI::ExistingFile);
+  app.add_option("--calibration", o.calibration, "Per-sensor calibration (YAML), replay and udp")
+      ->check(CLI::ExistingFile);
+  app.add_option("--mapping", o.mapping, "Channel-to-joint mapping (YAML), replay and udp")
+      ->check(CLI::ExistingFile);
+  app.add_option("--udp-address", o.udp_address, "Address to bind, for --source udp")
+      ->capture_default_str();
+  app.add_option("--udp-port", o.udp_port, "UDP port, for --source udp (0: any free port)")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  app.add_option("--rate", o.rate_hz, "Publish rate, Hz (the paper's t = 0.01 s is 100 Hz)")
+      ->check(CLI::Range(1.0, 5000.0))
+      ->capture_default_str();
+  app.add_option("--duration", o.duration_s,
+                 "Stop after this many seconds (0: the end of a scenario or recording; a live "
+                 "source runs until SIGINT/SIGTERM)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--time-scale", o.time_scale,
+                 "Play a scenario or recording this many times slower (2: half speed), e.g. to "
+                 "hold a grasp at a high rate for a long run; not for live or closed-loop sources")
+      ->check(CLI::Range(0.01, 1000.0))
+      ->capture_default_str();
+  app.add_option("--wait-readers", o.wait_readers,
+                 "Before the first sample, wait until this many readers match HandCommand (and, "
+                 "for --source operator, until ContactForces and GraspStatus have a writer)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--wait-timeout", o.wait_timeout_s, "Seconds to wait for --wait-readers")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--report-period", o.report_period_s, "Seconds between status lines (0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--linger", o.linger_s,
+                 "At the end, seconds to wait for readers to acknowledge (reliable QoS)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  service::add_dds_options(app, dds_options, "glove");
+  if (const int code = service::parse_command_line(app, argc, argv); code >= 0) return code;
+
+  dds::install_shutdown_handlers();
+  try {
+    auto source = make_source(o);
+    auto* const operator_model = dynamic_cast<glove::OperatorSource*>(source.get());
+    // The operator's length is known only once it has finished: read it every tick.
+    if (o.time_scale != 1.0 && o.source != "scenario" && o.source != "replay") {
+      throw glove::GloveError("--time-scale applies to --source scenario or replay, not " +
+                              o.source);
+    }
+    const auto duration_s = [&] {
+      return o.duration_s > 0 ? o.duration_s : source->duration_s() * o.time_scale;
+    };
+    service::log(kProgram, source->describe());
+
+    dds::Participant participant(dds_options.participant_config(kProgram));
+    dds::Writer<msg::HandCommand> writer(participant, dds::topics::kHandCommand,
+                                         dds_options.stream_class());
+    PerceptionInbox inbox;
+    std::unique_ptr<dds::Reader<msg::ContactForces>> forces_reader;
+    std::unique_ptr<dds::Reader<msg::GraspStatus>> status_reader;
+    if (operator_model) {
+      const glove::OperatorConfig& config = operator_model->config();
+      forces_reader = std::make_unique<dds::Reader<msg::ContactForces>>(
+          participant, dds::topics::kContactForces, dds_options.stream_class(),
+          [&inbox, &config](const msg::ContactForces& s, const dds::SampleInfo&) {
+            inbox.add(s.header().source_stamp_ns(),
+                      glove_service::fingertip_force_n(s, config.object, config.fingertip_links),
+                      std::nullopt);
+          });
+      status_reader = std::make_unique<dds::Reader<msg::GraspStatus>>(
+          participant, dds::topics::kGraspStatus, dds_options.stream_class(),
+          [&inbox, &config](const msg::GraspStatus& s, const dds::SampleInfo&) {
+            if (s.object() != config.object) return;
+            inbox.add(s.header().source_stamp_ns(), std::nullopt, s.attached());
+          });
+    }
+    const auto wait_timeout = std::chrono::milliseconds(static_cast<long>(o.wait_timeout_s * 1000));
+    if (o.wait_readers > 0 && !writer.wait_for_readers(o.wait_readers, wait_timeout)) {
+      service::log(kProgram, "error: " + std::to_string(writer.stats().matched_readers) + " of " +
+                                 std::to_string(o.wait_readers) +
+                                 " readers matched HandCommand within " +
+                                 std::to_string(o.wait_timeout_s) + " s");
+      return 1;
+    }
+    // The operator closes its loop through the force and grasp stages: do not
+    // start before their feedback can arrive.
+    if (operator_model && o.wait_readers > 0) {
+      const bool forces_up = forces_reader->wait_for_writers(1, wait_timeout);
+      const bool status_up = forces_up && status_reader->wait_for_writers(1, wait_timeout);
+      if (!status_up) {
+        service::log(kProgram,
+                     std::string("error: no ") +
+                         (forces_up ? dds::topics::kGraspStatus : dds::topics::kContactForces) +
+                         " writer matched within " + std::to_string(o.wait_timeout_s) +
+                         " s: the operator would perceive nothing");
+        return 1;
+      }
+    }
+    {
+      std::ostringstream line;
+      line << "publishing " << dds::topics::kHandCommand << " at " << o.rate_hz << " Hz on domain "
+           << participant.domain_id();
+      service::log(kProgram, line.str());
+    }
+
+    // Absolute deadlines: tick k is due at start + k * period, so the period
+    // never drifts. A tick that is late by more than a period is skipped, not
+    // made up in a burst.
+    const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / o.rate_hz));
+    timespec start{};
+    clock_gettime(CLOCK_MONOTONIC, &start);
+    // Source stamps are the ticks' nominal times on the system clock, so the
+    // force stage sees exact steps of 1/rate whatever the scheduling jitter.
+    const std::uint64_t start_system_ns = service::now_ns();
+    inbox.start(static_cast<std::int64_t>(start.tv_sec) * 1'000'000'000LL + start.tv_nsec,
+                start_system_ns);
+    const double period_s = static_cast<double>(period_ns) * 1e-9;
+    // Index of the last tick within the source, whose time is <= its duration.
+    const auto last_tick = [&] {
+      const double d = duration_s();
+      return std::isfinite(d) ? static_cast<std::int64_t>(std::floor((d + 1e-9) / period_s))
+                              : std::numeric_limits<std::int64_t>::max() - 1;
+    };
+    msg::HandCommand command;
+    std::uint64_t sequence = 0, skipped = 0, no_sample = 0;
+    std::int64_t tick = 0;
+    auto last_report = std::chrono::steady_clock::now();
+    std::uint64_t published_at_report = 0;
+    std::size_t phases_logged = 0;
+    const auto log_phases = [&] {
+      if (!operator_model) return;
+      const auto& history = operator_model->history();
+      for (; phases_logged < history.size(); ++phases_logged) {
+        const auto& change = history[phases_logged];
+        std::ostringstream line;
+        line << std::fixed << std::setprecision(3) << "operator t=" << change.time_s
+             << " s: " << glove::to_string(change.phase) << " (" << change.reason << ")";
+        service::log(kProgram, line.str());
+      }
+    };
+    for (;;) {
+      const double t_s = static_cast<double>(tick) * period_s;
+      if (tick > last_tick()) break;
+      const timespec due = add_ns(start, tick * period_ns);
+      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &due, nullptr) == EINTR) {
+        if (dds::shutdown_requested()) break;
+      }
+      if (dds::shutdown_requested()) break;
+      if (operator_model) inbox.drain_into(*operator_model);
+      if (auto sample = source->sample_at(t_s / o.time_scale)) {
+        glove_service::to_hand_command(
+            *sample, dds_options.source_id, ++sequence,
+            start_system_ns + static_cast<std::uint64_t>(tick * period_ns), service::now_ns(),
+            command);
+        writer.write(command);
+      } else {
+        ++no_sample;
+      }
+      log_phases();
+      timespec now{};
+      clock_gettime(CLOCK_MONOTONIC, &now);
+      const std::int64_t next = diff_ns(now, start) / period_ns + 1;
+      // Ticks that were due while this one was late; those past the end of
+      // the source were never due, so they are not counted.
+      skipped += static_cast<std::uint64_t>(
+          std::max<std::int64_t>(0, std::min(next, last_tick() + 1) - tick - 1));
+      tick = std::max(tick + 1, next);
+
+      const auto wall = std::chrono::steady_clock::now();
+      const std::chrono::duration<double> since = wall - last_report;
+      if (o.report_period_s > 0 && since.count() >= o.report_period_s) {
+        std::ostringstream line;
+        line << std::fixed << std::setprecision(1) << "t=" << t_s << " s, seq " << sequence << ", "
+             << static_cast<double>(sequence - published_at_report) / since.count()
+             << " Hz, readers " << writer.stats().matched_readers << ", rejected "
+             << source->rejects().to_string();
+        service::log(kProgram, line.str());
+        last_report = wall;
+        published_at_report = sequence;
+      }
+    }
+    if (o.linger_s > 0) {
+      writer.wait_for_acknowledgments(
+          std::chrono::milliseconds(static_cast<long>(o.linger_s * 1000)));
+    }
+    log_phases();
+    std::ostringstream line;
+    line << "summary: published=" << sequence << " skipped_ticks=" << skipped
+         << " without_sample=" << no_sample << " rejected=" << source->rejects().total() << " ("
+         << source->rejects().to_string() << ")";
+    if (operator_model) {
+      double lift_s = std::numeric_limits<double>::quiet_NaN();
+      for (const auto& change : operator_model->history()) {
+        if (change.phase == glove::OperatorPhase::kLift) lift_s = change.time_s;
+      }
+      line << " operator=" << glove::to_string(operator_model->outcome())
+           << " stop_closure=" << operator_model->stop_closure()
+           << " feedback_delay_p50_s=" << inbox.median_delay_s() << " lift_s=" << lift_s
+           << " start_stamp_ns=" << start_system_ns;
+    }
+    service::log(kProgram, line.str());
+  } catch (const std::exception& e) {
+    service::log(kProgram, std::string("error: ") + e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace vdr::glove_service
