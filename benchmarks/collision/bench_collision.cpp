@@ -16,6 +16,12 @@
 #include <vdr/kinematics/forward_kinematics.hpp>
 #include <vdr/model/model.hpp>
 
+#include "collision/conversions.hpp"
+#include "kinematics/conversions.hpp"
+
+#include <vdr/dds/dds.hpp>
+#include <vdr/dds/topics.hpp>
+
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -176,11 +182,13 @@ void run_cycles(benchmark::State& state, collision::CollisionScene& scene,
   // that both modes report the same contacts whatever their iteration counts.
   double contacts = 0.0;
   double pairs = 0.0;
+  double cached = 0.0;
   for (const kinematics::Workspace& ws : workspaces) {
     scene.update(ws, poses);
     scene.find_contacts(set);
     contacts += static_cast<double>(set.contacts.size());
     pairs += static_cast<double>(scene.last_narrow_phase_pairs());
+    cached += static_cast<double>(scene.last_cached_pairs());
   }
   std::size_t i = 0;
   for (auto _ : state) {
@@ -192,6 +200,7 @@ void run_cycles(benchmark::State& state, collision::CollisionScene& scene,
   const auto n = static_cast<double>(workspaces.size());
   state.counters["contacts"] = contacts / n;
   state.counters["narrow_pairs"] = pairs / n;
+  state.counters["cached_pairs"] = cached / n;
   state.counters["elements"] = static_cast<double>(scene.num_elements());
   state.SetLabel(state.range(0) == 0 ? "broad phase" : "brute force");
 }
@@ -212,19 +221,23 @@ void BM_Mesh(benchmark::State& state) {
 // 99 objects on a 0.8 x 0.6 m table in a jittered 11 x 9 grid (fixed seed),
 // resting on it (0.1 mm into it), and the grasped cylinder, lying on the table
 // under the hand. The palm is at the origin; the table top at z = -0.0749.
-// /table:0 leaves the table out: the hand against the 100 objects only, no
-// support contacts.
-void BM_Scene100(benchmark::State& state) {
+// With `others` false: the cylinder alone (with or without the table).
+struct TableScene {
+  std::vector<collision::ObjectSpec> specs;
+  std::vector<Eigen::Isometry3d> poses;
+};
+TableScene table_scene(bool others, bool table) {
   Fixture& f = fixture();
   const double top_z = -0.075 + 0.0001;
-  std::vector<collision::ObjectSpec> specs = {{"cylinder", &f.cylinder}};
-  std::vector<Eigen::Isometry3d> poses = {cylinder_pose()};
+  TableScene scene;
+  scene.specs = {{"cylinder", &f.cylinder}};
+  scene.poses = {cylinder_pose()};
   const model::Model* kinds[] = {&f.sphere, &f.box, &f.cylinder, &f.mesh_sphere};
   const double rest_height[] = {0.010, 0.025, 0.06, 0.012};
   std::mt19937 rng(100);
   std::uniform_real_distribution<double> jitter(-0.01, 0.01);
   std::uniform_real_distribution<double> yaw(0.0, 2.0 * kPi);
-  for (int i = 0; specs.size() < 100; ++i) {
+  for (int i = 0; others && scene.specs.size() < 100; ++i) {
     const int row = i / 11;
     const int column = i % 11;
     const Eigen::Vector3d at(-0.3 + 0.06 * column + jitter(rng), -0.27 + 0.06 * row + jitter(rng),
@@ -236,17 +249,75 @@ void BM_Scene100(benchmark::State& state) {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.linear() = Eigen::AngleAxisd(yaw(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
     T.translation() = at + Eigen::Vector3d(0.0, 0.0, top_z + rest_height[kind] - 0.0001);
-    specs.push_back({"object_" + std::to_string(i), kinds[kind]});
-    poses.push_back(T);
+    scene.specs.push_back({"object_" + std::to_string(i), kinds[kind]});
+    scene.poses.push_back(T);
   }
-  if (state.range(1) == 1) {
-    specs.push_back({"table", &f.table, collision::ObjectRole::kSupport});
+  if (table) {
+    scene.specs.push_back({"table", &f.table, collision::ObjectRole::kSupport});
     Eigen::Isometry3d T_table = Eigen::Isometry3d::Identity();
     T_table.translation() = Eigen::Vector3d(0.105, 0.0, top_z);
-    poses.push_back(T_table);
+    scene.poses.push_back(T_table);
   }
-  collision::CollisionScene scene(f.hand, specs, options(state));
-  run_cycles(state, scene, poses);
+  return scene;
+}
+
+// /table:0 leaves the table out: the hand against the 100 objects only, no
+// support contacts. Object-support pairs whose elements did not move reuse
+// their last result (cached_pairs).
+void BM_Scene100(benchmark::State& state) {
+  const TableScene t = table_scene(true, state.range(1) == 1);
+  collision::CollisionScene scene(fixture().hand, t.specs, options(state));
+  run_cycles(state, scene, t.poses);
+}
+
+// The collision service's whole cycle, as vdr-collision runs it, from the
+// HandState received to the ContactSet written: link poses read from the
+// message, update(), find_contacts(), the conversion filled in place, and the
+// DDS write (serialization into the writer's history; a stream writer of the
+// project's profiles, no reader matched, so no socket time is counted).
+// /objects:1 is the section 7.2 scene (the cylinder on the table),
+// /objects:100 the same with 99 more objects resting on the table; the ratio
+// of the two is the cost of a cluttered table.
+void BM_ServiceCycle(benchmark::State& state) {
+  Fixture& f = fixture();
+  const TableScene t = table_scene(state.range(0) == 100, true);
+  collision::CollisionScene scene(f.hand, t.specs);
+  collision_service::HandStateReader reader(f.hand);
+  const std::vector<bool> clamped(static_cast<std::size_t>(f.hand.num_positions()), false);
+  std::vector<msg::HandState> states(f.workspaces.size());
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    kinematics_service::to_hand_state(f.hand, f.workspaces[i], clamped, states[i]);
+  }
+  kinematics::Workspace ws(f.hand);
+  collision::ContactSet set;
+  msg::ContactSet out;
+  collision_service::ContactSetFiller filler;
+  msg::Header header;
+  const std::string source = "collision";
+  dds::ParticipantConfig config;
+  config.domain_id = 106;  // clear of the tests' domains
+  config.name = "bench-collision";
+  dds::Participant participant(config);
+  dds::Writer<msg::ContactSet> writer(participant, dds::topics::kContactSet,
+                                      dds::QosClass::kStream);
+  double bytes = 0.0, contacts = 0.0;
+  std::size_t i = 0, cycles = 0;
+  for (auto _ : state) {
+    if (auto error = reader.read(states[i], ws)) {
+      state.SkipWithError(error->c_str());
+      break;
+    }
+    scene.update(ws, t.poses);
+    scene.find_contacts(set);
+    filler.fill(set, t.poses, source, header, out);
+    writer.write(out);
+    ++cycles;
+    i = (i + 1) % states.size();
+  }
+  bytes = static_cast<double>(msg::ContactSet::getCdrSerializedSize(out));
+  contacts = static_cast<double>(out.contacts().size()) * static_cast<double>(cycles);
+  state.counters["contacts"] = cycles ? contacts / static_cast<double>(cycles) : 0.0;
+  state.counters["bytes"] = bytes;  // of the last message
 }
 
 BENCHMARK(BM_Cylinder)->ArgName("brute")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
@@ -260,5 +331,7 @@ BENCHMARK(BM_Scene100)
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
+
+BENCHMARK(BM_ServiceCycle)->ArgName("objects")->Arg(1)->Arg(100)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

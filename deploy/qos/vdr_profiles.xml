@@ -49,6 +49,7 @@
         <deadline><period><nanosec>20000000</nanosec></period></deadline>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="stream.reader">
       <topic>
@@ -60,6 +61,7 @@
         <deadline><period><nanosec>20000000</nanosec></period></deadline>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
 
     <!-- state: the object's parent frame and pose. Reliable, a late joiner gets the current
@@ -78,6 +80,7 @@
       <times>
         <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="state.reader">
       <topic>
@@ -89,6 +92,7 @@
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
 
     <!-- event: every grasp transition, none lost, late joiners get the history. -->
@@ -109,6 +113,7 @@
       <times>
         <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="event.reader">
       <topic>
@@ -124,6 +129,7 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
 
     <!-- lockstep: every stream sample delivered, in order, to readers that joined late too.
@@ -132,10 +138,10 @@
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>100000</max_samples>
+          <max_samples>4000</max_samples>
           <max_instances>4</max_instances>
-          <max_samples_per_instance>25000</max_samples_per_instance>
-          <allocated_samples>256</allocated_samples>
+          <max_samples_per_instance>1000</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -149,15 +155,16 @@
       <times>
         <heartbeatPeriod><nanosec>50000000</nanosec></heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="lockstep.reader">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>100000</max_samples>
+          <max_samples>4000</max_samples>
           <max_instances>4</max_instances>
-          <max_samples_per_instance>25000</max_samples_per_instance>
-          <allocated_samples>256</allocated_samples>
+          <max_samples_per_instance>1000</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -165,6 +172,7 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
 
     <!-- monitor: tools that watch any topic. Best effort and volatile with no deadline, so it
@@ -178,6 +186,7 @@
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
     <!-- ==================================================================================
          Link tiers (docs/qos.md, "Crossing the space link"). A participant on a space link
@@ -200,6 +209,7 @@
         <deadline><period><nanosec>50000000</nanosec></period></deadline>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
     <!-- Commands: a HandCommand older than the latest arrival + 50 ms is stale and dropped
          (lifespan at the reader, against the glove's source stamp) rather than acted on late. -->
@@ -214,6 +224,7 @@
         <lifespan><duration><nanosec>350000000</nanosec></duration></lifespan>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
     <!-- State: every update of the object reaches the other side. History holds
          rate x (round trip + heartbeat) x 1.5 = 100 Hz x (0.60 + 0.1) s x 1.5 = 110
@@ -237,6 +248,7 @@
       <times>
         <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="state.geo.reader">
       <topic>
@@ -253,6 +265,7 @@
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
     <!-- iss: latest one-way arrival 0.60 s, round trip 1.20 s. -->
     <!-- Stream readers: the deadline tolerates the tier's jitter (20 ms + 2 x 1.5 x jitter). -->
@@ -266,6 +279,7 @@
         <deadline><period><nanosec>170000000</nanosec></period></deadline>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
     <!-- Commands: a HandCommand older than the latest arrival + 50 ms is stale and dropped
          (lifespan at the reader, against the glove's source stamp) rather than acted on late. -->
@@ -280,6 +294,7 @@
         <lifespan><duration><nanosec>650000000</nanosec></duration></lifespan>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
     <!-- State: every update of the object reaches the other side. History holds
          rate x (round trip + heartbeat) x 1.5 = 100 Hz x (1.20 + 0.1) s x 1.5 = 200
@@ -303,6 +318,7 @@
       <times>
         <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="state.iss.reader">
       <topic>
@@ -319,6 +335,7 @@
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
     <!-- moon: latest one-way arrival 1.50 s, round trip 3.00 s. -->
     <!-- Stream readers: the deadline tolerates the tier's jitter (20 ms + 2 x 1.5 x jitter). -->
@@ -332,6 +349,7 @@
         <deadline><period><nanosec>80000000</nanosec></period></deadline>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
     <!-- Commands: a HandCommand older than the latest arrival + 50 ms is stale and dropped
          (lifespan at the reader, against the glove's source stamp) rather than acted on late. -->
@@ -346,6 +364,7 @@
         <lifespan><duration><sec>1</sec><nanosec>550000000</nanosec></duration></lifespan>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
     <!-- State: every update of the object reaches the other side. History holds
          rate x (round trip + heartbeat) x 1.5 = 100 Hz x (3.00 + 0.1) s x 1.5 = 500
@@ -369,6 +388,7 @@
       <times>
         <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="state.moon.reader">
       <topic>
@@ -385,6 +405,7 @@
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
     <!-- etsvii: latest one-way arrival 4.00 s, round trip 8.00 s. -->
     <!-- Stream readers: the deadline tolerates the tier's jitter (20 ms + 2 x 1.5 x jitter). -->
@@ -398,6 +419,7 @@
         <deadline><period><nanosec>320000000</nanosec></period></deadline>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
     <!-- Commands: a HandCommand older than the latest arrival + 50 ms is stale and dropped
          (lifespan at the reader, against the glove's source stamp) rather than acted on late. -->
@@ -412,6 +434,7 @@
         <lifespan><duration><sec>4</sec><nanosec>50000000</nanosec></duration></lifespan>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
     <!-- State: every update of the object reaches the other side. History holds
          rate x (round trip + heartbeat) x 1.5 = 100 Hz x (8.00 + 0.1) s x 1.5 = 1200
@@ -435,6 +458,7 @@
       <times>
         <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="state.etsvii.reader">
       <topic>
@@ -451,6 +475,7 @@
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
   </profiles>
 </dds>

@@ -31,9 +31,29 @@ class HandStateReader {
   std::vector<int> cached_index_;          // model link index of cached_names_[i], -1 if unknown
 };
 
-// `T_world_body[i]` is the pose of scene object i (graspable objects, then supports).
+// `T_world_body[i]` is the pose of scene object i (graspable objects, then
+// supports). Above msg::kMaxContacts, the first kMaxContacts contacts (hand
+// contacts are sorted first) are carried and `dropped_contacts` says how many
+// were not.
 void to_contact_set(const collision::ContactSet& contacts,
                     const std::vector<Eigen::Isometry3d>& T_world_body,
                     const std::string& source_id, const msg::Header& header, msg::ContactSet& out);
+
+// The same, for one outgoing message filled cycle after cycle (the service's):
+// an element whose contact and object pose are exactly those it was filled
+// from last time is left as it is, so that objects resting on a table cost a
+// comparison per cycle, not a conversion. `out` must be the message the
+// previous call filled (or a fresh one with a fresh filler).
+class ContactSetFiller {
+ public:
+  void fill(const collision::ContactSet& contacts,
+            const std::vector<Eigen::Isometry3d>& T_world_body, const std::string& source_id,
+            const msg::Header& header, msg::ContactSet& out);
+
+ private:
+  std::vector<collision::Contact> previous_;  // what element i was filled from
+  std::vector<Eigen::Isometry3d> previous_T_world_object_;
+  std::vector<bool> valid_;
+};
 
 }  // namespace vdr::collision_service

@@ -103,8 +103,9 @@ int run(int argc, char** argv) {
 
     msg::HandState state;
     msg::ContactSet out;
+    collision_service::ContactSetFiller filler;
     collision::ContactSet contacts;
-    std::uint64_t processed = 0, rejected = 0, with_contact = 0;
+    std::uint64_t processed = 0, rejected = 0, with_contact = 0, truncated = 0;
     auto handle = [&](const msg::HandState& s) {
       if (auto error = hand_reader.read(s, ws)) {
         ++rejected;
@@ -124,8 +125,16 @@ int run(int argc, char** argv) {
       }
       dut.update(ws, T_world_body);
       dut.find_contacts(contacts);
-      collision_service::to_contact_set(contacts, T_world_body, dds_options.source_id, s.header(),
-                                        out);
+      filler.fill(contacts, T_world_body, dds_options.source_id, s.header(), out);
+      if (out.dropped_contacts() > 0 && truncated++ % 1000 == 0) {
+        service::log(kProgram, "HandState " + std::to_string(s.header().sequence_number()) + ": " +
+                                   std::to_string(contacts.contacts.size()) +
+                                   " contacts, above the IDL bound of " +
+                                   std::to_string(msg::kMaxContacts) + "; " +
+                                   std::to_string(out.dropped_contacts()) +
+                                   " object-support contacts not carried (ContactSet."
+                                   "dropped_contacts; logged once per 1000 such cycles)");
+      }
       out.header().stages().collision_ns(service::now_ns());
       writer.write(out);
       ++processed;
@@ -138,7 +147,7 @@ int run(int argc, char** argv) {
     writer.wait_for_acknowledgments(std::chrono::seconds(2));
     std::ostringstream line;
     line << "summary: processed=" << processed << " rejected=" << rejected
-         << " with_contact=" << with_contact;
+         << " with_contact=" << with_contact << " truncated=" << truncated;
     service::log(kProgram, line.str());
   } catch (const std::exception& e) {
     service::log(kProgram, std::string("error: ") + e.what());

@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <string>
 #include <tuple>
+#include <unordered_map>
 #include <unordered_set>
 #include <utility>
 #include <vector>
@@ -70,6 +71,9 @@ struct Body {
   int owner{-1};                             // hand link index (on_hand) or object index
   ObjectRole role{ObjectRole::kGraspable};   // objects only
   std::unique_ptr<PlacedObject> fcl_object;  // never null; user data points to this Body
+  // Bumped by update() whenever the element's world pose changes (exactly):
+  // object-support results of unchanged pairs are reused (PairCache).
+  std::uint64_t pose_version{0};
 };
 
 // A contact of one pair of elements, before the deepest per (link, object) is kept.
@@ -81,6 +85,16 @@ struct Candidate {
   Eigen::Vector3d point_world_m{Eigen::Vector3d::Zero()};
   Eigen::Vector3d normal_world{Eigen::Vector3d::UnitZ()};
   DepthMethod method{DepthMethod::kAnalytic};
+};
+
+// The narrow-phase result of one object-support pair of elements, valid while
+// neither element moved: objects resting on a table are not recomputed every
+// cycle (100 resting objects would otherwise cost ~70 times one object).
+struct CachedPair {
+  std::uint64_t link_version{0};
+  std::uint64_t object_version{0};
+  bool has_contact{false};
+  Candidate candidate;
 };
 
 bool is_mesh(const Body& body) { return body.shape.kind() == Kind::kMesh; }
@@ -95,7 +109,12 @@ struct CollisionScene::Impl {
   std::vector<std::string> object_names;
   std::vector<ObjectRole> object_roles;
   std::vector<Body> bodies;  // never resized after construction: the FCL objects point here
-  std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> manager;  // never null
+  // Two broad phases: the hand's elements, and the objects' and supports'.
+  // Hand-object pairs come from the one against the other every cycle;
+  // object-support pairs from the objects' own, and only in a cycle where an
+  // object or a support moved: objects at rest keep their contacts as they are.
+  std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> hand_manager;    // never null
+  std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> object_manager;  // never null
   // Every admissible pair (link side, object side) for the brute-force mode.
   std::vector<std::pair<int, int>> all_pairs;
   // Poses of the last update(); sized at construction.
@@ -103,9 +122,21 @@ struct CollisionScene::Impl {
   std::vector<Eigen::Isometry3d> T_world_object;
   bool placed{false};                 // true once update() has run
   std::vector<Candidate> candidates;  // scratch of find_contacts(), capacity kept
+  // The object-support contacts of the objects' poses of the last cycle in
+  // which one moved, sorted, as find_contacts() emits them.
+  std::vector<Contact> support_contacts;
+  bool objects_moved{true};  // since support_contacts were made
   fcl::CollisionRequestd request;
   fcl::CollisionResultd result;  // scratch, capacity kept
   std::size_t narrow_phase_pairs{0};
+  std::size_t cached_pairs{0};
+  // Object-support pairs by (link side << 32 | object side); an entry is made
+  // the first time a pair is tested, so the steady state allocates nothing.
+  std::unordered_map<std::uint64_t, CachedPair> pair_cache;
+  // Elements whose pose changed in the last update(): only they are moved in
+  // the broad-phase tree (capacity: every element, reserved at construction).
+  std::vector<fcl::CollisionObjectd*> moved_hand;
+  std::vector<fcl::CollisionObjectd*> moved_objects;
 
   // Orders a pair as (link side, object side); false for pairs never tested:
   // hand-hand, object-object unless exactly one is a support.
@@ -129,6 +160,32 @@ struct CollisionScene::Impl {
   }
 
   void narrow_phase(int link_side, int object_side) {
+    const Body& l = bodies[static_cast<std::size_t>(link_side)];
+    const Body& o = bodies[static_cast<std::size_t>(object_side)];
+    if (l.on_hand) {
+      compute_pair(link_side, object_side);
+      return;
+    }
+    // An object on a support: the same poses give the same contact.
+    const std::uint64_t key =
+        (static_cast<std::uint64_t>(link_side) << 32) | static_cast<std::uint32_t>(object_side);
+    auto [it, fresh] = pair_cache.try_emplace(key);
+    CachedPair& cached = it->second;
+    if (!fresh && cached.link_version == l.pose_version &&
+        cached.object_version == o.pose_version) {
+      ++cached_pairs;
+      if (cached.has_contact) candidates.push_back(cached.candidate);
+      return;
+    }
+    const std::size_t before = candidates.size();
+    compute_pair(link_side, object_side);
+    cached.link_version = l.pose_version;
+    cached.object_version = o.pose_version;
+    cached.has_contact = candidates.size() > before;
+    if (cached.has_contact) cached.candidate = candidates.back();
+  }
+
+  void compute_pair(int link_side, int object_side) {
     ++narrow_phase_pairs;
     const Body& l = bodies[static_cast<std::size_t>(link_side)];
     const Body& o = bodies[static_cast<std::size_t>(object_side)];
@@ -194,6 +251,43 @@ struct CollisionScene::Impl {
     c.point_world_m = contact.pos;
     c.method = (is_mesh(l) || is_mesh(o)) ? DepthMethod::kFclPerTriangle : DepthMethod::kFcl;
     candidates.push_back(c);
+  }
+
+  // Appends the deepest candidate per (kind, link, object) to `out`, in that
+  // order: the broad phase's own order is not deterministic across poses,
+  // this one is.
+  void emit(std::vector<Contact>& out) {
+    std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+      return std::make_tuple(a.kind, a.link, a.object, -a.depth_m) <
+             std::make_tuple(b.kind, b.link, b.object, -b.depth_m);
+    });
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      const Candidate& c = candidates[i];
+      if (i > 0) {
+        const Candidate& prev = candidates[i - 1];
+        if (prev.kind == c.kind && prev.link == c.link && prev.object == c.object) continue;
+      }
+      Contact contact;
+      contact.kind = c.kind;
+      contact.link_index = c.link;
+      contact.object_index = c.object;
+      const auto object = static_cast<std::size_t>(c.object);
+      const auto link = static_cast<std::size_t>(c.link);
+      contact.object = object_names[object];
+      const Eigen::Isometry3d T_object_world = T_world_object[object].inverse();
+      if (c.kind == ContactKind::kHandObject) {
+        contact.link = hand_link_names[link];
+        contact.T_object_link = T_object_world * T_world_link[link];
+      } else {
+        contact.link = object_names[link];
+        contact.T_object_link = T_object_world * T_world_object[link];
+      }
+      contact.point_world_m = c.point_world_m;
+      contact.normal_world = c.normal_world;
+      contact.depth_m = c.depth_m;
+      contact.method = c.method;
+      out.push_back(contact);
+    }
   }
 
   static bool broad_phase_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data) {
@@ -281,17 +375,21 @@ CollisionScene::CollisionScene(const model::Model& hand, const std::vector<Objec
     }
   }
 
-  s.manager = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
-  std::vector<fcl::CollisionObjectd*> registered;
-  registered.reserve(s.bodies.size());
+  s.hand_manager = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
+  s.object_manager = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
+  std::vector<fcl::CollisionObjectd*> hand_objects, scene_objects;
   for (Body& body : s.bodies) {
     body.fcl_object = std::make_unique<PlacedObject>(body.shape.fcl_geometry());
     body.fcl_object->setUserData(&body);
     body.fcl_object->computeAABB();
-    registered.push_back(body.fcl_object.get());
+    (body.on_hand ? hand_objects : scene_objects).push_back(body.fcl_object.get());
   }
-  s.manager->registerObjects(registered);
-  s.manager->setup();
+  s.hand_manager->registerObjects(hand_objects);
+  s.hand_manager->setup();
+  s.object_manager->registerObjects(scene_objects);
+  s.object_manager->setup();
+  s.moved_hand.reserve(hand_objects.size());
+  s.moved_objects.reserve(scene_objects.size());
 
   for (std::size_t a = 0; a < s.bodies.size(); ++a) {
     for (std::size_t b = a + 1; b < s.bodies.size(); ++b) {
@@ -341,11 +439,17 @@ void CollisionScene::update(const kinematics::Workspace& hand,
   }
   std::copy(hand.T_world_link.begin(), hand.T_world_link.end(), s.T_world_link.begin());
   std::copy(T_world_object.begin(), T_world_object.end(), s.T_world_object.begin());
+  s.moved_hand.clear();
+  s.moved_objects.clear();
   for (Body& body : s.bodies) {
     const Eigen::Isometry3d& T_world_owner =
         body.on_hand ? s.T_world_link[static_cast<std::size_t>(body.owner)]
                      : s.T_world_object[static_cast<std::size_t>(body.owner)];
     const Eigen::Isometry3d T_world_shape = T_world_owner * body.shape.T_link_shape();
+    const fcl::Transform3d& before = body.fcl_object->getTransform();
+    if (s.placed && before.matrix() == T_world_shape.matrix()) continue;  // AABB unchanged too
+    ++body.pose_version;
+    (body.on_hand ? s.moved_hand : s.moved_objects).push_back(body.fcl_object.get());
     body.fcl_object->setTransform(T_world_shape.linear(), T_world_shape.translation());
     Eigen::Vector3d offset;
     const Eigen::Vector3d half = world_half_extents(body.shape, T_world_shape.linear(), offset);
@@ -355,8 +459,17 @@ void CollisionScene::update(const kinematics::Workspace& hand,
     body.fcl_object->set_aabb(centre - reach, centre + reach);
   }
   if (s.options.broad_phase == BroadPhase::kDynamicAabbTree) {
-    s.manager->update();
+    // The first placement refits the whole tree; later ones move only the
+    // elements that moved (each is re-inserted with its new box).
+    if (!s.placed) {
+      s.hand_manager->update();
+      s.object_manager->update();
+    } else {
+      if (!s.moved_hand.empty()) s.hand_manager->update(s.moved_hand);
+      if (!s.moved_objects.empty()) s.object_manager->update(s.moved_objects);
+    }
   }
+  if (!s.placed || !s.moved_objects.empty()) s.objects_moved = true;
   s.placed = true;
 }
 
@@ -365,51 +478,40 @@ void CollisionScene::find_contacts(std::vector<Contact>& out) {
   if (!s.placed) {
     throw std::logic_error("CollisionScene::find_contacts: update() has not been called");
   }
-  s.candidates.clear();
   s.narrow_phase_pairs = 0;
-  if (s.options.broad_phase == BroadPhase::kDynamicAabbTree) {
-    s.manager->collide(&s, &Impl::broad_phase_callback);
+  s.cached_pairs = 0;
+  out.clear();
+  const bool broad = s.options.broad_phase == BroadPhase::kDynamicAabbTree;
+  // Hand-object contacts, every cycle.
+  s.candidates.clear();
+  if (broad) {
+    s.hand_manager->collide(s.object_manager.get(), &s, &Impl::broad_phase_callback);
   } else {
     for (const auto& [link_side, object_side] : s.all_pairs) {
-      s.narrow_phase(link_side, object_side);
+      if (s.bodies[static_cast<std::size_t>(link_side)].on_hand)
+        s.narrow_phase(link_side, object_side);
     }
   }
-  // Deepest first within each (kind, link, object); the broad phase's own
-  // order is not deterministic across poses, this order is.
-  std::sort(s.candidates.begin(), s.candidates.end(), [](const Candidate& a, const Candidate& b) {
-    return std::make_tuple(a.kind, a.link, a.object, -a.depth_m) <
-           std::make_tuple(b.kind, b.link, b.object, -b.depth_m);
-  });
-  out.clear();
-  for (std::size_t i = 0; i < s.candidates.size(); ++i) {
-    const Candidate& c = s.candidates[i];
-    if (i > 0) {
-      const Candidate& prev = s.candidates[i - 1];
-      if (prev.kind == c.kind && prev.link == c.link && prev.object == c.object) {
-        continue;
+  s.emit(out);
+  // Object-support contacts, again only when an object or a support moved.
+  if (s.objects_moved) {
+    s.candidates.clear();
+    if (broad) {
+      s.object_manager->collide(&s, &Impl::broad_phase_callback);
+    } else {
+      for (const auto& [link_side, object_side] : s.all_pairs) {
+        if (!s.bodies[static_cast<std::size_t>(link_side)].on_hand) {
+          s.narrow_phase(link_side, object_side);
+        }
       }
     }
-    Contact contact;
-    contact.kind = c.kind;
-    contact.link_index = c.link;
-    contact.object_index = c.object;
-    const auto object = static_cast<std::size_t>(c.object);
-    const auto link = static_cast<std::size_t>(c.link);
-    contact.object = s.object_names[object];
-    const Eigen::Isometry3d T_object_world = s.T_world_object[object].inverse();
-    if (c.kind == ContactKind::kHandObject) {
-      contact.link = s.hand_link_names[link];
-      contact.T_object_link = T_object_world * s.T_world_link[link];
-    } else {
-      contact.link = s.object_names[link];
-      contact.T_object_link = T_object_world * s.T_world_object[link];
-    }
-    contact.point_world_m = c.point_world_m;
-    contact.normal_world = c.normal_world;
-    contact.depth_m = c.depth_m;
-    contact.method = c.method;
-    out.push_back(contact);
+    s.support_contacts.clear();
+    s.emit(s.support_contacts);
+    s.objects_moved = false;
+  } else {
+    s.cached_pairs += s.support_contacts.size();
   }
+  out.insert(out.end(), s.support_contacts.begin(), s.support_contacts.end());
 }
 
 void CollisionScene::find_contacts(ContactSet& out) {
@@ -431,5 +533,6 @@ const std::vector<int>& CollisionScene::colliding_hand_links() const {
 }
 std::size_t CollisionScene::num_elements() const { return impl_->bodies.size(); }
 std::size_t CollisionScene::last_narrow_phase_pairs() const { return impl_->narrow_phase_pairs; }
+std::size_t CollisionScene::last_cached_pairs() const { return impl_->cached_pairs; }
 
 }  // namespace vdr::collision

@@ -157,6 +157,49 @@ TEST(ServiceConversions, ContactSetToForceSamples) {
   EXPECT_EQ(samples[0].link, "index_tip");
 }
 
+// The filler skips elements it filled from the same contact last cycle: its
+// message must always equal a fresh conversion, whatever changes between cycles.
+TEST(ServiceConversions, ContactSetFillerEqualsAFreshConversionEveryCycle) {
+  const test::ContactNames names;
+  const collision::ContactSet base = test::contact_set(names, 0.002);
+  std::vector<Eigen::Isometry3d> T_world_body(2, Eigen::Isometry3d::Identity());
+  collision_service::ContactSetFiller filler;
+  msg::ContactSet filled;
+  msg::Header header;
+  for (int cycle = 0; cycle < 12; ++cycle) {
+    collision::ContactSet set = base;
+    if (cycle % 3 == 1) set.contacts[1].depth_m += 1e-4 * cycle;       // a finger presses on
+    if (cycle == 5) set.contacts.erase(set.contacts.begin());          // one lets go
+    if (cycle == 7) set.contacts.push_back(set.contacts.back());       // one more touches
+    if (cycle >= 9) T_world_body[1].translation().x() = 0.01 * cycle;  // the table moves
+    header.sequence_number(static_cast<std::uint64_t>(cycle));
+    filler.fill(set, T_world_body, "collision", header, filled);
+    msg::ContactSet fresh;
+    collision_service::to_contact_set(set, T_world_body, "collision", header, fresh);
+    EXPECT_TRUE(filled == fresh) << "cycle " << cycle;
+  }
+}
+
+TEST(ServiceConversions, AContactSetAboveTheBoundIsCutAndSaysSo) {
+  const test::ContactNames names;
+  collision::ContactSet contacts = test::contact_set(names, 0.001);
+  const collision::Contact rest = contacts.contacts.back();
+  while (contacts.contacts.size() < msg::kMaxContacts + 44) contacts.contacts.push_back(rest);
+  const std::vector<Eigen::Isometry3d> T_world_body(2, Eigen::Isometry3d::Identity());
+  msg::ContactSet set;
+  collision_service::to_contact_set(contacts, T_world_body, "collision", msg::Header(), set);
+  EXPECT_EQ(set.contacts().size(), msg::kMaxContacts);
+  EXPECT_EQ(set.dropped_contacts(), 44u);
+  // The hand contacts, sorted first, are all carried.
+  for (std::size_t i = 0; i < names.links.size(); ++i) {
+    EXPECT_EQ(set.contacts()[i].link().to_string(), names.links[i]);
+  }
+  contacts.contacts.resize(4);
+  collision_service::to_contact_set(contacts, T_world_body, "collision", msg::Header(), set);
+  EXPECT_EQ(set.contacts().size(), 4u);
+  EXPECT_EQ(set.dropped_contacts(), 0u);
+}
+
 TEST(ServiceConversions, GraspOutputsToMessages) {
   grasp::GraspOutput o;
   o.segment = core::Segment::kTranslate;

@@ -88,7 +88,8 @@ TEST(ServiceConversionsHeap, CollisionForceAndGrasp) {
   collision_service::HandStateReader reader(hand);
   kinematics::Workspace read_back(hand);
   msg::Header header;
-  msg::ContactSet set;
+  msg::ContactSet set, filled;
+  collision_service::ContactSetFiller filler;
   std::vector<force::ContactSample> samples;
   std::vector<force::ContactForceResult> results(3);
   msg::ContactForces forces;
@@ -106,6 +107,7 @@ TEST(ServiceConversionsHeap, CollisionForceAndGrasp) {
     header.sequence_number(static_cast<std::uint64_t>(n));
     ASSERT_FALSE(reader.read(state, read_back).has_value());
     collision_service::to_contact_set(contacts, T_world_body, source, header, set);
+    filler.fill(contacts, T_world_body, source, header, filled);
     force_service::to_samples(set, distances, samples);
     ASSERT_EQ(samples.size(), 3u);
     force_service::to_contact_forces(set, samples, results, source, forces);

@@ -90,6 +90,12 @@ class CollisionScene {
   std::size_t num_elements() const;
   // Pairs of elements the narrow phase ran on in the last find_contacts().
   std::size_t last_narrow_phase_pairs() const;
+  // Object-support results of the last find_contacts() that were reused, not
+  // recomputed: every object-support contact when no object or support moved
+  // since the last cycle in which one did, else the pairs of elements neither
+  // of which moved. Bit for bit the same poses give the same contact, so
+  // nothing is approximated.
+  std::size_t last_cached_pairs() const;
 
  private:
   struct Impl;
