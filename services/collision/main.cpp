@@ -131,7 +131,7 @@ int main(int argc, char** argv) {
       if (states.take(state, nullptr, std::chrono::milliseconds(50))) handle(state);
     }
     while (states.take(state, nullptr, std::chrono::nanoseconds::zero())) handle(state);
-    writer.wait_for_acknowledgments(std::chrono::seconds(2));
+    dds::wait_for_acknowledgments_at_exit(writer);
     std::ostringstream line;
     line << "summary: processed=" << processed << " rejected=" << rejected
          << " with_contact=" << with_contact;

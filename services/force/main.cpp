@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
       if (sets.take(set, nullptr, std::chrono::milliseconds(50))) handle(set);
     }
     while (sets.take(set, nullptr, std::chrono::nanoseconds::zero())) handle(set);
-    writer.wait_for_acknowledgments(std::chrono::seconds(2));
+    dds::wait_for_acknowledgments_at_exit(writer);
     std::ostringstream line;
     line << "summary: processed=" << processed << " stale=" << stale << " invalid=" << invalid;
     service::log(kProgram, line.str());

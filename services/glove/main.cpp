@@ -186,9 +186,12 @@ int main(int argc, char** argv) {
                  "Stop after this many seconds (0: the end of a scenario or recording; a live "
                  "source runs until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--wait-readers", o.wait_readers,
-                 "Before the first sample, wait until this many readers match HandCommand (and, "
-                 "for --source operator, until ContactForces and GraspStatus have a writer)")
+  app.add_option(
+         "--wait-readers", o.wait_readers,
+         "Before the first sample, wait until this many readers match HandCommand (and, "
+         "for --source operator, until ContactForces and GraspStatus have a writer). Counts "
+         "readers Fast DDS matched: a foreign reader that refused our writer counts too "
+         "(docs/glove.md)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--wait-timeout", o.wait_timeout_s, "Seconds to wait for --wait-readers")
       ->check(CLI::PositiveNumber)
@@ -340,7 +343,9 @@ int main(int argc, char** argv) {
     }
     if (o.linger_s > 0) {
       writer.wait_for_acknowledgments(
-          std::chrono::milliseconds(static_cast<long>(o.linger_s * 1000)));
+          dds::shutdown_requested()
+              ? dds::exit_ack_budget_left()
+              : std::chrono::milliseconds(static_cast<long>(o.linger_s * 1000)));
     }
     log_phases();
     std::ostringstream line;

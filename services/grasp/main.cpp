@@ -225,9 +225,7 @@ int main(int argc, char** argv) {
       if (forces.take(in, nullptr, std::chrono::milliseconds(50))) handle(in);
     }
     while (forces.take(in, nullptr, std::chrono::nanoseconds::zero())) handle(in);
-    event_writer.wait_for_acknowledgments(std::chrono::seconds(2));
-    object_writer.wait_for_acknowledgments(std::chrono::seconds(2));
-    status_writer.wait_for_acknowledgments(std::chrono::seconds(2));
+    dds::wait_for_acknowledgments_at_exit(event_writer, object_writer, status_writer);
     std::ostringstream line;
     line << "summary: processed=" << processed << " rejected=" << rejected << " events=" << events
          << " segment=" << core::to_string(dut.segment());

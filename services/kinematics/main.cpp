@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
     }
     // Finish what already arrived, then let the readers acknowledge it.
     while (commands.take(command, nullptr, std::chrono::nanoseconds::zero())) handle(command);
-    states.wait_for_acknowledgments(std::chrono::seconds(2));
+    dds::wait_for_acknowledgments_at_exit(states);
     std::ostringstream line;
     line << "summary: processed=" << processed << " rejected=" << rejected
          << " clamped=" << clamped_samples;

@@ -258,6 +258,11 @@ struct Participant::Impl {
 };
 
 Participant::Participant(const ParticipantConfig& config) : impl_(std::make_unique<Impl>()) {
+  try {
+    exit_ack_budget();  // a bad $VDR_EXIT_ACK_BUDGET_S stops the program now, not at exit
+  } catch (const std::invalid_argument& e) {
+    throw DdsError(e.what());
+  }
   register_type_objects();
   impl_->domain_id = resolve_domain_id(config.domain_id);
   impl_->profiles_file = resolve_profiles_file(config.profiles_file);

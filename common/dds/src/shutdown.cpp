@@ -1,9 +1,16 @@
 #include <vdr/dds/shutdown.hpp>
 
+#include <time.h>
+
 #include <atomic>
+#include <cerrno>
+#include <cmath>
 #include <condition_variable>
 #include <csignal>
+#include <cstdlib>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 namespace vdr::dds {
@@ -11,11 +18,28 @@ namespace {
 // Written by the signal handler: lock-free atomics only.
 std::atomic<int> g_signal{0};
 std::atomic<bool> g_requested{false};
-static_assert(std::atomic<int>::is_always_lock_free && std::atomic<bool>::is_always_lock_free);
+// CLOCK_MONOTONIC ns of the first shutdown request (clock_gettime is async-signal-safe).
+std::atomic<std::int64_t> g_requested_at_ns{0};
+static_assert(std::atomic<int>::is_always_lock_free && std::atomic<bool>::is_always_lock_free &&
+              std::atomic<std::int64_t>::is_always_lock_free);
+
+std::int64_t monotonic_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
+}
+
+void note_request() {
+  std::int64_t none = 0;
+  g_requested_at_ns.compare_exchange_strong(none, monotonic_ns());
+  g_requested.store(true);
+}
 
 extern "C" void on_signal(int sig) {
+  const int saved_errno = errno;
   g_signal.store(sig);
-  g_requested.store(true);
+  note_request();
+  errno = saved_errno;
 }
 }  // namespace
 
@@ -29,7 +53,7 @@ void install_shutdown_handlers() {
 }
 
 bool shutdown_requested() { return g_requested.load(); }
-void request_shutdown() { g_requested.store(true); }
+void request_shutdown() { note_request(); }
 int shutdown_signal() { return g_signal.load(); }
 
 bool sleep_or_shutdown(std::chrono::nanoseconds duration) {
@@ -42,6 +66,28 @@ bool sleep_or_shutdown(std::chrono::nanoseconds duration) {
         std::min<std::chrono::nanoseconds>(left, std::chrono::milliseconds(10)));
   }
   return true;
+}
+
+std::chrono::milliseconds exit_ack_budget() {
+  const char* text = std::getenv("VDR_EXIT_ACK_BUDGET_S");
+  if (text == nullptr || *text == '\0') return kDefaultExitAckBudget;
+  char* end = nullptr;
+  const double s = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !std::isfinite(s) || s < 0 || s > 60) {
+    throw std::invalid_argument(std::string("$VDR_EXIT_ACK_BUDGET_S='") + text +
+                                "': expected seconds in 0..60 (default " +
+                                std::to_string(kDefaultExitAckBudget.count() / 1000.0) + ")");
+  }
+  return std::chrono::milliseconds(static_cast<std::int64_t>(std::llround(s * 1000)));
+}
+
+std::chrono::milliseconds exit_ack_budget_left() {
+  // Without a shutdown request (a source that ended), the first wait starts the budget.
+  std::int64_t none = 0;
+  g_requested_at_ns.compare_exchange_strong(none, monotonic_ns());
+  const std::int64_t spent_ns = monotonic_ns() - g_requested_at_ns.load();
+  const std::int64_t left_ms = exit_ack_budget().count() - spent_ns / 1000000;
+  return std::chrono::milliseconds(left_ms > 0 ? left_ms : 0);
 }
 
 }  // namespace vdr::dds

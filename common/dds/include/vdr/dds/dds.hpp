@@ -14,6 +14,7 @@
 #include <string_view>
 
 #include <vdr/dds/link.hpp>
+#include <vdr/dds/shutdown.hpp>
 
 namespace vdr::msg {
 class HandCommand;
@@ -227,5 +228,17 @@ class Participant {
  private:
   std::unique_ptr<Impl> impl_;
 };
+
+// At exit: waits until every matched reader of each writer has acknowledged
+// every sample, all writers against one deadline, the process's exit budget
+// (exit_ack_budget() in shutdown.hpp): however many writers and however many
+// readers never acknowledge, the total wait stays within the budget. True when
+// everything was acknowledged. Best-effort writers return at once.
+template <class... Writers>
+bool wait_for_acknowledgments_at_exit(const Writers&... writers) {
+  bool all = true;
+  ((all = writers.wait_for_acknowledgments(exit_ack_budget_left()) && all), ...);
+  return all;
+}
 
 }  // namespace vdr::dds

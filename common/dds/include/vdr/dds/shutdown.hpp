@@ -18,4 +18,22 @@ bool sleep_or_shutdown(std::chrono::nanoseconds duration);
 // The signal that asked for shutdown, 0 if none.
 int shutdown_signal();
 
+// The acknowledgement budget at exit. A service waits at exit for its reliable
+// writers' samples to be acknowledged, but a reader that never acknowledges (a
+// stalled process, a foreign reader that Fast DDS matched one-sidedly) must
+// not hold it past the launcher's grace period (5 s by default, then
+// SIGKILL). So all of a process's waits share one deadline: the budget,
+// counted from the shutdown request (or from the first wait when none came).
+// Default kDefaultExitAckBudget, half the launcher's default grace, leaving
+// the rest for draining inputs and deleting the participant;
+// $VDR_EXIT_ACK_BUDGET_S (seconds, 0..60) overrides it.
+inline constexpr std::chrono::milliseconds kDefaultExitAckBudget{2500};
+// The budget; throws std::invalid_argument naming $VDR_EXIT_ACK_BUDGET_S when it
+// is not a number of seconds in 0..60. Participant's constructor calls it, so a
+// bad value stops a program at start, not at exit.
+std::chrono::milliseconds exit_ack_budget();
+// What is left of the budget now (zero once spent). The first call without a
+// shutdown request starts the budget.
+std::chrono::milliseconds exit_ack_budget_left();
+
 }  // namespace vdr::dds

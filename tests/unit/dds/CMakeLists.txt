@@ -1,0 +1,1 @@
+vdr_add_unit_test(dds_exit_budget_test SOURCES exit_budget_test.cpp LIBS vdr_dds)
