@@ -323,9 +323,12 @@ TEST(CycloneInterop, StalledForeignReaderDoesNotDelayShutdownPastTheGrace) {
   EXPECT_EQ(r.fast_status.size(), r.published);
   // The stalled reader really missed samples (else the writers had nothing to wait for).
   EXPECT_LT(r.cyc_status.size(), r.published);
+  std::cout << "published " << r.published << "; the stalled Cyclone reader took "
+            << r.cyc_hand.size() << " HandState, " << r.cyc_status.size() << " GraspStatus\n";
   ASSERT_TRUE(r.launcher_status.has_value()) << r.launcher_log;
   EXPECT_EQ(*r.launcher_status, 0) << r.launcher_log;
-  EXPECT_EQ(r.launcher_log.find("SIGKILL"), std::string::npos) << r.launcher_log;
+  EXPECT_EQ(r.launcher_log.find("sending SIGKILL"), std::string::npos) << r.launcher_log;
+  EXPECT_EQ(r.launcher_log.find("killed by signal"), std::string::npos) << r.launcher_log;
   for (const auto& [name, log] : r.service_logs) {
     EXPECT_NE(log.find("summary:"), std::string::npos) << name << ":\n" << log;
   }
