@@ -109,8 +109,10 @@ void write_grasp_deployment(int domain, const std::string& path) {
       s.critical = false;
       s.exit_ends_deployment = false;
     }
-    f << "  - name: " << s.name << "\n    program: " << yaml_quoted(s.program.text) << "\n    args: [";
-    for (std::size_t i = 0; i < s.args.size(); ++i) f << (i ? ", " : "") << yaml_quoted(s.args[i].text);
+    f << "  - name: " << s.name << "\n    program: " << yaml_quoted(s.program.text)
+      << "\n    args: [";
+    for (std::size_t i = 0; i < s.args.size(); ++i)
+      f << (i ? ", " : "") << yaml_quoted(s.args[i].text);
     f << "]\n    critical: " << (s.critical ? "true" : "false")
       << "\n    exit_ends_deployment: " << (s.exit_ends_deployment ? "true" : "false") << "\n";
     if (s.segment) f << "    segment: " << launcher::to_string(*s.segment) << "\n";
@@ -349,9 +351,16 @@ void drive_kinematics(int domain, const std::string& qos_class, int count) {
       {std::string(VDR_BIN_DIR) + "/vdr-kinematics", "--domain", std::to_string(domain), "--model",
        std::string(VDR_MODELS_DIR) + "/vdr_hand.urdf", "--qos", qos_class, "--report-period", "0"},
       dir + "/kinematics.log");
-  std::vector<std::string> argv{
-      VDR_CYCLONE_PROBE, "--domain", std::to_string(domain), "--qos",     qos_class,
-      "command",         "--count",  std::to_string(count),  "--timeout", "40"};
+  std::vector<std::string> argv{VDR_CYCLONE_PROBE,
+                                "--domain",
+                                std::to_string(domain),
+                                "--qos",
+                                qos_class,
+                                "command",
+                                "--count",
+                                std::to_string(count),
+                                "--timeout",
+                                every ? "40" : "15"};  // best effort: a lost answer never comes
   for (const auto& [name, value] : kJoints) {
     std::ostringstream arg;
     arg.precision(17);
