@@ -76,7 +76,7 @@ std::chrono::milliseconds exit_ack_budget() {
   if (end == text || *end != '\0' || !std::isfinite(s) || s < 0 || s > 60) {
     throw std::invalid_argument(std::string("$VDR_EXIT_ACK_BUDGET_S='") + text +
                                 "': expected seconds in 0..60 (default " +
-                                std::to_string(kDefaultExitAckBudget.count() / 1000.0) + ")");
+                                std::to_string(kDefaultExitAckBudget.count()) + " ms)");
   }
   return std::chrono::milliseconds(static_cast<std::int64_t>(std::llround(s * 1000)));
 }
@@ -86,7 +86,13 @@ std::chrono::milliseconds exit_ack_budget_left() {
   std::int64_t none = 0;
   g_requested_at_ns.compare_exchange_strong(none, monotonic_ns());
   const std::int64_t spent_ns = monotonic_ns() - g_requested_at_ns.load();
-  const std::int64_t left_ms = exit_ack_budget().count() - spent_ns / 1000000;
+  std::chrono::milliseconds budget = kDefaultExitAckBudget;
+  try {
+    budget = exit_ack_budget();
+  } catch (const std::invalid_argument&) {
+    // Participant's constructor already refused it; at exit, never throw.
+  }
+  const std::int64_t left_ms = budget.count() - spent_ns / 1000000;
   return std::chrono::milliseconds(left_ms > 0 ? left_ms : 0);
 }
 

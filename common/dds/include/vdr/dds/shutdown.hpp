@@ -33,7 +33,7 @@ inline constexpr std::chrono::milliseconds kDefaultExitAckBudget{2500};
 // bad value stops a program at start, not at exit.
 std::chrono::milliseconds exit_ack_budget();
 // What is left of the budget now (zero once spent). The first call without a
-// shutdown request starts the budget.
+// shutdown request starts the budget. Never throws (a bad value counts as the default).
 std::chrono::milliseconds exit_ack_budget_left();
 
 }  // namespace vdr::dds
