@@ -143,8 +143,13 @@ int run(int argc, char** argv) {
     while (!dds::shutdown_requested()) {
       if (states.take(state, nullptr, std::chrono::milliseconds(50))) handle(state);
     }
-    while (states.take(state, nullptr, std::chrono::nanoseconds::zero())) handle(state);
-    writer.wait_for_acknowledgments(std::chrono::seconds(2));
+    // What already arrived is handled too, within the exit budget: a writer
+    // blocked by a reader that never acknowledges must not hold the exit.
+    while (dds::exit_ack_budget_left().count() > 0 &&
+           states.take(state, nullptr, std::chrono::nanoseconds::zero())) {
+      handle(state);
+    }
+    dds::wait_for_acknowledgments_at_exit(writer);
     std::ostringstream line;
     line << "summary: processed=" << processed << " rejected=" << rejected
          << " with_contact=" << with_contact << " truncated=" << truncated;

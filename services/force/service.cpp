@@ -110,8 +110,13 @@ int run(int argc, char** argv) {
     while (!dds::shutdown_requested()) {
       if (sets.take(set, nullptr, std::chrono::milliseconds(50))) handle(set);
     }
-    while (sets.take(set, nullptr, std::chrono::nanoseconds::zero())) handle(set);
-    writer.wait_for_acknowledgments(std::chrono::seconds(2));
+    // What already arrived is handled too, within the exit budget: a writer
+    // blocked by a reader that never acknowledges must not hold the exit.
+    while (dds::exit_ack_budget_left().count() > 0 &&
+           sets.take(set, nullptr, std::chrono::nanoseconds::zero())) {
+      handle(set);
+    }
+    dds::wait_for_acknowledgments_at_exit(writer);
     std::ostringstream line;
     line << "summary: processed=" << processed << " stale=" << stale << " invalid=" << invalid;
     service::log(kProgram, line.str());

@@ -196,9 +196,12 @@ int run(int argc, char** argv) {
                  "hold a grasp at a high rate for a long run; not for live or closed-loop sources")
       ->check(CLI::Range(0.01, 1000.0))
       ->capture_default_str();
-  app.add_option("--wait-readers", o.wait_readers,
-                 "Before the first sample, wait until this many readers match HandCommand (and, "
-                 "for --source operator, until ContactForces and GraspStatus have a writer)")
+  app.add_option(
+         "--wait-readers", o.wait_readers,
+         "Before the first sample, wait until this many readers match HandCommand (and, "
+         "for --source operator, until ContactForces and GraspStatus have a writer). Counts "
+         "readers Fast DDS matched: a foreign reader that refused our writer counts too "
+         "(docs/glove.md)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--wait-timeout", o.wait_timeout_s, "Seconds to wait for --wait-readers")
       ->check(CLI::PositiveNumber)
@@ -356,7 +359,9 @@ int run(int argc, char** argv) {
     }
     if (o.linger_s > 0) {
       writer.wait_for_acknowledgments(
-          std::chrono::milliseconds(static_cast<long>(o.linger_s * 1000)));
+          dds::shutdown_requested()
+              ? dds::exit_ack_budget_left()
+              : std::chrono::milliseconds(static_cast<long>(o.linger_s * 1000)));
     }
     log_phases();
     std::ostringstream line;

@@ -228,10 +228,13 @@ int run(int argc, char** argv) {
     while (!dds::shutdown_requested()) {
       if (forces.take(in, nullptr, std::chrono::milliseconds(50))) handle(in);
     }
-    while (forces.take(in, nullptr, std::chrono::nanoseconds::zero())) handle(in);
-    event_writer.wait_for_acknowledgments(std::chrono::seconds(2));
-    object_writer.wait_for_acknowledgments(std::chrono::seconds(2));
-    status_writer.wait_for_acknowledgments(std::chrono::seconds(2));
+    // What already arrived is handled too, within the exit budget: a writer
+    // blocked by a reader that never acknowledges must not hold the exit.
+    while (dds::exit_ack_budget_left().count() > 0 &&
+           forces.take(in, nullptr, std::chrono::nanoseconds::zero())) {
+      handle(in);
+    }
+    dds::wait_for_acknowledgments_at_exit(event_writer, object_writer, status_writer);
     std::ostringstream line;
     line << "summary: processed=" << processed << " rejected=" << rejected << " events=" << events
          << " segment=" << core::to_string(dut.segment());

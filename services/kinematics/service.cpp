@@ -98,8 +98,13 @@ int run(int argc, char** argv) {
       }
     }
     // Finish what already arrived, then let the readers acknowledge it.
-    while (commands.take(command, nullptr, std::chrono::nanoseconds::zero())) handle(command);
-    states.wait_for_acknowledgments(std::chrono::seconds(2));
+    // What already arrived is handled too, within the exit budget: a writer
+    // blocked by a reader that never acknowledges must not hold the exit.
+    while (dds::exit_ack_budget_left().count() > 0 &&
+           commands.take(command, nullptr, std::chrono::nanoseconds::zero())) {
+      handle(command);
+    }
+    dds::wait_for_acknowledgments_at_exit(states);
     std::ostringstream line;
     line << "summary: processed=" << processed << " rejected=" << rejected
          << " clamped=" << clamped_samples;
