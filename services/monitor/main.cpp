@@ -1,7 +1,11 @@
-// vdr-monitor: watches every topic of the system on one domain and reports,
-// per topic, the sample rate, the end-to-end latency from the glove sample,
-// the latency of the last hop, sequence gaps and middleware losses. With
-// --demo it also shows the operator's segment and the fingertip positions.
+// vdr-monitor: without a verb (or with `stats`) watches every topic of the
+// system on one domain and reports, per topic, the sample rate, the
+// end-to-end latency from the glove sample, the latency of the last hop,
+// sequence gaps and middleware losses; with --demo it also shows the
+// operator's segment and the fingertip positions. The verbs list, info, echo,
+// hz, delay and bw (verbs.cpp) look at one thing each, like `ros2 topic`.
+
+#include "verbs.hpp"
 
 #include <vdr/dds/shutdown.hpp>
 #include <vdr/dds/topics.hpp>
@@ -198,136 +202,262 @@ void print_summary(const nlohmann::json& j, std::ostream& out) {
         << t["hop_latency_ms"]["p50"].get<double>() << "\n";
   }
 }
+
+struct StatsOptions {
+  double duration_s{0.0};
+  double interval_s{1.0};
+  bool demo{false};
+  double until_quiet_s{0.0};
+  std::string json_path;
+};
+
+void add_stats_options(CLI::App& app, StatsOptions& o) {
+  app.add_option("--duration", o.duration_s,
+                 "Stop after this many seconds (0: until SIGINT/SIGTERM)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--interval", o.interval_s, "Seconds between progress lines")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_flag("--demo", o.demo, "Progress line with segment, rates and fingertip positions");
+  app.add_option("--until-quiet", o.until_quiet_s,
+                 "Stop once HandCommand has been silent this many seconds after it started")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--json", o.json_path, "Write the summary as JSON to this file");
+}
+
+// The summary of every topic: rates while it runs, latencies and gaps at the end.
+void run_stats(const vdr::dds::ParticipantConfig& config, const StatsOptions& options) {
+  using namespace vdr;
+  const double duration_s = options.duration_s;
+  const double interval_s = options.interval_s;
+  const bool demo = options.demo;
+  const double until_quiet_s = options.until_quiet_s;
+  const std::string& json_path = options.json_path;
+  Monitor monitor;
+  dds::Participant participant(config);
+  // The monitor class requests nothing any writer cannot offer.
+  const auto stream = dds::QosClass::kMonitor;
+  using dds::SampleInfo;
+  dds::Reader<msg::HandCommand> commands(participant, dds::topics::kHandCommand, stream,
+                                         [&](const msg::HandCommand& s, const SampleInfo& i) {
+                                           monitor.record(dds::topics::kHandCommand,
+                                                          s.source_id().to_string(), s.header(),
+                                                          s.header().stages().glove_ns(), 0, i);
+                                           monitor.set_segment(static_cast<int>(s.segment()));
+                                           monitor.command_seen();
+                                         });
+  dds::Reader<msg::HandState> states(
+      participant, dds::topics::kHandState, stream,
+      [&](const msg::HandState& s, const SampleInfo& i) {
+        monitor.record(dds::topics::kHandState, s.source_id().to_string(), s.header(),
+                       s.header().stages().kinematics_ns(), 1, i);
+        std::vector<std::pair<std::string, Eigen::Vector3d>> tips;
+        for (const auto& l : s.links()) {
+          const std::string n = l.link().to_string();
+          if (n.size() > 4 && n.compare(n.size() - 4, 4, "_tip") == 0) {
+            tips.emplace_back(n, service::from_msg(l.T_world_link().position_m()));
+          }
+        }
+        monitor.set_tips(std::move(tips));
+      });
+  dds::Reader<msg::ContactSet> contacts(participant, dds::topics::kContactSet, stream,
+                                        [&](const msg::ContactSet& s, const SampleInfo& i) {
+                                          monitor.record(dds::topics::kContactSet,
+                                                         s.source_id().to_string(), s.header(),
+                                                         s.header().stages().collision_ns(), 2, i);
+                                        });
+  dds::Reader<msg::ContactForces> forces(
+      participant, dds::topics::kContactForces, stream,
+      [&](const msg::ContactForces& s, const SampleInfo& i) {
+        monitor.record(dds::topics::kContactForces, s.source_id().to_string(), s.header(),
+                       s.header().stages().force_ns(), 3, i);
+        std::ostringstream f;
+        f << std::fixed << std::setprecision(1);
+        for (const auto& c : s.forces()) {
+          const std::string link = c.link().to_string();
+          f << (f.tellp() > 0 ? " " : "F ") << link.substr(0, link.find('_')) << " "
+            << c.total_force_n() << " N";
+        }
+        monitor.set_forces(f.str());
+      });
+  dds::Reader<msg::GraspStatus> status(
+      participant, dds::topics::kGraspStatus, stream,
+      [&](const msg::GraspStatus& s, const SampleInfo& i) {
+        monitor.record(dds::topics::kGraspStatus, s.source_id().to_string(), s.header(),
+                       s.header().stages().grasp_ns(), 4, i);
+        std::ostringstream g;
+        g << std::fixed << std::setprecision(2) << "grasp "
+          << kSegmentNames[static_cast<std::size_t>(s.segment()) % 7]
+          << (s.attached() ? " attached to " + s.parent_frame().to_string() : "") << " (a) "
+          << (s.coplanar_axis().satisfied() ? "ok " : "no ") << s.coplanar_axis().margin()
+          << " (b) " << (s.force_balance().satisfied() ? "ok " : "no ")
+          << s.force_balance().margin() << " N (c) "
+          << (s.friction_cone().satisfied() ? "ok " : "no ") << s.friction_cone().margin();
+        monitor.set_grasp(g.str());
+      });
+  dds::Reader<msg::GraspEvent> events(participant, dds::topics::kGraspEvent, dds::QosClass::kEvent,
+                                      [&](const msg::GraspEvent& s, const SampleInfo& i) {
+                                        monitor.record(dds::topics::kGraspEvent,
+                                                       s.source_id().to_string(), s.header(),
+                                                       s.header().stages().grasp_ns(), 4, i);
+                                        service::log(kProgram, "event: " + s.reason().to_string());
+                                      });
+  dds::Reader<msg::ObjectState> objects(
+      participant, dds::topics::kObjectState, dds::QosClass::kState,
+      [&](const msg::ObjectState& s, const SampleInfo& i) {
+        monitor.record(dds::topics::kObjectState, s.object_id().to_string(), s.header(),
+                       s.header().stages().grasp_ns(), 4, i);
+      });
+
+  const bool tty = isatty(STDOUT_FILENO) == 1;
+  const auto start = std::chrono::steady_clock::now();
+  while (!dds::shutdown_requested()) {
+    const bool stopped =
+        dds::sleep_or_shutdown(std::chrono::milliseconds(static_cast<long>(interval_s * 1000)));
+    if (!stopped) {
+      const std::string line = monitor.progress_line(interval_s, demo);
+      if (tty) {
+        std::cout << "\r\033[K" << line << std::flush;
+      } else {
+        std::cout << line << std::endl;
+      }
+    }
+    const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+    if (duration_s > 0 && elapsed.count() >= duration_s) break;
+    if (until_quiet_s > 0 && monitor.seconds_since_last_command() > until_quiet_s) break;
+  }
+  if (tty) std::cout << "\n";
+  const nlohmann::json summary = monitor.summary();
+  std::cout << "summary:\n";
+  print_summary(summary, std::cout);
+  if (!json_path.empty()) {
+    std::ofstream out(json_path);
+    if (!out) throw std::runtime_error("cannot write '" + json_path + "'");
+    out << summary.dump(2) << "\n";
+  }
+}
+
+// --domain and --qos-file for the verbs (their --source-id is a filter).
+void add_domain_options(CLI::App& app, vdr::service::DdsOptions& options) {
+  app.add_option("--domain", options.domain_id,
+                 "DDS domain id, 0..232 (default: $VDR_DOMAIN, else 0)")
+      ->check(CLI::Range(0, 232));
+  app.add_option("--qos-file", options.profiles_file,
+                 "Fast DDS XML profiles (default: $VDR_QOS_FILE, $FASTRTPS_DEFAULT_PROFILES_FILE, "
+                 "else deploy/qos/vdr_profiles.xml)");
+}
+
+constexpr std::array<const char*, 7> kVerbs{"stats", "list", "info", "echo", "hz", "delay", "bw"};
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace vdr;
+  if (argc > 1 && argv[1][0] != '-' &&
+      std::find_if(kVerbs.begin(), kVerbs.end(),
+                   [&](const char* v) { return std::string(argv[1]) == v; }) == kVerbs.end()) {
+    std::cerr << kProgram << ": unknown verb '" << argv[1]
+              << "'; verbs: stats, list, info, echo, hz, delay, bw (" << kProgram << " --help)\n";
+    return 2;
+  }
   CLI::App app{
-      "Topic monitor: rates, latencies (end to end and per hop), sequence gaps and "
-      "losses of every VDR topic on a domain.",
+      "Topic monitor. Without a verb: the summary of `stats` (rates, latencies end to end and "
+      "per hop, sequence gaps of every VDR topic on a domain). Verbs in the manner of "
+      "`ros2 topic`: list, info, echo, hz, delay, bw (docs/tools.md).",
       kProgram};
-  double duration_s = 0.0;
-  double interval_s = 1.0;
-  bool demo = false;
-  double until_quiet_s = 0.0;
-  std::string json_path;
+  app.require_subcommand(0, 1);
+  StatsOptions stats;
   service::DdsOptions dds_options;
-  app.add_option("--duration", duration_s, "Stop after this many seconds (0: until SIGINT/SIGTERM)")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--interval", interval_s, "Seconds between progress lines")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_flag("--demo", demo, "Progress line with segment, rates and fingertip positions");
-  app.add_option("--until-quiet", until_quiet_s,
-                 "Stop once HandCommand has been silent this many seconds after it started")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--json", json_path, "Write the summary as JSON to this file");
+  add_stats_options(app, stats);
   service::add_dds_options(app, dds_options, "monitor");
+
+  auto* stats_cmd = app.add_subcommand(
+      "stats",
+      "Rates while running; at the end, per topic: samples, sequence gaps, latency end "
+      "to end and of the last hop (the same as no verb)");
+  add_stats_options(*stats_cmd, stats);
+  add_domain_options(*stats_cmd, dds_options);
+
+  monitor::DiscoveryOptions discovery;
+  auto add_discovery = [&](CLI::App* cmd) {
+    cmd->add_option("--wait", discovery.wait_s, "Seconds of discovery before the answer")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    cmd->add_flag("--json", discovery.json, "JSON instead of text");
+    add_domain_options(*cmd, dds_options);
+  };
+  auto* list_cmd = app.add_subcommand(
+      "list",
+      "Every discovered topic with its types, writers and readers (participant, vendor, "
+      "QoS), from builtin discovery; any vendor's endpoints included");
+  add_discovery(list_cmd);
+  std::string topic;
+  auto* info_cmd = app.add_subcommand(
+      "info",
+      "Every endpoint of TOPIC with its QoS, and the QoS incompatibilities between its "
+      "writers and readers, naming the policy");
+  info_cmd->add_option("topic", topic, "Topic name (e.g. vdr/HandState)")->required();
+  add_discovery(info_cmd);
+
+  monitor::StreamOptions stream;
+  auto add_stream = [&](CLI::App* cmd, bool reports) {
+    cmd->add_option("topic", topic,
+                    "One of: " + monitor::known_topics() + " (the vdr/ may be left out)")
+        ->required();
+    cmd->add_flag("--once", stream.once,
+                  reports ? "Print one report, then exit" : "Print one sample, then exit");
+    cmd->add_option("--count", stream.count,
+                    reports ? "Exit after N reports" : "Exit after N samples")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--duration", stream.duration_s, "Exit after S seconds")
+        ->check(CLI::PositiveNumber);
+    add_domain_options(*cmd, dds_options);
+    if (!reports) return;
+    cmd->add_option("--interval", stream.interval_s, "Seconds between reports")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    cmd->add_option("--window", stream.window, "Newest samples a report covers")
+        ->check(CLI::Range(2, 10'000'000))
+        ->capture_default_str();
+    cmd->add_flag("--json", stream.json, "One JSON object per report");
+  };
+  auto* echo_cmd = app.add_subcommand(
+      "echo", "Samples of TOPIC, every field, as JSON (one object a line) or YAML");
+  add_stream(echo_cmd, false);
+  echo_cmd->add_flag("--yaml", stream.yaml, "YAML documents (separated by ---) instead of JSON");
+  echo_cmd->add_option("--source-id", stream.source_id, "Only samples of this source_id");
+  echo_cmd->add_option("--object-id", stream.object_id,
+                       "Only samples of this object_id (vdr/ObjectState)");
+  auto* hz_cmd = app.add_subcommand(
+      "hz", "Rate of TOPIC over a window: mean, min/max period, std dev (like ros2 topic hz)");
+  add_stream(hz_cmd, true);
+  auto* delay_cmd = app.add_subcommand(
+      "delay",
+      "Latency of TOPIC from the header's stage stamps: end to end from the glove "
+      "sample, every hop, and delivery to this reader");
+  add_stream(delay_cmd, true);
+  auto* bw_cmd = app.add_subcommand(
+      "bw", "Bytes per second of TOPIC, from each sample's serialized (CDR) size");
+  add_stream(bw_cmd, true);
+
   if (const int code = service::parse_command_line(app, argc, argv); code >= 0) return code;
 
   dds::install_shutdown_handlers();
   try {
-    Monitor monitor;
-    dds::Participant participant(dds_options.participant_config(kProgram));
-    // The monitor class requests nothing any writer cannot offer.
-    const auto stream = dds::QosClass::kMonitor;
-    using dds::SampleInfo;
-    dds::Reader<msg::HandCommand> commands(participant, dds::topics::kHandCommand, stream,
-                                           [&](const msg::HandCommand& s, const SampleInfo& i) {
-                                             monitor.record(dds::topics::kHandCommand,
-                                                            s.source_id().to_string(), s.header(),
-                                                            s.header().stages().glove_ns(), 0, i);
-                                             monitor.set_segment(static_cast<int>(s.segment()));
-                                             monitor.command_seen();
-                                           });
-    dds::Reader<msg::HandState> states(
-        participant, dds::topics::kHandState, stream,
-        [&](const msg::HandState& s, const SampleInfo& i) {
-          monitor.record(dds::topics::kHandState, s.source_id().to_string(), s.header(),
-                         s.header().stages().kinematics_ns(), 1, i);
-          std::vector<std::pair<std::string, Eigen::Vector3d>> tips;
-          for (const auto& l : s.links()) {
-            const std::string n = l.link().to_string();
-            if (n.size() > 4 && n.compare(n.size() - 4, 4, "_tip") == 0) {
-              tips.emplace_back(n, service::from_msg(l.T_world_link().position_m()));
-            }
-          }
-          monitor.set_tips(std::move(tips));
-        });
-    dds::Reader<msg::ContactSet> contacts(
-        participant, dds::topics::kContactSet, stream,
-        [&](const msg::ContactSet& s, const SampleInfo& i) {
-          monitor.record(dds::topics::kContactSet, s.source_id().to_string(), s.header(),
-                         s.header().stages().collision_ns(), 2, i);
-        });
-    dds::Reader<msg::ContactForces> forces(participant, dds::topics::kContactForces, stream,
-                                           [&](const msg::ContactForces& s, const SampleInfo& i) {
-          monitor.record(dds::topics::kContactForces, s.source_id().to_string(), s.header(),
-                         s.header().stages().force_ns(), 3, i);
-          std::ostringstream f;
-          f << std::fixed << std::setprecision(1);
-          for (const auto& c : s.forces()) {
-            const std::string link = c.link().to_string();
-            f << (f.tellp() > 0 ? " " : "F ") << link.substr(0, link.find('_')) << " "
-              << c.total_force_n() << " N";
-          }
-          monitor.set_forces(f.str());
-        });
-    dds::Reader<msg::GraspStatus> status(
-        participant, dds::topics::kGraspStatus, stream,
-        [&](const msg::GraspStatus& s, const SampleInfo& i) {
-          monitor.record(dds::topics::kGraspStatus, s.source_id().to_string(), s.header(),
-                         s.header().stages().grasp_ns(), 4, i);
-          std::ostringstream g;
-          g << std::fixed << std::setprecision(2) << "grasp "
-            << kSegmentNames[static_cast<std::size_t>(s.segment()) % 7]
-            << (s.attached() ? " attached to " + s.parent_frame().to_string() : "") << " (a) "
-            << (s.coplanar_axis().satisfied() ? "ok " : "no ") << s.coplanar_axis().margin()
-            << " (b) " << (s.force_balance().satisfied() ? "ok " : "no ")
-            << s.force_balance().margin() << " N (c) "
-            << (s.friction_cone().satisfied() ? "ok " : "no ") << s.friction_cone().margin();
-          monitor.set_grasp(g.str());
-        });
-    dds::Reader<msg::GraspEvent> events(
-        participant, dds::topics::kGraspEvent, dds::QosClass::kEvent,
-        [&](const msg::GraspEvent& s, const SampleInfo& i) {
-          monitor.record(dds::topics::kGraspEvent, s.source_id().to_string(), s.header(),
-                         s.header().stages().grasp_ns(), 4, i);
-          service::log(kProgram, "event: " + s.reason().to_string());
-        });
-    dds::Reader<msg::ObjectState> objects(
-        participant, dds::topics::kObjectState, dds::QosClass::kState,
-        [&](const msg::ObjectState& s, const SampleInfo& i) {
-          monitor.record(dds::topics::kObjectState, s.object_id().to_string(), s.header(),
-                         s.header().stages().grasp_ns(), 4, i);
-        });
-
-    const bool tty = isatty(STDOUT_FILENO) == 1;
-    const auto start = std::chrono::steady_clock::now();
-    while (!dds::shutdown_requested()) {
-      const bool stopped =
-          dds::sleep_or_shutdown(std::chrono::milliseconds(static_cast<long>(interval_s * 1000)));
-      if (!stopped) {
-        const std::string line = monitor.progress_line(interval_s, demo);
-        if (tty) {
-          std::cout << "\r\033[K" << line << std::flush;
-        } else {
-          std::cout << line << std::endl;
-        }
+    const dds::ParticipantConfig config = dds_options.participant_config(kProgram);
+    if (list_cmd->parsed()) return monitor::run_list(config, discovery);
+    if (info_cmd->parsed()) return monitor::run_info(config, topic, discovery);
+    for (auto* cmd : {echo_cmd, hz_cmd, delay_cmd, bw_cmd}) {
+      if (!cmd->parsed()) continue;
+      const auto full = monitor::resolve_topic(topic);
+      if (!full) {
+        std::cerr << kProgram << " " << cmd->get_name() << ": unknown topic '" << topic
+                  << "'; topics: " << monitor::known_topics() << "\n";
+        return 2;
       }
-      const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
-      if (duration_s > 0 && elapsed.count() >= duration_s) break;
-      if (until_quiet_s > 0 && monitor.seconds_since_last_command() > until_quiet_s) break;
+      if (cmd == echo_cmd) return monitor::run_echo(config, *full, stream);
+      return monitor::run_rates(config, cmd->get_name(), *full, stream);
     }
-    if (tty) std::cout << "\n";
-    const nlohmann::json summary = monitor.summary();
-    std::cout << "summary:\n";
-    print_summary(summary, std::cout);
-    if (!json_path.empty()) {
-      std::ofstream out(json_path);
-      if (!out) throw std::runtime_error("cannot write '" + json_path + "'");
-      out << summary.dump(2) << "\n";
-    }
+    run_stats(config, stats);
   } catch (const std::exception& e) {
     service::log(kProgram, std::string("error: ") + e.what());
     return 1;
