@@ -445,7 +445,11 @@ int main(int argc, char** argv) {
   try {
     const dds::ParticipantConfig config = dds_options.participant_config(kProgram);
     if (list_cmd->parsed()) return monitor::run_list(config, discovery);
-    if (info_cmd->parsed()) return monitor::run_info(config, topic, discovery);
+    if (info_cmd->parsed()) {
+      // A project topic may be named short; any other name is taken as is (other systems'
+      // topics are discovered too).
+      return monitor::run_info(config, monitor::resolve_topic(topic).value_or(topic), discovery);
+    }
     for (auto* cmd : {echo_cmd, hz_cmd, delay_cmd, bw_cmd}) {
       if (!cmd->parsed()) continue;
       const auto full = monitor::resolve_topic(topic);
