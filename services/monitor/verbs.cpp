@@ -250,7 +250,9 @@ int run_info(const dds::ParticipantConfig& config, const std::string& topic,
               << ")\n  guid: " << e.guid << "\n  type: " << e.type
               << "\n  reliability: " << q.reliability << "\n  durability: " << q.durability
               << "\n  deadline: " << seconds_text(q.deadline_s) << "\n  ownership: " << q.ownership;
-    if (q.ownership_strength) std::cout << " (strength " << *q.ownership_strength << ")";
+    if (q.ownership_strength && q.ownership == "EXCLUSIVE") {
+      std::cout << " (strength " << *q.ownership_strength << ")";
+    }
     std::cout << "\n  liveliness: " << q.liveliness << ", lease "
               << seconds_text(q.liveliness_lease_s)
               << "\n  lifespan: " << seconds_text(q.lifespan_s)

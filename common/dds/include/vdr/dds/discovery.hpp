@@ -51,7 +51,7 @@ struct DiscoveredParticipant {
 
 // One reason a writer and a reader of the same topic do not match: the
 // request/offered rules of the DDS specification (2.2.3), evaluated on the
-// announced QoS, for the policies Fast DDS 2.9 checks when it matches.
+// announced QoS of the request/offered policies that decide matching.
 struct Incompatibility {
   std::string policy;  // RELIABILITY, DURABILITY, DEADLINE, OWNERSHIP, LIVELINESS
   std::string offered;
