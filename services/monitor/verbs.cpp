@@ -98,6 +98,7 @@ json qos_json(const dds::Endpoint& e) {
 json endpoint_json(const dds::Endpoint& e) {
   return {{"kind", std::string(dds::to_string(e.kind))},
           {"participant", e.participant_name},
+          {"participant_guid", e.participant_guid},
           {"vendor", e.vendor},
           {"guid", e.guid},
           {"type", e.type},
@@ -123,7 +124,9 @@ std::string qos_line(const dds::Endpoint& e) {
 }
 
 std::string participant_label(const dds::Endpoint& e) {
-  return e.participant_name.empty() ? "(participant not discovered)" : e.participant_name;
+  if (!e.participant_name.empty()) return e.participant_name;
+  // Participants need not announce a name (Cyclone DDS's tools do not).
+  return e.vendor.empty() ? "(participant not discovered)" : "(unnamed)";
 }
 
 // Discovery for `wait_s` seconds (or until a signal), then its endpoints.

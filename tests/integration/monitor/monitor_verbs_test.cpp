@@ -317,5 +317,44 @@ TEST(MonitorVerbs, InfoNamesTheIncompatiblePolicy) {
       << text;
 }
 
+TEST(MonitorVerbs, ListAndInfoShowAnotherVendorsEndpoints) {
+#ifndef VDR_DDSPERF
+  GTEST_SKIP() << "ddsperf not found: install Debian's cyclonedds-tools (deploy/vdr does)";
+#else
+  const int domain = VDR_TEST_DOMAIN_BASE + 6;
+  const std::string dir = test::make_temp_dir("vdr-monitor-test");
+  // Cyclone DDS's ddsperf publishing its own topic, reliable, at 10 Hz.
+  test::Process cyclone({VDR_DDSPERF, "-i", std::to_string(domain), "-D", "30", "pub", "10Hz"},
+                        dir + "/ddsperf.log");
+  std::vector<std::string> args{VDR_MONITOR,           "list", "--json", "--wait", "3", "--domain",
+                                std::to_string(domain)};
+  test::Process list(args, dir + "/list.log");
+  ASSERT_EQ(list.wait(60s).value_or(-999), 0) << list.log();
+  const json j = document(list.log());
+  ASSERT_TRUE(j.is_object()) << list.log();
+  const json* data = nullptr;
+  for (const auto& t : j["topics"]) {
+    if (t["name"] == "DDSPerfRDataKS") data = &t;
+  }
+  ASSERT_NE(data, nullptr) << list.log() << cyclone.log();
+  EXPECT_EQ((*data)["types"], json::array({"KeyedSeq"}));
+  ASSERT_EQ((*data)["writers"].size(), 1u) << data->dump(2);
+  const json& w = (*data)["writers"][0];
+  EXPECT_EQ(w["vendor"], "Eclipse Cyclone DDS");
+  EXPECT_EQ(w["qos"]["reliability"], "RELIABLE");
+  EXPECT_TRUE(w["qos"]["deadline_s"].is_null());  // infinite
+
+  args[1] = "info";
+  args[2] = "DDSPerfRDataKS";
+  test::Process info(args, dir + "/info.log");
+  ASSERT_EQ(info.wait(60s).value_or(-999), 0) << info.log();
+  EXPECT_NE(info.log().find("writer of (unnamed) (Eclipse Cyclone DDS)"), std::string::npos)
+      << info.log();
+  EXPECT_NE(info.log().find("incompatibilities: none"), std::string::npos) << info.log();
+  cyclone.signal(SIGINT);
+  cyclone.wait(10s);
+#endif
+}
+
 }  // namespace
 }  // namespace vdr
