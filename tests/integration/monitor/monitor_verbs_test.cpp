@@ -11,6 +11,7 @@
 #include <vdr/dds/topics.hpp>
 
 #include <vdr_idl/glove.h>
+#include <vdr_idl/grasp.h>
 #include <vdr_idl/hand.h>
 
 #include <fastcdr/Cdr.h>
@@ -315,6 +316,77 @@ TEST(MonitorVerbs, InfoNamesTheIncompatiblePolicy) {
   EXPECT_EQ(code2, 1) << text;
   EXPECT_NE(text.find("topic 'HandState_typo': no writer or reader discovered"), std::string::npos)
       << text;
+}
+
+// The whole grasp pipeline (deploy/deployments/grasp.yaml): ObjectState,
+// keyed by object, filtered by --object-id; every hop of GraspStatus.
+TEST(MonitorVerbs, GraspPipelineObjectFilterAndEveryHop) {
+  const int domain = VDR_TEST_DOMAIN_BASE + 7;
+  const std::string dir = test::make_temp_dir("vdr-monitor-test");
+  std::mutex mutex;
+  std::map<std::uint64_t, msg::ObjectState> objects;  // by sequence number
+  dds::Participant participant(config(domain, "monitor-test"));
+  // The glove of grasp.yaml waits for a second HandCommand reader: this one.
+  dds::Reader<msg::HandCommand> commands(participant, dds::topics::kHandCommand,
+                                         dds::QosClass::kMonitor);
+  dds::Reader<msg::ObjectState> reader(participant, dds::topics::kObjectState,
+                                       dds::QosClass::kState,
+                                       [&](const msg::ObjectState& s, const dds::SampleInfo&) {
+                                         std::lock_guard<std::mutex> lock(mutex);
+                                         objects[s.header().sequence_number()] = s;
+                                       });
+  test::Process launcher(
+      {VDR_LAUNCH, "run", std::string(VDR_SOURCE_DIR) + "/deploy/deployments/grasp.yaml",
+       "--domain", std::to_string(domain), "--bin-dir", VDR_BIN_DIR, "--run-dir", dir + "/run"},
+      dir + "/launcher.log");
+  auto monitor = [&](std::vector<std::string> args) {
+    args.insert(args.begin(), VDR_MONITOR);
+    args.push_back("--domain");
+    args.push_back(std::to_string(domain));
+    test::Process p(args, dir + "/monitor.log");
+    const auto status = p.wait(60s);
+    const std::string log = p.log();
+    std::remove((dir + "/monitor.log").c_str());
+    return std::make_pair(status.value_or(-999), log);
+  };
+
+  const auto [code, out] =
+      monitor({"echo", "ObjectState", "--object-id", "cylinder", "--count", "5"});
+  ASSERT_EQ(code, 0) << out << launcher.log();
+  const auto samples = json_lines(out);
+  ASSERT_EQ(samples.size(), 5u) << out;
+  std::this_thread::sleep_for(200ms);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& e : samples) {
+      EXPECT_EQ(e["object_id"], "cylinder");
+      const auto it = objects.find(e["header"]["sequence_number"].get<std::uint64_t>());
+      ASSERT_NE(it, objects.end()) << e;  // reliable: the test's reader has every one
+      EXPECT_EQ(e["parent_frame"], it->second.parent_frame().to_string());
+      EXPECT_EQ(e["T_world_object"]["position_m"]["z"].get<double>(),
+                it->second.T_world_object().position_m().z());
+      EXPECT_EQ(e["attached"].get<bool>(), it->second.attached());
+    }
+  }
+  const auto [code2, none] =
+      monitor({"echo", "ObjectState", "--object-id", "table", "--once", "--duration", "2"});
+  EXPECT_EQ(code2, 1) << none;  // the table is a support, not a moving object
+  EXPECT_TRUE(json_lines(none).empty()) << none;
+  const auto [code3, wrong] = monitor({"echo", "HandState", "--object-id", "cylinder"});
+  EXPECT_EQ(code3, 2) << wrong;
+  EXPECT_NE(wrong.find("--object-id filters vdr/ObjectState only"), std::string::npos) << wrong;
+
+  const auto [code4, delay] = monitor({"delay", "GraspStatus", "--once", "--json"});
+  ASSERT_EQ(code4, 0) << delay;
+  const auto reports = json_lines(delay);
+  ASSERT_EQ(reports.size(), 1u) << delay;
+  for (const char* hop :
+       {"glove -> kinematics", "kinematics -> collision", "collision -> force", "force -> grasp"}) {
+    ASSERT_TRUE(reports[0]["hops_s"].contains(hop)) << hop << ": " << delay;
+    EXPECT_GT(reports[0]["hops_s"][hop]["mean"].get<double>(), 0.0) << hop << ": " << delay;
+  }
+  launcher.signal(SIGTERM);
+  launcher.wait(20s);
 }
 
 TEST(MonitorVerbs, ListAndInfoShowAnotherVendorsEndpoints) {
