@@ -22,6 +22,8 @@ wrench:                      # beyond the paper: force closure and epsilon quali
   torque_length_m: 0.0       # torque scale, m; 0: the object's largest radius from its centre
   gate_force_closure: false  # also require force closure and epsilon >= min_epsilon
   min_epsilon: 0.0           # dimensionless
+  reuse_hull: true           # report the last hull while the wrenches provably keep its verdict
+  epsilon_tolerance: 0.001   # ... and are within this of its wrenches (bounds the epsilon's error); 0: identical only
 
 hysteresis:                  # stable when every margin >= +h, unstable once one is < -h
   plane_m: 0.001             # condition (a), plane distance, m

@@ -19,6 +19,17 @@ double max_distance(const std::vector<Eigen::Vector2d>& radial, const Eigen::Vec
   return worst;
 }
 
+// When epsilon gates it is a decision input: only identical wrenches may
+// reuse a hull, so that every decision is the one a rebuilt hull gives. An
+// invalid tolerance is left to validate_parameters() to report.
+HullReuse hull_reuse(const Parameters& p) {
+  HullReuse reuse;
+  reuse.enabled = p.reuse_hull;
+  const bool valid = std::isfinite(p.epsilon_tolerance) && p.epsilon_tolerance >= 0.0;
+  reuse.epsilon_tolerance = p.gate_force_closure || !valid ? 0.0 : p.epsilon_tolerance;
+  return reuse;
+}
+
 }  // namespace
 
 ConditionEvaluator::ConditionEvaluator(const Parameters& parameters, ObjectModel model)
@@ -26,7 +37,7 @@ ConditionEvaluator::ConditionEvaluator(const Parameters& parameters, ObjectModel
       model_(std::move(model)),
       external_force_world_n_(Eigen::Vector3d::Zero()),
       torque_length_m_(0.0),
-      wrench_space_(parameters.cone_edges) {
+      wrench_space_(parameters.cone_edges, hull_reuse(parameters)) {
   validate_parameters(parameters_, "parameters");
   validate_object_model(model_);
   external_force_world_n_ = parameters_.external_force_world_n.value_or(

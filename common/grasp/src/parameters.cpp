@@ -86,7 +86,8 @@ Parameters parse_node(const YAML::Node& root, std::string_view source) {
               });
         } else if (key == "wrench") {
           read_section(value, mark, source, key,
-                       {"cone_edges", "torque_length_m", "gate_force_closure", "min_epsilon"},
+                       {"cone_edges", "torque_length_m", "gate_force_closure", "min_epsilon",
+                        "reuse_hull", "epsilon_tolerance"},
                        [&](const std::string& k, const YAML::Node& v, const YAML::Mark& m) {
                          if (k == "wrench.cone_edges") {
                            p.cone_edges = read_integer(v, m, source, k);
@@ -94,6 +95,10 @@ Parameters parse_node(const YAML::Node& root, std::string_view source) {
                            p.torque_length_m = non_negative(v, m, k);
                          } else if (k == "wrench.gate_force_closure") {
                            p.gate_force_closure = read_bool(v, m, source, k);
+                         } else if (k == "wrench.reuse_hull") {
+                           p.reuse_hull = read_bool(v, m, source, k);
+                         } else if (k == "wrench.epsilon_tolerance") {
+                           p.epsilon_tolerance = non_negative(v, m, k);
                          } else {
                            p.min_epsilon = non_negative(v, m, k);
                          }
@@ -211,6 +216,7 @@ void check_parameters(const Parameters& p, std::string_view source) {
   }
   check_range(p.torque_length_m, Range::kNonNegative, source, "wrench.torque_length_m");
   check_range(p.min_epsilon, Range::kNonNegative, source, "wrench.min_epsilon");
+  check_range(p.epsilon_tolerance, Range::kNonNegative, source, "wrench.epsilon_tolerance");
 
   check_range(p.hysteresis_plane_m, Range::kNonNegative, source, "hysteresis.plane_m");
   check_range(p.hysteresis_spread_rad, Range::kNonNegative, source, "hysteresis.spread_deg");

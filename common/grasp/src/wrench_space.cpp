@@ -87,6 +87,12 @@ void primitive_wrenches(const std::vector<FrictionContact>& contacts,
 }
 
 GraspQuality hull_quality(const std::vector<Wrench>& wrenches) {
+  HullSummary ignored;
+  return hull_quality(wrenches, ignored);
+}
+
+GraspQuality hull_quality(const std::vector<Wrench>& wrenches, HullSummary& summary) {
+  summary = HullSummary{};
   GraspQuality quality;
   const auto count = static_cast<Eigen::Index>(wrenches.size());
   if (count == 0) {
@@ -99,16 +105,19 @@ GraspQuality hull_quality(const std::vector<Wrench>& wrenches) {
 
   // Linear rank (the wrenches must span R^6) and affine rank (their hull must
   // not be flat), from singular values relative to the largest.
-  const auto rank_of = [](const Eigen::Matrix<double, kDim, Eigen::Dynamic>& M) {
+  const auto rank_of = [](const Eigen::Matrix<double, kDim, Eigen::Dynamic>& M, double& sigma_max,
+                          double& sigma_min) {
     const Eigen::JacobiSVD<Eigen::Matrix<double, kDim, Eigen::Dynamic>> svd(M);
     const auto& sigma = svd.singularValues();
     int rank = 0;
     for (Eigen::Index i = 0; i < sigma.size(); ++i) {
       if (sigma(i) > 1e-9 * sigma(0)) ++rank;
     }
+    sigma_max = sigma(0);
+    sigma_min = sigma(sigma.size() - 1);
     return rank;
   };
-  quality.wrench_rank = rank_of(W);
+  quality.wrench_rank = rank_of(W, summary.linear_sigma_max, summary.linear_sigma_min);
   if (quality.wrench_rank < kDim) {
     quality.note =
         "the wrenches span only " + std::to_string(quality.wrench_rank) + " of 6 dimensions";
@@ -119,7 +128,8 @@ GraspQuality hull_quality(const std::vector<Wrench>& wrenches) {
     return quality;
   }
   const Eigen::Matrix<double, kDim, 1> mean = W.rowwise().mean();
-  const int affine_rank = rank_of(W.colwise() - mean);
+  const int affine_rank =
+      rank_of(W.colwise() - mean, summary.affine_sigma_max, summary.affine_sigma_min);
   if (affine_rank < kDim) {
     quality.note =
         "the wrench hull is flat (affine dimension " + std::to_string(affine_rank) + " of 6)";
@@ -179,6 +189,8 @@ GraspQuality hull_quality(const std::vector<Wrench>& wrenches) {
     quality.note = "no full-dimensional hull: " + first_line(errors.text());
     return quality;
   }
+  summary.hull_built = true;
+  summary.min_depth = min_depth;
   // The origin must be inside by more than round-off of the wrench scale.
   const double scale = W.cwiseAbs().maxCoeff();
   quality.force_closure = min_depth > 1e-12 * std::max(1.0, scale);
@@ -187,8 +199,41 @@ GraspQuality hull_quality(const std::vector<Wrench>& wrenches) {
   return quality;
 }
 
-WrenchSpace::WrenchSpace(int cone_edges) : cone_edges_(cone_edges) {
+WrenchSpace::WrenchSpace(int cone_edges, HullReuse reuse) : cone_edges_(cone_edges), reuse_(reuse) {
   if (cone_edges < 3) throw std::invalid_argument("WrenchSpace: cone_edges must be >= 3");
+  if (!(reuse.epsilon_tolerance >= 0.0) || !std::isfinite(reuse.epsilon_tolerance)) {
+    throw std::invalid_argument("WrenchSpace: epsilon_tolerance must be a finite number >= 0");
+  }
+}
+
+// With E the change of the wrench matrix (|E|_2 <= |E|_F <= sqrt(N) change)
+// and h the support function of the hull (|h'(u) - h(u)| <= change for unit
+// u, so the inradius and the origin's depth below any facet move by at most
+// `change`), the rebuilt hull would give the same verdict when:
+// - the singular values cannot cross hull_quality()'s rank threshold (Weyl:
+//   each moves by at most |E|_2; centring does not increase |E|_2);
+// - force closure: epsilon - change is above the closure threshold;
+// - not force closure: the origin stays outside a facet's half-space.
+// kSlack absorbs the round-off of Qhull's facet planes and of the SVD (both
+// orders of magnitude below it at the wrench scale of 1).
+bool WrenchSpace::verdict_holds(double change) const {
+  constexpr double kSlack = 1e-9;
+  const HullSummary& s = cached_summary_;
+  if (!s.hull_built) return false;  // degenerate or failed cases: identical wrenches only
+  const double spread = std::sqrt(static_cast<double>(wrenches_.size())) * change;
+  const auto rank_kept = [&](double sigma_max, double sigma_min) {
+    return sigma_min - spread - kSlack * sigma_max > 1e-9 * (sigma_max + spread);
+  };
+  if (!rank_kept(s.linear_sigma_max, s.linear_sigma_min) ||
+      !rank_kept(s.affine_sigma_max, s.affine_sigma_min)) {
+    return false;
+  }
+  if (cached_quality_.force_closure) {
+    double scale = 0.0;
+    for (const Wrench& w : wrenches_) scale = std::max(scale, w.cwiseAbs().maxCoeff());
+    return cached_quality_.epsilon - change - kSlack > 1e-12 * std::max(1.0, scale);
+  }
+  return s.min_depth + change < -kSlack;
 }
 
 GraspQuality WrenchSpace::evaluate(const std::vector<FrictionContact>& contacts,
@@ -197,7 +242,28 @@ GraspQuality WrenchSpace::evaluate(const std::vector<FrictionContact>& contacts,
   wrenches_.clear();
   primitive_wrenches(contacts, centre_world, reference_world, torque_length_m, cone_edges_,
                      wrenches_);
-  return hull_quality(wrenches_);
+  if (reuse_.enabled && cached_ && wrenches_.size() == cached_wrenches_.size()) {
+    double change = 0.0;
+    for (std::size_t i = 0; i < wrenches_.size(); ++i) {
+      change = std::max(change, (wrenches_[i] - cached_wrenches_[i]).norm());
+    }
+    if (!std::isfinite(change)) throw std::invalid_argument("hull_quality: non-finite wrench");
+    // Identical wrenches give Qhull identical input: its result, exactly.
+    if (change == 0.0 || (change <= reuse_.epsilon_tolerance && verdict_holds(change))) {
+      GraspQuality quality = cached_quality_;
+      quality.reused = true;
+      quality.wrench_change = change;
+      return quality;
+    }
+  }
+  GraspQuality quality = hull_quality(wrenches_, cached_summary_);
+  ++hulls_built_;
+  if (reuse_.enabled) {
+    cached_ = true;
+    cached_wrenches_ = wrenches_;
+    cached_quality_ = quality;
+  }
+  return quality;
 }
 
 }  // namespace vdr::grasp

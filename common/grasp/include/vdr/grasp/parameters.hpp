@@ -62,6 +62,12 @@ struct Parameters {
   double torque_length_m{0.0};     // torque scale, m, >= 0; 0: characteristic_length_m(object)
   bool gate_force_closure{false};  // force closure (and min_epsilon) also gate the grasp
   double min_epsilon{0.0};         // epsilon quality needed when gate_force_closure, >= 0
+  // Report the last hull built while the primitive wrenches stay within
+  // epsilon_tolerance of its wrenches and provably keep its verdict (see
+  // HullReuse, docs/grasp.md "Reusing the hull"); with gate_force_closure only
+  // identical wrenches reuse it, whatever epsilon_tolerance says.
+  bool reuse_hull{true};
+  double epsilon_tolerance{1e-3};  // >= 0, dimensionless (as epsilon); 0: identical only
 
   // Hysteresis of each gating margin, in that margin's unit, >= 0: the grasp
   // becomes stable when every margin is >= +h and stops being stable as soon

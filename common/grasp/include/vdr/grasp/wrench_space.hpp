@@ -36,6 +36,25 @@ struct GraspQuality {
   // hull without merging); 0 when none was built.
   int facet_count{0};
   std::string note;  // why no hull was built, or empty
+  // WrenchSpace with HullReuse only: the hull was not rebuilt this cycle.
+  // Either the primitive wrenches equal those of the cycle that built it
+  // (wrench_change 0: every field is what a rebuild would give), or they are
+  // within wrench_change of them and that change provably leaves the verdict
+  // (force_closure), the rank and the note as they were; epsilon and
+  // facet_count are then the building cycle's, and the epsilon of this
+  // cycle's wrenches lies within wrench_change of `epsilon`.
+  bool reused{false};
+  // max_i |w_i - w_i(building cycle)| (Euclidean, 6-D); 0 when rebuilt.
+  double wrench_change{0.0};
+};
+
+// When WrenchSpace::evaluate() may report the hull of an earlier cycle
+// instead of building a new one (docs/grasp.md, "Reusing the hull").
+struct HullReuse {
+  bool enabled{false};
+  // Largest wrench_change for which an earlier hull is reported when the
+  // wrenches are not identical; 0: only identical wrenches reuse it.
+  double epsilon_tolerance{0.0};
 };
 
 // The `edges` primitive forces of a contact's linearised friction cone, each
@@ -57,10 +76,30 @@ void primitive_wrenches(const std::vector<FrictionContact>& contacts,
 // whose hull is flat, does not contain the origin in its interior.
 GraspQuality hull_quality(const std::vector<Wrench>& wrenches);
 
-// Reusable workspace: primitive_wrenches() then hull_quality().
+// What hull_quality() saw on the way, for proving that a nearby set of
+// wrenches has the same verdict (WrenchSpace's reuse).
+struct HullSummary {
+  // Largest and smallest singular values of the wrenches and of the wrenches
+  // less their mean (0 where the check was not reached).
+  double linear_sigma_max{0.0};
+  double linear_sigma_min{0.0};
+  double affine_sigma_max{0.0};
+  double affine_sigma_min{0.0};
+  bool hull_built{false};  // Qhull returned facets
+  // Smallest depth of the origin below a facet hyperplane (< 0: outside one);
+  // valid when hull_built.
+  double min_depth{0.0};
+};
+
+// hull_quality() that also fills `summary`.
+GraspQuality hull_quality(const std::vector<Wrench>& wrenches, HullSummary& summary);
+
+// Reusable workspace: primitive_wrenches() then hull_quality(), or, with
+// HullReuse enabled, the quality of the last hull built when the wrenches
+// have not changed enough to matter (GraspQuality::reused).
 class WrenchSpace {
  public:
-  explicit WrenchSpace(int cone_edges = 8);
+  explicit WrenchSpace(int cone_edges = 8, HullReuse reuse = {});
 
   GraspQuality evaluate(const std::vector<FrictionContact>& contacts,
                         const Eigen::Vector3d& centre_world, const Eigen::Vector3d& reference_world,
@@ -69,10 +108,24 @@ class WrenchSpace {
   // The primitive wrenches of the last evaluate().
   const std::vector<Wrench>& wrenches() const { return wrenches_; }
   int cone_edges() const { return cone_edges_; }
+  const HullReuse& reuse() const { return reuse_; }
+  // Hulls built since construction (evaluate() calls that ran hull_quality()).
+  long hulls_built() const { return hulls_built_; }
 
  private:
+  // Whether the hull built for cached_wrenches_ proves the verdict for
+  // wrenches_, `change` apart.
+  bool verdict_holds(double change) const;
+
   int cone_edges_;  // >= 3
+  HullReuse reuse_;
   std::vector<Wrench> wrenches_;
+  // The wrenches the last hull was built for, its quality and summary.
+  bool cached_{false};
+  std::vector<Wrench> cached_wrenches_;
+  GraspQuality cached_quality_;
+  HullSummary cached_summary_;
+  long hulls_built_{0};
 };
 
 }  // namespace vdr::grasp
