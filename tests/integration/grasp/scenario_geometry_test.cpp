@@ -30,9 +30,13 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
+
+#include "../../unit/grasp/output_compare.hpp"
 
 namespace vdr {
 namespace {
@@ -911,6 +915,88 @@ SimulationResult simulate(Rig& rig, const std::string& file, double mu, int lag_
   return out;
 }
 
+// simulate() with two grasp controllers fed the same inputs: one with
+// wrench.reuse_hull false (the hull built every cycle with contacts, the path
+// before hull reuse) and one with the deployed parameters (the hull reused
+// while the wrenches provably keep its verdict). The contacts follow the first.
+// Every output field must be equal; the reused epsilon within its
+// wrench_change (tests/unit/grasp/output_compare.hpp).
+struct ReuseComparison {
+  int cycles_with_contacts{0};
+  int reused{0};
+  bool all_same{true};
+  std::vector<core::Segment> segments;
+};
+
+ReuseComparison compare_hull_reuse(Rig& rig, const std::string& file, double mu) {
+  auto source = glove::ScenarioSource::from_yaml_file(file);
+  force::Parameters fp = rig.force_parameters();
+  fp.mu = mu;
+  force::ForceModel forces(fp);
+  grasp::Parameters rebuild_parameters = rig.grasp_parameters();
+  EXPECT_TRUE(rebuild_parameters.reuse_hull);
+  rebuild_parameters.reuse_hull = false;
+  grasp::GraspController rebuild(rebuild_parameters, rig.object(), rig.T_world_object0());
+  grasp::GraspController dut(rig.grasp_parameters(), rig.object(), rig.T_world_object0());
+  grasp::ObjectState fed_back;
+  fed_back.T_world_object = rig.T_world_object0();
+  fed_back.T_parent_object = rig.T_world_object0();
+  ReuseComparison out;
+  std::vector<force::ContactSample> samples;
+  std::vector<force::ContactForceResult> results;
+  std::vector<grasp::ContactInput> inputs;
+  const double t0_s = 1000.0;
+  for (const double t : sample_times(source)) {
+    const Isometry3d T_world_palm = rig.pose(*source.sample_at(t));
+    const Isometry3d T_world_object = fed_back.attached
+                                          ? Isometry3d(T_world_palm * fed_back.T_parent_object)
+                                          : fed_back.T_world_object;
+    const auto tips = rig.tip_contacts(rig.cylinder_at(T_world_object), T_world_object);
+    samples.clear();
+    for (const auto& tip : tips) {
+      force::ContactSample s;
+      s.link = tip.link;
+      s.object = rig.object().name;
+      s.time_s = t0_s + t;
+      s.exact_depth_m = tip.depth_m;
+      s.T_object_link = tip.T_object_link;
+      s.normal_object = T_world_object.linear().transpose() * tip.normal_world;
+      s.pushing_axis_link = Vector3d::UnitZ();
+      s.object_surface_distance_m = rig.object().radius_m;
+      samples.push_back(s);
+    }
+    EXPECT_TRUE(forces.update(t0_s + t, samples, results));
+    inputs.clear();
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      grasp::ContactInput c;
+      c.link = tips[i].link;
+      c.object = rig.object().name;
+      c.point_world = tips[i].point_world;
+      c.normal_world = tips[i].normal_world;
+      c.normal_force_n = results[i].normal_force_n;
+      c.total_force_n = results[i].total_force_n;
+      c.theta_rad = results[i].theta_rad;
+      c.mu = results[i].mu;
+      c.cone_satisfied = results[i].cone_satisfied;
+      inputs.push_back(c);
+    }
+    const grasp::GraspOutput& a = rebuild.update(t0_s + t, inputs, T_world_palm, {0.0});
+    const grasp::GraspOutput& b = dut.update(t0_s + t, inputs, T_world_palm, {0.0});
+    std::ostringstream where;
+    where << file << " t = " << t << " s";
+    if (!grasp::test::same_output(a, b, rig.grasp_parameters().epsilon_tolerance, where.str())) {
+      out.all_same = false;
+    }
+    if (b.conditions.plane.contact_count > 0) {
+      ++out.cycles_with_contacts;
+      if (b.conditions.quality.reused) ++out.reused;
+    }
+    if (out.segments.empty() || out.segments.back() != b.segment) out.segments.push_back(b.segment);
+    fed_back = a.object;
+  }
+  return out;
+}
+
 std::vector<core::Segment> segment_sequence(const SimulationResult& r) {
   std::vector<core::Segment> out;
   for (const auto& e : r.events) {
@@ -980,6 +1066,28 @@ TEST(ScenarioSimulation, ReleaseInMidAirDropsTheCylinderOntoTheTable) {
   EXPECT_LT((final_position - rig.T_world_object0().translation() - Vector3d(0.05, 0, 0)).norm(),
             1e-9);
   EXPECT_TRUE(r.final_object.resting);
+}
+
+TEST(ScenarioSimulation, ReusingTheHullGivesTheOutputsOfRebuildingItEveryCycle) {
+  Rig rig;
+  for (const auto& [file, mu] :
+       {std::pair{kScenarioMain, rig.force_parameters().mu}, std::pair{kScenarioSlip, kLowMu},
+        std::pair{kScenarioDrop, rig.force_parameters().mu}}) {
+    const ReuseComparison c = compare_hull_reuse(rig, file, mu);
+    EXPECT_TRUE(c.all_same) << file;
+    EXPECT_GT(c.cycles_with_contacts, 50) << file;
+    std::cout << file << ": " << c.cycles_with_contacts << " cycles with contacts, hull reused in "
+              << c.reused << "\n";
+    // The hand holds still while closed and carries the cylinder without
+    // moving the fingers: most cycles with contacts reuse the hull. In the
+    // slip scenario the fingers slide off the cylinder: a third do.
+    EXPECT_GT(c.reused,
+              file == kScenarioSlip ? c.cycles_with_contacts / 4 : c.cycles_with_contacts / 2)
+        << file;
+    if (file == kScenarioMain) {
+      EXPECT_EQ(std::count(c.segments.begin(), c.segments.end(), Segment::kTranslate), 1);
+    }
+  }
 }
 
 }  // namespace
