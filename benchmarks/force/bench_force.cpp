@@ -72,11 +72,12 @@ void BM_ForceUpdate(benchmark::State& state) {
   force::ForceModel model{force::Parameters{}};
   std::vector<force::ContactForceResult> results;
   // One period before timing: the histories are established (kContinued).
-  for (const auto& c : cycles) model.update(c.empty() ? 0.0 : c.front().time_s, c, results);
+  for (int k = 0; k < kCycles; ++k) {
+    model.update(100.0 + kStepS * k, cycles[static_cast<std::size_t>(k)], results);
+  }
   auto cycles_mut = cycles;
   double time_s = 100.0 + kStepS * kCycles;
   std::size_t i = 0;
-  double force_sum = 0.0;
   for (auto _ : state) {
     // The same squeeze, period after period, on a clock that keeps running
     // (three stores, timed with the update).
@@ -84,13 +85,10 @@ void BM_ForceUpdate(benchmark::State& state) {
     for (auto& s : samples) s.time_s = time_s;
     model.update(time_s, samples, results);
     benchmark::DoNotOptimize(results.data());
-    if (!results.empty()) force_sum += results[0].normal_force_n;
     time_s += kStepS;
     i = (i + 1) % cycles_mut.size();
   }
-  benchmark::DoNotOptimize(force_sum);
   state.counters["contacts"] = contacts;
-  state.counters["thumb_N"] = results.empty() ? 0.0 : results[0].normal_force_n;
 }
 
 BENCHMARK(BM_ForceUpdate)->ArgName("contacts")->Arg(0)->Arg(3)->Unit(benchmark::kMicrosecond);

@@ -1068,7 +1068,7 @@ TEST(ScenarioSimulation, ReleaseInMidAirDropsTheCylinderOntoTheTable) {
   EXPECT_TRUE(r.final_object.resting);
 }
 
-TEST(ScenarioSimulation, ReusingTheHullGivesTheOutputsOfRebuildingItEveryCycle) {
+TEST(ScenarioSimulation, ReusingTheHullKeepsEveryGraspOutput) {
   Rig rig;
   for (const auto& [file, mu] :
        {std::pair{kScenarioMain, rig.force_parameters().mu}, std::pair{kScenarioSlip, kLowMu},

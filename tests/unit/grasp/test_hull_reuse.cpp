@@ -133,7 +133,7 @@ Counts run_sequence(const Parameters& parameters, bool* all_same) {
   return counts;
 }
 
-TEST(HullReuse, ControllerOutputsEqualRebuildingTheHullEveryCycle) {
+TEST(GraspHullReuse, ControllerOutputsEqualRebuildingTheHullEveryCycle) {
   const Parameters p;  // the deployed defaults: reuse_hull, epsilon_tolerance 1e-3
   ASSERT_TRUE(p.reuse_hull);
   bool all_same = false;
@@ -152,7 +152,7 @@ TEST(HullReuse, ControllerOutputsEqualRebuildingTheHullEveryCycle) {
   EXPECT_LT(c.rebuilt, 100);
 }
 
-TEST(HullReuse, WhenEpsilonGatesOnlyIdenticalWrenchesReuseTheHull) {
+TEST(GraspHullReuse, WhenEpsilonGatesOnlyIdenticalWrenchesReuseTheHull) {
   Parameters p;
   p.gate_force_closure = true;
   p.min_epsilon = 0.02;
@@ -164,7 +164,7 @@ TEST(HullReuse, WhenEpsilonGatesOnlyIdenticalWrenchesReuseTheHull) {
   EXPECT_EQ(std::count(c.segments.begin(), c.segments.end(), Segment::kTranslate), 1);
 }
 
-TEST(HullReuse, ZeroToleranceReusesIdenticalWrenchesOnly) {
+TEST(GraspHullReuse, ZeroToleranceReusesIdenticalWrenchesOnly) {
   Parameters p;
   p.epsilon_tolerance = 0.0;
   bool all_same = false;
@@ -177,7 +177,7 @@ TEST(HullReuse, ZeroToleranceReusesIdenticalWrenchesOnly) {
 // Random grasps of 3 or 4 contacts on the cylinder, moved by random amounts:
 // whenever the hull is reused, the verdict, rank and note are those of a
 // rebuilt hull and the epsilon lies within wrench_change of its epsilon.
-TEST(HullReuse, ReusedHullKeepsTheVerdictOfARebuiltOne) {
+TEST(GraspHullReuse, ReusedHullKeepsTheVerdictOfARebuiltOne) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const Eigen::Vector3d centre = kResting.translation();
@@ -226,7 +226,7 @@ TEST(HullReuse, ReusedHullKeepsTheVerdictOfARebuiltOne) {
   EXPECT_GT(rebuilt_after_move, 100);
 }
 
-TEST(HullReuse, RefusesANegativeTolerance) {
+TEST(GraspHullReuse, RefusesANegativeTolerance) {
   EXPECT_THROW(WrenchSpace(8, HullReuse{true, -1e-3}), std::invalid_argument);
   Parameters p;
   p.epsilon_tolerance = -1e-3;
