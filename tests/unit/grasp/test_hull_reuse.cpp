@@ -5,6 +5,7 @@
 // random grasps moved by random amounts.
 
 #include <vdr/grasp/grasp_controller.hpp>
+#include <vdr/grasp/parameters.hpp>
 #include <vdr/grasp/wrench_space.hpp>
 
 #include <gtest/gtest.h>
@@ -139,8 +140,9 @@ TEST(GraspHullReuse, ControllerOutputsEqualRebuildingTheHullEveryCycle) {
   bool all_same = false;
   const Counts c = run_sequence(p, &all_same);
   EXPECT_TRUE(all_same);
-  std::cout << c.cycles << " cycles: hull built " << c.rebuilt << ", reused with identical wrenches "
-            << c.reused_exact << ", within the tolerance " << c.reused_nearby << "\n";
+  std::cout << c.cycles << " cycles: hull built " << c.rebuilt
+            << ", reused with identical wrenches " << c.reused_exact << ", within the tolerance "
+            << c.reused_nearby << "\n";
   // The sequence goes through the whole cycle and exercises every path.
   EXPECT_EQ(c.segments,
             (std::vector<Segment>{Segment::kMove, Segment::kApproach, Segment::kGrasp,
@@ -224,6 +226,70 @@ TEST(GraspHullReuse, ReusedHullKeepsTheVerdictOfARebuiltOne) {
   EXPECT_GT(reused, 100);
   EXPECT_GT(reused_not_closure, 10);
   EXPECT_GT(rebuilt_after_move, 100);
+}
+
+// Random grasps whose friction falls step by step from 0.6 to 0 (each step
+// moves the wrenches by about 0.0025, a quarter of the tolerance used): three
+// of these ten (fixed seed) lose force closure on the way, and the step that
+// crosses the boundary must not carry the old verdict. (Reusing the hull
+// whenever the change is within the tolerance, without the proof, fails here.)
+TEST(GraspHullReuse, ReusedHullNeverCarriesAVerdictAcrossTheBoundary) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const Eigen::Vector3d centre = kResting.translation();
+  const double L = std::hypot(test::kRadiusM, test::kHalfLengthM);
+  int flips = 0;
+  int reused = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    const int n = 3 + trial % 2;
+    std::vector<FrictionContact> contacts;
+    for (int j = 0; j < n; ++j) {
+      const double a = 2.0 * kPi * unit(rng);
+      const Eigen::Vector3d radial(std::cos(a), std::sin(a), 0.0);
+      contacts.push_back(
+          {centre + test::kRadiusM * radial + Eigen::Vector3d(0.0, 0.0, (unit(rng) - 0.5) * 0.1),
+           radial, 0.0});
+    }
+    WrenchSpace dut(8, HullReuse{true, 0.01});
+    bool previous = false;
+    int steps_without_closure = 0;
+    for (int step = 0; step <= 300; ++step) {
+      for (FrictionContact& c : contacts) c.mu = 0.6 * (1.0 - step / 300.0);
+      const GraspQuality q = dut.evaluate(contacts, centre, Eigen::Vector3d::UnitZ(), L);
+      const GraspQuality ref = hull_quality(dut.wrenches());
+      ASSERT_EQ(q.force_closure, ref.force_closure) << "trial " << trial << " step " << step;
+      EXPECT_EQ(q.wrench_rank, ref.wrench_rank) << "trial " << trial << " step " << step;
+      EXPECT_EQ(q.note, ref.note) << "trial " << trial << " step " << step;
+      if (q.reused) {
+        ++reused;
+        EXPECT_LE(std::abs(q.epsilon - ref.epsilon), q.wrench_change + test::kQhullRoundOff);
+      }
+      if (step > 0 && ref.force_closure != previous) ++flips;
+      previous = ref.force_closure;
+      // Below the boundary the hulls only get flatter (and slower to build).
+      if (step > 0 && !ref.force_closure && ++steps_without_closure > 10) break;
+    }
+  }
+  EXPECT_GE(flips, 3);
+  EXPECT_GT(reused, 300);
+}
+
+TEST(GraspHullReuse, ReadsItsKeys) {
+  const Parameters p =
+      parse_parameters("wrench: {reuse_hull: false, epsilon_tolerance: 0.002}\n", "grasp.yaml");
+  EXPECT_FALSE(p.reuse_hull);
+  EXPECT_EQ(p.epsilon_tolerance, 0.002);
+  const Parameters deployed = load_parameters(VDR_SOURCE_DIR "/deploy/config/grasp.yaml");
+  EXPECT_EQ(deployed.reuse_hull, Parameters{}.reuse_hull);
+  EXPECT_EQ(deployed.epsilon_tolerance, Parameters{}.epsilon_tolerance);
+  try {
+    parse_parameters("wrench: {epsilon_tolerance: -1}\n", "grasp.yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string{e.what()}.find("grasp.yaml:1: key 'wrench.epsilon_tolerance'"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(GraspHullReuse, RefusesANegativeTolerance) {
