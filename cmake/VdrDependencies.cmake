@@ -37,3 +37,7 @@ endif()
 if(VDR_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
+
+# libzstd-dev: compression of MCAP chunks (common/mcap).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
