@@ -1,5 +1,5 @@
 # The only library that includes Fast DDS.
-add_library(vdr_dds STATIC src/dds.cpp src/link_transport.cpp src/shutdown.cpp)
+add_library(vdr_dds STATIC src/dds.cpp src/link_transport.cpp src/raw.cpp src/shutdown.cpp)
 target_include_directories(vdr_dds PUBLIC include)
 target_link_libraries(vdr_dds PUBLIC vdr_idl Threads::Threads PRIVATE fastrtps fastcdr)
 target_compile_definitions(vdr_dds PRIVATE

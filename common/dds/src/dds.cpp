@@ -1,6 +1,7 @@
 #include <vdr/dds/dds.hpp>
 
 #include "link_transport.hpp"
+#include "type_handle.hpp"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -47,11 +48,6 @@ using eprosima::fastrtps::types::ReturnCode_t;
 namespace vdr::dds {
 
 namespace detail {
-struct TypeHandle {
-  std::string name;
-  fdds::TopicDataType* (*make)();
-};
-
 #define VDR_DDS_TYPE(Msg)                                                          \
   template <>                                                                      \
   const TypeHandle& type_handle<vdr::msg::Msg>() {                                 \

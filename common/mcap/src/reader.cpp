@@ -231,10 +231,9 @@ void Reader::messages(const std::function<bool(const MessageView&)>& on_message)
         const std::size_t got = ZSTD_decompress(uncompressed.data(), uncompressed.size(), records,
                                                 static_cast<std::size_t>(n));
         if (ZSTD_isError(got) != 0 || got != uncompressed_size) {
-          throw McapError(where + ": Chunk does not decompress (zstd: " +
-                          (ZSTD_isError(got) != 0 ? std::string(ZSTD_getErrorName(got))
-                                                  : "wrong size") +
-                          ")");
+          throw McapError(
+              where + ": Chunk does not decompress (zstd: " +
+              (ZSTD_isError(got) != 0 ? std::string(ZSTD_getErrorName(got)) : "wrong size") + ")");
         }
       } else {
         throw McapError(where + ": Chunk compression '" + compression +

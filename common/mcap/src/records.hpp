@@ -31,7 +31,8 @@ class Encoder {
 
   template <class T>
   void uint(T v) {
-    for (std::size_t i = 0; i < sizeof(T); ++i) bytes.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+    for (std::size_t i = 0; i < sizeof(T); ++i)
+      bytes.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
   }
   void raw(const void* data, std::size_t size) {
     const auto* p = static_cast<const std::uint8_t*>(data);
@@ -67,7 +68,8 @@ class Decoder {
   T uint() {
     need(sizeof(T));
     T v = 0;
-    for (std::size_t i = 0; i < sizeof(T); ++i) v |= static_cast<T>(static_cast<T>(p_[i]) << (8 * i));
+    for (std::size_t i = 0; i < sizeof(T); ++i)
+      v |= static_cast<T>(static_cast<T>(p_[i]) << (8 * i));
     p_ += sizeof(T);
     return v;
   }
