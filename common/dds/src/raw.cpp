@@ -172,6 +172,9 @@ template <class T, class PubSub>
 std::vector<std::uint8_t> encode_with(const T& sample) {
   PubSub type;
   rtps::SerializedPayload_t payload(type.m_typeSize);
+  // fastcdr skips alignment gaps without writing them: zero them so that
+  // equal samples encode to equal bytes.
+  std::memset(payload.data, 0, payload.max_size);
   if (!type.serialize(const_cast<T*>(&sample), &payload)) {
     throw DdsError(std::string("cannot serialize a ") + type.getName());
   }
