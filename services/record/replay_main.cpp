@@ -198,8 +198,15 @@ int main(int argc, char** argv) {
         }
       }
     }
-    service::log(kProgram, "publishing on domain " + std::to_string(participant.domain_id()) +
-                               " at rate " + std::to_string(rate));
+    std::uint64_t selected = 0;
+    for (const auto& [id, t] : tracks) selected += t.recorded;
+    {
+      std::ostringstream line;
+      line << "publishing " << selected << " messages on domain " << participant.domain_id()
+           << (rate > 0 ? " at rate x" : " as fast as the writers go");
+      if (rate > 0) line << rate;
+      service::log(kProgram, line.str());
+    }
 
     const auto start = std::chrono::steady_clock::now();
     auto next_progress = start + std::chrono::duration<double>(progress_s);

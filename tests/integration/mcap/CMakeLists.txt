@@ -13,3 +13,11 @@ vdr_add_unit_test(mcap_record_test SOURCES mcap_record_test.cpp sample_values.cp
 target_compile_definitions(mcap_record_test PRIVATE VDR_TEST_DOMAIN=130 VDR_NODE="${VDR_NODE}"
   VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(mcap_record_test svc_record svc_replay)
+
+# Section 7.2 live (domain 133) and replayed (134); about 40 s.
+vdr_add_unit_test(mcap_grasp_replay_test SOURCES mcap_grasp_replay_test.cpp
+                  LIBS vdr_test_support vdr_dds vdr_mcap vdr_launcher LABEL integration)
+target_compile_definitions(mcap_grasp_replay_test PRIVATE VDR_TEST_DOMAIN=133
+  VDR_LAUNCH="$<TARGET_FILE:vdr_launch>" VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(mcap_grasp_replay_test svc_record svc_replay vdr_launch svc_glove svc_kinematics
+                 svc_collision svc_force svc_grasp)
