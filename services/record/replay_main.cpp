@@ -124,6 +124,8 @@ int main(int argc, char** argv) {
       }
     }
 
+    // Declared before the tracks: their writers must be deleted before it.
+    std::unique_ptr<dds::Participant> participant;
     std::map<std::uint16_t, Track> tracks;
     for (const auto& [id, c] : reader.channels()) {
       if (!wanted.empty() && wanted.count(c.topic) == 0) continue;
@@ -178,9 +180,9 @@ int main(int argc, char** argv) {
     config.domain_id = domain;
     config.profiles_file = qos_file;
     config.name = std::string(kProgram);
-    dds::Participant participant(config);
+    participant = std::make_unique<dds::Participant>(config);
     for (auto& [id, t] : tracks) {
-      t.writer = std::make_unique<dds::RawWriter>(participant, t.topic, t.type_name, t.qos);
+      t.writer = std::make_unique<dds::RawWriter>(*participant, t.topic, t.type_name, t.qos);
     }
     if (wait_readers > 0) {
       const auto deadline =
@@ -202,7 +204,7 @@ int main(int argc, char** argv) {
     for (const auto& [id, t] : tracks) selected += t.recorded;
     {
       std::ostringstream line;
-      line << "publishing " << selected << " messages on domain " << participant.domain_id()
+      line << "publishing " << selected << " messages on domain " << participant->domain_id()
            << (rate > 0 ? " at rate x" : " as fast as the writers go");
       if (rate > 0) line << rate;
       service::log(kProgram, line.str());
@@ -240,7 +242,7 @@ int main(int argc, char** argv) {
         line.setf(std::ios::fixed);
         line.precision(1);
         line << std::chrono::duration<double>(now - start).count() << " s  " << published << " of "
-             << total << " published";
+             << selected << " published";
         service::log(kProgram, line.str());
         next_progress += std::chrono::duration<double>(progress_s);
       }

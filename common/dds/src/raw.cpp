@@ -86,7 +86,11 @@ class RawPubSubType : public fdds::TopicDataType {
     const auto& cdr = static_cast<RawSample*>(data)->cdr;
     std::lock_guard<std::mutex> lock(mutex_);
     PayloadView view(cdr.data(), cdr.size());
-    if (!real_->deserialize(view.get(), scratch_)) return false;
+    try {
+      if (!real_->deserialize(view.get(), scratch_)) return false;
+    } catch (const std::exception&) {
+      return false;  // not a payload of this type: no key, and the middleware drops it
+    }
     return real_->getKey(scratch_, handle, force_md5);
   }
 

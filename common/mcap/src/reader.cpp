@@ -220,6 +220,16 @@ void Reader::messages(const std::function<bool(const MessageView&)>& on_message)
         throw McapError(where + ": Chunk claims " + std::to_string(uncompressed_size) +
                         " uncompressed bytes");
       }
+      if (compression == "zstd") {
+        // Before allocating: a corrupt size field must not ask for gigabytes.
+        const unsigned long long frame = ZSTD_getFrameContentSize(records, n);
+        if (frame != ZSTD_CONTENTSIZE_UNKNOWN && frame != uncompressed_size) {
+          throw McapError(where + ": Chunk declares " + std::to_string(uncompressed_size) +
+                          " uncompressed bytes, its zstd frame " +
+                          (frame == ZSTD_CONTENTSIZE_ERROR ? std::string("is not zstd")
+                                                           : std::to_string(frame)));
+        }
+      }
       uncompressed.resize(static_cast<std::size_t>(uncompressed_size));
       if (compression.empty()) {
         if (n != uncompressed_size) {

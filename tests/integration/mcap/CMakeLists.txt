@@ -6,12 +6,16 @@ if(NOT VDR_NODE)
   set(VDR_NODE "node-not-found")
 endif()
 
-# Domains VDR_TEST_DOMAIN .. + 2 (130..132).
-vdr_add_unit_test(mcap_record_test SOURCES mcap_record_test.cpp sample_values.cpp
-                  LIBS vdr_test_support vdr_dds vdr_mcap nlohmann_json::nlohmann_json
-                  LABEL integration)
+# Domains VDR_TEST_DOMAIN .. + 2 (130..132). Every test case records in its
+# own process (SetUpTestSuite) on the same domain, so the cases take a lock
+# rather than run side by side under `ctest -j`.
+add_executable(mcap_record_test mcap_record_test.cpp sample_values.cpp)
+target_link_libraries(mcap_record_test PRIVATE vdr_test_support vdr_dds vdr_mcap
+                      nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_compile_definitions(mcap_record_test PRIVATE VDR_TEST_DOMAIN=130 VDR_NODE="${VDR_NODE}"
-  VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin" VDR_SOURCE_DIR="${VDR_SOURCE_DIR}")
+gtest_discover_tests(mcap_record_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS integration TIMEOUT 120 RESOURCE_LOCK vdr_domains_130_132)
 add_dependencies(mcap_record_test svc_record svc_replay)
 
 # Section 7.2 live (domain 133) and replayed (134); about 40 s.

@@ -11,6 +11,8 @@
 // on stdout or to --out; exits 1 with the reason on the first failure.
 //
 // usage: node check_recording.mjs --file F.mcap [--expected E.json] [--out R.json]
+//          [--subsequence TOPIC,...] (topics whose recording may skip published values)
+//          [--dump TOPIC,...] (topics whose decoded values go into the report)
 
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
 import { crc32 } from "@foxglove/crc";
@@ -160,6 +162,7 @@ function diff(a, b, path) {
 
 const expected = args.expected ? JSON.parse(readFileSync(args.expected, "utf8")) : null;
 const dump = new Set((args.dump ?? "").split(",").filter(Boolean));
+const subsequence = new Set((args.subsequence ?? "").split(",").filter(Boolean));
 const topics = {};
 const decoded = {};
 for (const [id, channel] of indexedReader.channelsById) {
@@ -187,10 +190,22 @@ for (const [id, channel] of indexedReader.channelsById) {
   }
   if (expected && expected[channel.topic] !== undefined) {
     const want = expected[channel.topic];
-    check(values.length === want.length, `${channel.topic}: ${values.length} messages decoded, ${want.length} published`);
-    for (let i = 0; i < want.length; i++) {
-      const d = diff(values[i], want[i], `${channel.topic}[${i}]`);
-      check(d === null, `decoded value differs from the published one at ${d}`);
+    if (subsequence.has(channel.topic)) {
+      // A keep-last-1 topic: a reader may miss updates that a newer one
+      // replaced, never reorder or alter them; the newest always arrives.
+      let j = 0;
+      for (let i = 0; i < values.length; i++, j++) {
+        while (j < want.length && diff(values[i], want[j], "") !== null) j++;
+        check(j < want.length, `${channel.topic}[${i}] equals no published value after the previous one`);
+      }
+      check(values.length > 0 && diff(values.at(-1), want.at(-1), "") === null,
+        `${channel.topic}: the last value published was not recorded`);
+    } else {
+      check(values.length === want.length, `${channel.topic}: ${values.length} messages decoded, ${want.length} published`);
+      for (let i = 0; i < want.length; i++) {
+        const d = diff(values[i], want[i], `${channel.topic}[${i}]`);
+        check(d === null, `decoded value differs from the published one at ${d}`);
+      }
     }
   }
   topics[channel.topic] = { type: schema.name, messages: messages.length, payload_bytes: payload,

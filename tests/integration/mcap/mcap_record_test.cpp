@@ -148,19 +148,26 @@ std::map<std::string, std::vector<std::vector<std::uint8_t>>> McapRecord::publis
 
 TEST_F(McapRecord, ReferenceReadersReadEveryRecordAndDecodeThePublishedValues) {
   const std::string report_path = dir_ + "/report.json";
-  const auto [code, log] = run({VDR_NODE, kTestDir + "/check_recording.mjs", "--file", file_,
-                                "--expected", dir_ + "/expected.json", "--out", report_path},
-                               dir_ + "/check.log");
+  const auto [code, log] =
+      run({VDR_NODE, kTestDir + "/check_recording.mjs", "--file", file_, "--expected",
+           dir_ + "/expected.json", "--subsequence", topics::kObjectState, "--out", report_path},
+          dir_ + "/check.log");
   ASSERT_EQ(code, 0) << log;
   const json report = json::parse(read_text(report_path));
   std::cout << "file " << report["file_bytes"] << " bytes, " << report["messages"] << " messages, "
             << report["chunks"] << " chunks, chunk bytes " << report["uncompressed_chunk_bytes"]
             << " -> " << report["compressed_chunk_bytes"] << "\n";
-  EXPECT_EQ(report["messages"], 7 * kSamples);
+  std::cout << "ObjectState recorded: " << report["topics"][topics::kObjectState]["messages"]
+            << " of " << kSamples << "\n";
   ASSERT_EQ(report["topics"].size(), 7U);
   for (const auto& [topic, values] : expected_) {
     const json& t = report["topics"][topic];
-    EXPECT_EQ(t["messages"], kSamples) << topic;
+    if (topic == topics::kObjectState) {
+      EXPECT_GE(t["messages"].get<int>(), 1) << topic;
+      EXPECT_LE(t["messages"].get<int>(), kSamples) << topic;
+    } else {
+      EXPECT_EQ(t["messages"], kSamples) << topic;
+    }
     EXPECT_TRUE(t["compared"].get<bool>()) << topic;
     EXPECT_FALSE(t["metadata"]["qos_class"].get<std::string>().empty()) << topic;
     EXPECT_FALSE(t["metadata"]["reliability"].get<std::string>().empty()) << topic;
@@ -191,28 +198,39 @@ TEST_F(McapRecord, PayloadsAreTheSerializedSamplesWithTheirTimes) {
       {topics::kGraspEvent, &reencode<msg::GraspEvent>},
       {topics::kObjectState, &reencode<msg::ObjectState>}};
   mcap::Reader reader(file_);
-  std::map<std::string, std::size_t> next;
+  std::map<std::string, std::size_t> count, next;  // messages read; index of the next published
   reader.messages([&](const mcap::MessageView& m) {
     const std::string& topic = reader.channels().at(m.channel_id).topic;
-    const std::size_t i = next[topic]++;
-    EXPECT_LT(i, published_[topic].size()) << topic;
-    if (i >= published_[topic].size()) return true;
+    const auto& sent = published_[topic];
+    ++count[topic];
     // Encapsulation: CDR little endian, as Foxglove's cdr encoding expects.
     EXPECT_GE(m.size, 4U);
     if (m.size < 4) return true;
     EXPECT_EQ(m.data[0], 0x00);
     EXPECT_EQ(m.data[1], 0x01);
+    const auto value = codecs.at(topic)(m.data, m.size);
+    std::size_t& i = next[topic];
+    // ObjectState is keep-last-1 at the recorder's reader: an update that a
+    // newer one replaced before it was taken is skipped, never reordered.
+    if (topic == topics::kObjectState) {
+      while (i < sent.size() && sent[i] != value) ++i;
+    }
+    EXPECT_LT(i, sent.size()) << topic << ": a message equal to no published sample";
+    if (i >= sent.size()) return true;
     // As on the wire: Fast DDS pads a payload to a multiple of 4 octets.
-    EXPECT_EQ(m.size, (published_[topic][i].size() + 3) / 4 * 4) << topic << " #" << i;
-    EXPECT_EQ(codecs.at(topic)(m.data, m.size), published_[topic][i]) << topic << " #" << i;
-    EXPECT_EQ(m.sequence, i + 1) << topic;
+    EXPECT_EQ(m.size, (sent[i].size() + 3) / 4 * 4) << topic << " #" << i;
+    EXPECT_EQ(value, sent[i]) << topic << " #" << i;
+    EXPECT_EQ(m.sequence, count[topic]) << topic;
     // Both stamps come from this host's system clock: the writer's source
     // time, then the recorder's reception.
     EXPECT_GT(m.publish_time_ns, 1'600'000'000'000'000'000ULL) << topic;
     EXPECT_LE(m.publish_time_ns, m.log_time_ns) << topic;
+    ++i;
     return true;
   });
-  for (const auto& [topic, samples] : published_) EXPECT_EQ(next[topic], samples.size()) << topic;
+  for (const auto& [topic, samples] : published_) {
+    EXPECT_EQ(next[topic], samples.size()) << topic << ": the last samples are missing";
+  }
 }
 
 TEST_F(McapRecord, ReplayReachesTypedReadersWithTheSameSamples) {

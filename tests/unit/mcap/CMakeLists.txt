@@ -1,1 +1,2 @@
 vdr_add_unit_test(vdr_mcap_unit_tests SOURCES test_mcap.cpp LIBS vdr_mcap)
+vdr_add_unit_test(vdr_recording_unit_tests SOURCES test_recording.cpp LIBS vdr_recording)
