@@ -113,7 +113,8 @@ json to_json(const msg::ContactSet& m) {
   return {{"source_id", m.source_id().to_string()},
           {"header", j(m.header())},
           {"contacts", std::move(contacts)},
-          {"links_in_contact", std::move(links)}};
+          {"links_in_contact", std::move(links)},
+          {"dropped_contacts", m.dropped_contacts()}};
 }
 
 json to_json(const msg::ContactForces& m) {
