@@ -6,6 +6,10 @@
 # Run from the build tree, then open http://127.0.0.1:8080/ in a browser, or connect Foxglove
 # Studio to ws://127.0.0.1:8080:
 #   build/<dir>/bin/vdr-launch run deploy/deployments/viz.yaml --domain 42
+# The viewer's port and address are the variables VDR_VIZ_PORT (default 8080; 0: any free one,
+# printed in viz.log) and VDR_VIZ_BIND (default 127.0.0.1; 0.0.0.0 for every interface), from
+# `--set` or the environment:
+#   build/<dir>/bin/vdr-launch run deploy/deployments/viz.yaml --domain 42 --set VDR_VIZ_PORT=8090
 #
 # vdr-viz's HandCommand reader is the second reader the glove waits for (--wait-readers 2), so the
 # scenario starts as soon as the viewer is up; like in grasp.yaml, the glove's exit ends the
@@ -16,7 +20,8 @@ services:
   - name: viz
     program: vdr-viz
     args: ["--scene", "${VDR_DEPLOY}/scenes/cylinder_on_table.yaml", "--models-dir", "${VDR_MODELS}",
-           "--model", "${VDR_MODELS}/vdr_hand.urdf", "--port", "8080", "--bind", "127.0.0.1"]
+           "--model", "${VDR_MODELS}/vdr_hand.urdf",
+           "--port", "${VDR_VIZ_PORT:-8080}", "--bind", "${VDR_VIZ_BIND:-127.0.0.1}"]
     segment: ground
 
   - name: grasp

@@ -24,7 +24,7 @@
 <robot name="vdr_hand">
   <material name="vdr_palm"><color rgba="0.55 0.57 0.62 1"/></material>
   <material name="vdr_phalanx"><color rgba="0.78 0.79 0.82 1"/></material>
-  <material name="vdr_tip"><color rgba="0.95 0.55 0.15 1"/></material>
+  <material name="vdr_tip"><color rgba="0.20 0.45 0.85 1"/></material>
 
   <!-- Palm: 95 mm long (x), 85 mm wide (y), 25 mm thick (z); wrist at the origin. -->
   <link name="palm">

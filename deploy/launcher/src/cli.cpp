@@ -56,7 +56,22 @@ struct LaunchOptions {
   bool timeout_set = false;
   double grace_s = 5.0;
   bool quiet = false;
+  std::vector<std::string> sets;  // "KEY=VALUE", checked by set_check()
 };
+
+// --set KEY=VALUE: KEY a variable name that is not one the launcher sets itself.
+std::string set_check(const std::string& text) {
+  const std::size_t equals = text.find('=');
+  if (equals == std::string::npos) return "'" + text + "' is not KEY=VALUE";
+  const std::string key = text.substr(0, equals);
+  if (!is_variable_name(key)) return "'" + key + "' (in '" + text + "') is not a variable name";
+  if (is_launcher_variable(key)) {
+    return "'" + key +
+           "' is set by the launcher itself (use --domain, --models-dir, --deploy-dir "
+           "or --run-dir)";
+  }
+  return {};
+}
 
 void add_launch_options(CLI::App& command, LaunchOptions& o) {
   command.add_option("deployment", o.file, "Deployment file (YAML)")->required();
@@ -82,6 +97,12 @@ void add_launch_options(CLI::App& command, LaunchOptions& o) {
       .add_option("--grace", o.grace_s, "Seconds from SIGTERM to SIGKILL when stopping (default 5)")
       ->check(CLI::NonNegativeNumber);
   command.add_flag("--quiet,-q", o.quiet, "Print only failures (and, for start, the run dir)");
+  command
+      .add_option("--set", o.sets,
+                  "Set a variable for ${KEY} expansion and every service's environment, over the "
+                  "launcher's environment (repeatable), e.g. --set VDR_VIZ_PORT=8090")
+      ->type_name("KEY=VALUE")
+      ->check(CLI::Validator(set_check, "KEY=VALUE"));
   command.footer(kExitCodesHelp);
 }
 
@@ -119,6 +140,10 @@ LaunchSettings make_settings(const LaunchOptions& o, const fs::path& run_dir) {
     const auto it = settings.environment.find(key);
     return it == settings.environment.end() ? std::string() : it->second;
   };
+  for (const std::string& text : o.sets) {
+    const std::size_t equals = text.find('=');
+    settings.environment[text.substr(0, equals)] = text.substr(equals + 1);
+  }
   if (o.domain_set) settings.domain_override = o.domain;
   if (o.link_set) settings.link_override = o.link;
   settings.bin_dir = o.bin_dir.empty() ? self_executable().parent_path() : absolute_path(o.bin_dir);

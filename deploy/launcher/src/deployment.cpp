@@ -314,6 +314,10 @@ VariableLookup lookup_in(const Scope& scope) {
 
 }  // namespace
 
+bool is_variable_name(const std::string& name) { return is_env_name(name); }
+
+bool is_launcher_variable(const std::string& name) { return contains(kReservedEnv, name); }
+
 std::string_view to_string(LinkSegment segment) {
   return segment == LinkSegment::kGround ? "ground" : "space";
 }

@@ -32,14 +32,21 @@ std::string expand_variables(const SourceText& text, const VariableLookup& looku
     }
     const std::size_t close = in.find('}', i + 2);
     if (close == std::string::npos) fail(text, "unterminated variable reference '${'");
-    const std::string name = in.substr(i + 2, close - i - 2);
-    if (name.empty()) fail(text, "empty variable reference '${}'");
+    const std::string reference = in.substr(i + 2, close - i - 2);
+    // ${NAME:-default}: the default (taken literally) when NAME is unset or empty.
+    const std::size_t default_at = reference.find(":-");
+    const std::string name = reference.substr(0, default_at);
+    if (name.empty()) fail(text, "empty variable reference '${" + reference + "}'");
     bool valid = is_name_start(name.front());
     for (const char c : name) valid = valid && is_name_char(c);
     if (!valid) fail(text, "invalid variable name '" + name + "'");
     const std::optional<std::string> value = lookup(name);
-    if (!value) fail(text, "unknown variable '" + name + "'");
-    out += *value;
+    if (default_at != std::string::npos) {
+      out += value && !value->empty() ? *value : reference.substr(default_at + 2);
+    } else {
+      if (!value) fail(text, "unknown variable '" + name + "'");
+      out += *value;
+    }
     i = close + 1;
   }
   return out;

@@ -46,14 +46,27 @@ json object(const char* title, std::initializer_list<std::pair<const char*, json
   return described(std::move(out), description);
 }
 
+// The foxglove.* schemas are those of the @foxglove/schemas package
+// (jsonschema), property for property: the same titles, types, required
+// lists, enums and bounds; tests/integration/viz compares them. Only the
+// descriptions are ours.
 json time_schema(const char* description) {
   json nsec = {{"type", "integer"}, {"minimum", 0}, {"maximum", 999999999}};
-  return object("time", {{"sec", integer()}, {"nsec", nsec}}, description);
+  return described(
+      {{"type", "object"}, {"title", "time"}, {"properties", {{"sec", integer()}, {"nsec", nsec}}}},
+      description);
 }
-json vector3(const char* description) {
-  return object("foxglove.Vector3", {{"x", number()}, {"y", number()}, {"z", number()}},
-                description);
+json duration_schema(const char* description) {
+  json nsec = {{"type", "integer"}, {"minimum", 0}, {"maximum", 999999999}};
+  return described({{"type", "object"},
+                    {"title", "duration"},
+                    {"properties", {{"sec", {{"type", "integer"}}}, {"nsec", nsec}}}},
+                   description);
 }
+json xyz(const char* title, const char* description) {
+  return object(title, {{"x", number()}, {"y", number()}, {"z", number()}}, description);
+}
+json vector3(const char* description) { return xyz("foxglove.Vector3", description); }
 json quaternion(const char* description) {
   return object("foxglove.Quaternion",
                 {{"x", number()}, {"y", number()}, {"z", number()}, {"w", number()}}, description);
@@ -63,10 +76,19 @@ json pose(const char* description) {
                 {{"position", vector3("m")}, {"orientation", quaternion("unit quaternion")}},
                 description);
 }
-json color() {
+json color(const char* description = "r, g, b, a in 0..1") {
   return object("foxglove.Color",
-                {{"r", number()}, {"g", number()}, {"b", number()}, {"a", number()}}, "0..1");
+                {{"r", number()}, {"g", number()}, {"b", number()}, {"a", number()}}, description);
 }
+// An integer enum as @foxglove/schemas writes it: {"title", "oneOf": [{"title", "const"}]}.
+json enumeration(const char* title, std::initializer_list<const char*> names,
+                 const char* description = nullptr) {
+  json one_of = json::array();
+  int value = 0;
+  for (const char* name : names) one_of.push_back({{"title", name}, {"const", value++}});
+  return described({{"title", title}, {"oneOf", one_of}}, description);
+}
+json indices() { return array_of(integer()); }
 json condition(const char* description) {
   return object(nullptr, {{"satisfied", boolean()}, {"margin", number(">= 0 when satisfied")}},
                 description);
@@ -85,9 +107,16 @@ std::string frame_transforms_schema() {
 
 std::string scene_update_schema() {
   const json deletion =
-      object("foxglove.SceneEntityDeletion", {{"timestamp", time_schema(nullptr)},
-                                              {"type", integer("0: matching id, 1: all")},
-                                              {"id", string()}});
+      object("foxglove.SceneEntityDeletion",
+             {{"timestamp", time_schema(nullptr)},
+              {"type", enumeration("foxglove.SceneEntityDeletionType", {"MATCHING_ID", "ALL"})},
+              {"id", string()}});
+  const json arrow = object("foxglove.ArrowPrimitive", {{"pose", pose(nullptr)},
+                                                        {"shaft_length", number()},
+                                                        {"shaft_diameter", number()},
+                                                        {"head_length", number()},
+                                                        {"head_diameter", number()},
+                                                        {"color", color()}});
   const json cube = object("foxglove.CubePrimitive", {{"pose", pose("in the entity's frame")},
                                                       {"size", vector3("full extent, m")},
                                                       {"color", color()}});
@@ -100,6 +129,30 @@ std::string scene_update_schema() {
                                             {"bottom_scale", number()},
                                             {"top_scale", number()},
                                             {"color", color()}});
+  const json line =
+      object("foxglove.LinePrimitive",
+             {{"type", enumeration("foxglove.LineType", {"LINE_STRIP", "LINE_LOOP", "LINE_LIST"})},
+              {"pose", pose(nullptr)},
+              {"thickness", number()},
+              {"scale_invariant", boolean()},
+              {"points", array_of(xyz("foxglove.Point3", nullptr))},
+              {"color", color()},
+              {"colors", array_of(color())},
+              {"indices", indices()}});
+  const json triangles = object("foxglove.TriangleListPrimitive",
+                                {{"pose", pose(nullptr)},
+                                 {"points", array_of(xyz("foxglove.Point3", nullptr))},
+                                 {"color", color()},
+                                 {"colors", array_of(color())},
+                                 {"indices", indices()}});
+  const json text = object("foxglove.TextPrimitive", {{"pose", pose(nullptr)},
+                                                      {"billboard", boolean()},
+                                                      {"font_size", number()},
+                                                      {"scale_invariant", boolean()},
+                                                      {"color", color()},
+                                                      {"text", string()}});
+  json data = string("base64, empty: use url");
+  data["contentEncoding"] = "base64";
   const json model = object("foxglove.ModelPrimitive",
                             {{"pose", pose("in the entity's frame")},
                              {"scale", vector3(nullptr)},
@@ -107,24 +160,23 @@ std::string scene_update_schema() {
                              {"override_color", boolean()},
                              {"url", string("/models/<path relative to the models folder>")},
                              {"media_type", string()},
-                             {"data", string("base64, empty: use url")}});
+                             {"data", data}});
   const json key_value = object("foxglove.KeyValuePair", {{"key", string()}, {"value", string()}});
-  const json unused = array_of({{"type", "object"}}, "always empty");
   const json entity = object(
       "foxglove.SceneEntity",
       {{"timestamp", time_schema(nullptr)},
        {"frame_id", string("the link, object or support")},
        {"id", string("the link, object or support")},
-       {"lifetime", object("duration", {{"sec", integer()}, {"nsec", integer()}}, "0: forever")},
+       {"lifetime", duration_schema("0: forever")},
        {"frame_locked", boolean()},
        {"metadata", array_of(key_value, "kind: hand|object|support; in_contact: true|false")},
-       {"arrows", unused},
+       {"arrows", array_of(arrow, "always empty")},
        {"cubes", array_of(cube)},
        {"spheres", array_of(sphere)},
        {"cylinders", array_of(cylinder)},
-       {"lines", unused},
-       {"triangles", unused},
-       {"texts", unused},
+       {"lines", array_of(line, "always empty")},
+       {"triangles", array_of(triangles, "always empty")},
+       {"texts", array_of(text, "always empty")},
        {"models", array_of(model)}});
   return object("foxglove.SceneUpdate",
                 {{"deletions", array_of(deletion)}, {"entities", array_of(entity)}})
@@ -167,7 +219,7 @@ std::string contact_forces_schema() {
   return object("vdr.ContactForces", {{"sequence", integer()}, {"forces", array_of(force)}}).dump();
 }
 
-std::string grasp_status_schema() {
+json grasp_status_schema() {
   json segment = string();
   segment["enum"] = {"idle", "move", "approach", "grasp", "translate", "place", "release"};
   return object("vdr.GraspStatus", {{"sequence", integer()},
@@ -181,8 +233,7 @@ std::string grasp_status_schema() {
                                     {"attached", boolean()},
                                     {"object", string()},
                                     {"parent_frame", string()},
-                                    {"contact_count", integer()}})
-      .dump();
+                                    {"contact_count", integer()}});
 }
 
 std::string grasp_event_schema() {
@@ -197,13 +248,31 @@ std::string grasp_event_schema() {
       .dump();
 }
 
-std::string object_state_schema() {
+json object_state_schema() {
   return object("vdr.ObjectState", {{"object_id", string()},
                                     {"parent_frame", string("world or the palm link")},
                                     {"attached", boolean()},
                                     {"resting", boolean()},
                                     {"T_world_object", pose(nullptr)},
-                                    {"T_parent_object", pose(nullptr)}})
+                                    {"T_parent_object", pose(nullptr)}});
+}
+
+// One state of the grasp service: the GraspStatus and the ObjectState of the
+// same glove sample, and the object's transform as in /tf.
+std::string grasp_state_schema() {
+  json status = grasp_status_schema();
+  status["type"] = json::array({"object", "null"});
+  status["description"] = "null: no GraspStatus yet (the grasp service's initial object state)";
+  const json transform = object("foxglove.FrameTransform",
+                                {{"timestamp", time_schema("the glove sample's source stamp")},
+                                 {"parent_frame_id", string()},
+                                 {"child_frame_id", string()},
+                                 {"translation", vector3("T_parent_object, m")},
+                                 {"rotation", quaternion("T_parent_object")}});
+  return object("vdr.GraspState", {{"sequence", integer("of the glove sample of both halves")},
+                                   {"status", status},
+                                   {"object", object_state_schema()},
+                                   {"transform", transform}})
       .dump();
 }
 
@@ -238,10 +307,13 @@ std::vector<HubChannel> channel_table() {
       make(kContactSetChannel, "/vdr/contact_set", "vdr.ContactSet", contact_set_schema()),
       make(kContactForcesChannel, "/vdr/contact_forces", "vdr.ContactForces",
            contact_forces_schema()),
-      make(kGraspStatusChannel, "/vdr/grasp_status", "vdr.GraspStatus", grasp_status_schema()),
+      make(kGraspStatusChannel, "/vdr/grasp_status", "vdr.GraspStatus",
+           grasp_status_schema().dump()),
       make(kGraspEventChannel, "/vdr/grasp_event", "vdr.GraspEvent", grasp_event_schema(), true),
-      make(kObjectStateChannel, "/vdr/object_state", "vdr.ObjectState", object_state_schema()),
+      make(kObjectStateChannel, "/vdr/object_state", "vdr.ObjectState",
+           object_state_schema().dump()),
       make(kTopicStatsChannel, "/vdr/topic_stats", "vdr.TopicStats", topic_stats_schema()),
+      make(kGraspStateChannel, "/vdr/grasp_state", "vdr.GraspState", grasp_state_schema()),
   };
 }
 

@@ -55,8 +55,9 @@ void put_u64_le(std::uint8_t* out, std::uint64_t v) {
 std::string server_info_message(const std::string& name, const std::string& session_id) {
   return json{{"op", "serverInfo"},
               {"name", name},
+              // supportedEncodings is for client publishing and services (the
+              // spec sets it only with those capabilities): none here.
               {"capabilities", json::array()},
-              {"supportedEncodings", json::array({"json"})},
               {"metadata", json::object()},
               {"sessionId", session_id}}
       .dump();

@@ -2,6 +2,13 @@
 // the grasp segment and conditions (a)-(c), force closure, the object's parent frame, recent
 // grasp events and the DDS topics' rates and latencies. Everything shown comes from the
 // server's channels; text from the server is only ever set as textContent.
+//
+// The grasp facts (#status, #segment, #parent-frame, #attached, the object's position, the
+// conditions) come from /vdr/grasp_state alone: one message holds the GraspStatus and the
+// ObjectState of the same glove sample, and all of them are written from one message at once,
+// so the page never shows a status with another sample's parent frame. #grasp-sequence names
+// that sample. Events only add to the list (a 'detached' event marks the object as released
+// once a state says it is no longer attached).
 
 import { ForcePlot } from './force_plot.js';
 
@@ -24,29 +31,6 @@ function cell(row, text, className = '') {
   return td;
 }
 
-// The newest value of a quantity that several channels report (the segment, the parent frame,
-// whether the object is attached), by the source stamp of the sample it came from: coalesced
-// streams and the queued event channel can arrive in either order.
-class Latest {
-  constructor(initial) {
-    this.initial_ = initial;
-    this.reset();
-  }
-
-  reset() {
-    this.value = this.initial_;
-    this.stampNs_ = -1n;
-  }
-
-  // Returns true when the value was taken (not older than the current one).
-  offer(value, stampNs) {
-    if (stampNs < this.stampNs_) return false;
-    this.stampNs_ = stampNs;
-    this.value = value;
-    return true;
-  }
-}
-
 export class DataPanel {
   constructor(doc = document) {
     const $ = (id) => doc.getElementById(id);
@@ -62,22 +46,18 @@ export class DataPanel {
       const row = $(`cond-${name}`);
       this.conditions_[name] = { row, sat: row.querySelector('.sat'), margin: row.querySelector('.margin') };
     }
+    this.el_.graspSequence = $('grasp-sequence');
     this.plot = new ForcePlot($('force-plot'), { windowS: 10 });
-    this.segment_ = new Latest(null);
-    this.parentFrame_ = new Latest(null);
-    this.attached_ = new Latest(false);
-    this.everAttached_ = false; // an attach was seen in this server session
+    this.state_ = null;         // the /vdr/grasp_state shown, null before the first
+    this.everAttached_ = false; // a state was attached, or a 'detached' event came, this session
     this.pending_ = new Map();   // topic -> newest message not yet written into the page
-    this.factsDirty_ = false;    // the trackers changed since showFacts_()
     this.jointRows_ = new Map(); // joint -> { row, deg, rad, clamped }
     this.topicRows_ = new Map(); // topic -> { received, rate, p50, last }
   }
 
   // A new server session: everything shown so far belongs to another run.
   reset() {
-    this.segment_.reset();
-    this.parentFrame_.reset();
-    this.attached_.reset();
+    this.state_ = null;
     this.everAttached_ = false;
     this.pending_.clear();
     this.plot.clear();
@@ -95,56 +75,44 @@ export class DataPanel {
     this.showFacts_();
   }
 
-  // "grasped" while the object is attached to the palm, "released" once it was detached,
-  // "free" before any attach.
+  // The object's attached flag in the state shown (null before any state).
+  attached() {
+    const a = this.state_?.object?.attached;
+    return typeof a === 'boolean' ? a : null;
+  }
+
+  // "grasped" while the state shown has the object attached to the palm, "released" once it
+  // was attached (or detached) and no longer is, "free" before.
   statusText() {
-    if (this.attached_.value) return 'grasped';
+    if (this.attached() === true) return 'grasped';
     return this.everAttached_ ? 'released' : 'free';
   }
 
-  // #status, #attached, #segment and #parent-frame from the trackers.
+  // #status, #attached, #segment, #parent-frame and #grasp-sequence, all from the state shown.
   showFacts_() {
     const text = this.statusText();
+    const state = this.state_;
+    const segment = typeof state?.status?.segment === 'string' ? state.status.segment : null;
+    const parent = typeof state?.object?.parent_frame === 'string' && state.object.parent_frame
+      ? state.object.parent_frame : null;
     this.el_.status.textContent = text;
     this.el_.status.dataset.state = text;
-    this.el_.attached.textContent = yesNo(this.attached_.value);
-    this.el_.segment.textContent = this.segment_.value ?? '–';
-    this.el_.segment.dataset.segment = this.segment_.value ?? '';
-    this.el_.parentFrame.textContent = this.parentFrame_.value ?? '–';
+    this.el_.attached.textContent = yesNo(this.attached());
+    this.el_.segment.textContent = segment ?? '–';
+    this.el_.segment.dataset.segment = segment ?? '';
+    this.el_.parentFrame.textContent = parent ?? '–';
+    this.el_.graspSequence.textContent = Number.isFinite(state?.sequence) ? String(state.sequence) : '–';
   }
 
-  offerAttached_(attached, stampNs) {
-    if (typeof attached !== 'boolean') return;
-    if (this.attached_.offer(attached, stampNs) && attached) this.everAttached_ = true;
-    this.factsDirty_ = true;
-  }
-
-  offerSegment_(segment, stampNs) {
-    if (typeof segment !== 'string' || !segment) return;
-    if (this.segment_.offer(segment, stampNs)) this.factsDirty_ = true;
-  }
-
-  offerParentFrame_(frame, stampNs) {
-    if (typeof frame !== 'string' || !frame) return;
-    if (this.parentFrame_.offer(frame, stampNs)) this.factsDirty_ = true;
-  }
-
-  // Takes one message; stampNs: BigInt source stamp of the sample. What decides the status,
-  // the events and the force history is taken in at once; the tables are written by draw(),
-  // once per frame, from the newest message of each topic.
+  // Takes one message; stampNs: BigInt message time. Events and the force history are taken in
+  // at once; everything else is written by draw(), once per period, from the newest message of
+  // each topic.
   handle(topic, message, stampNs) {
     switch (topic) {
-      case '/vdr/grasp_status':
-        this.offerSegment_(message.segment, stampNs);
-        this.offerParentFrame_(message.parent_frame, stampNs);
-        this.offerAttached_(message.attached, stampNs);
-        break;
-      case '/vdr/object_state':
-        this.offerParentFrame_(message.parent_frame, stampNs);
-        this.offerAttached_(message.attached, stampNs);
+      case '/vdr/grasp_state':
         break;
       case '/vdr/grasp_event':
-        this.graspEvent_(message, stampNs);
+        this.graspEvent_(message);
         return;
       case '/vdr/contact_forces':
         this.plot.add(Number(stampNs) * 1e-9, Array.isArray(message.forces) ? message.forces : []);
@@ -166,17 +134,12 @@ export class DataPanel {
         case '/vdr/hand_state': this.handState_(m); break;
         case '/vdr/contact_set': this.contactSet_(m); break;
         case '/vdr/contact_forces': this.contactForces_(m); break;
-        case '/vdr/grasp_status': this.graspStatus_(m); break;
-        case '/vdr/object_state': this.objectState_(m); break;
+        case '/vdr/grasp_state': this.graspState_(m); break;
         case '/vdr/topic_stats': this.topicStats_(m); break;
         default: break;
       }
     }
     this.pending_.clear();
-    if (this.factsDirty_) {
-      this.factsDirty_ = false;
-      this.showFacts_();
-    }
     this.plot.draw();
   }
 
@@ -229,6 +192,15 @@ export class DataPanel {
     });
   }
 
+  // Every grasp fact from one state: its status half and its object half.
+  graspState_(state) {
+    this.state_ = state;
+    if (state?.object?.attached === true) this.everAttached_ = true;
+    this.graspStatus_(state.status ?? {});
+    this.objectState_(state.object ?? {});
+    this.showFacts_();
+  }
+
   graspStatus_(m) {
     for (const [name, c] of Object.entries(this.conditions_)) {
       const condition = m[name] ?? {};
@@ -243,10 +215,10 @@ export class DataPanel {
     this.el_.contactCount.textContent = Number.isFinite(m.contact_count) ? String(m.contact_count) : '–';
   }
 
-  graspEvent_(m, stampNs) {
-    if (m.kind === 'attached') this.offerAttached_(true, stampNs);
-    if (m.kind === 'detached') this.offerAttached_(false, stampNs);
-    if (m.kind === 'segment_changed') this.offerSegment_(m.to_segment, stampNs);
+  graspEvent_(m) {
+    // A detach says the object was held: once the state shown is no longer attached, the
+    // status reads "released" (an attach event changes nothing before its state arrives).
+    if (m.kind === 'detached') this.everAttached_ = true;
     const item = document.createElement('li');
     item.dataset.kind = String(m.kind ?? '');
     const part = (text, className) => {

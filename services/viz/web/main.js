@@ -9,6 +9,11 @@
 //                    attached to the palm, "released" after a detach (also data-state)
 //   #segment         the grasp segment: idle|move|approach|grasp|translate|place|release
 //   #parent-frame    the object's parent frame ("world", or the palm link while attached)
+//   #attached        "yes" | "no": the object's attached flag
+//   #grasp-sequence  the glove sample of the grasp state shown: #status, #segment,
+//                    #parent-frame, #attached, the object's position and the conditions all come
+//                    from that one /vdr/grasp_state message, and so does the object's pose in the
+//                    3D view (its transforms in /tf are not used once a state has come)
 //   #contact-links   links in contact (/vdr/contact_set links_in_contact), sorted, ", "-separated;
 //                    empty when there is none
 //   #connection      "connecting" | "connected" | "disconnected" (also data-state)
@@ -20,6 +25,10 @@
 //     .framesReceived    message data frames received, over every connection
 //     .entityIds()       ids of the scene entities
 //     .frameParent(name) parent frame of a /tf frame, null when unknown
+//     .graspState()      {sequence, status, parentFrame, attached, segment, objectParent}: what
+//                        the page shows of the grasp, and the object's parent in the 3D view
+//     .nearLinks()       hand links drawn as near contact (within the near distance, not in
+//                        contact), sorted
 //     .framePosition(name) {x, y, z} (m) of a /tf frame in the world, composed along its
 //                        parent chain as drawn; null when the chain does not reach "world"
 //     .channels()        topics subscribed on the current connection
@@ -31,7 +40,7 @@
 import { Matrix4, Vector3 } from 'three';
 
 import { FoxgloveClient } from './foxglove_client.js';
-import { SceneView } from './scene_view.js';
+import { IN_CONTACT_COLOR, NEAR_CONTACT_COLOR, NEAR_CONTACT_M, SceneView } from './scene_view.js';
 import { DataPanel } from './data_panel.js';
 
 const MAX_PROBLEMS = 50;
@@ -57,7 +66,40 @@ if (view.rendererError) {
 document.getElementById('reset-view').addEventListener('click', () => view.resetView());
 const panel = new DataPanel(document);
 
+// The legend: the two contact colours are the page's own; the hand's are the model's, once the
+// scene has come (the first fingertip and the palm).
+document.getElementById('legend-contact').style.background = IN_CONTACT_COLOR;
+document.getElementById('legend-near').style.background = NEAR_CONTACT_COLOR;
+document.getElementById('legend-near-mm').textContent = String(NEAR_CONTACT_M * 1e3);
+function updateLegend() {
+  const tip = view.entityIds().find((id) => id.endsWith('_tip'));
+  for (const [id, name] of [['legend-tip', tip], ['legend-hand', 'palm']]) {
+    const colour = name ? view.baseColor(name) : null;
+    if (colour) document.getElementById(id).style.background = colour;
+  }
+}
+
 let sessionId = null; // of the server last connected to
+
+// The newest /vdr/grasp_state not shown yet. It is shown on the panel's timer, in one step with
+// the object's pose in the 3D view, so that the view and the panel always show the same state.
+let pendingState = null;
+// Objects whose pose comes from /vdr/grasp_state: their transforms in /tf are left out.
+const stateObjects = new Set();
+
+function withoutStateObjects(message) {
+  if (stateObjects.size === 0 || !Array.isArray(message?.transforms)) return message;
+  return { ...message, transforms: message.transforms.filter((t) => !stateObjects.has(t?.child_frame_id)) };
+}
+
+function showState(state) {
+  const t = state?.transform;
+  if (t && typeof t.child_frame_id === 'string') {
+    stateObjects.add(t.child_frame_id);
+    view.applyFrameTransforms({ transforms: [t] });
+  }
+  panel.handle('/vdr/grasp_state', state, 0n);
+}
 
 function showConnection(state) {
   connectionEl.textContent = state;
@@ -73,6 +115,8 @@ const client = new FoxgloveClient({
     if (sessionId !== null && info.sessionId !== sessionId) {
       view.clear();
       panel.reset();
+      pendingState = null;
+      stateObjects.clear();
     }
     sessionId = info.sessionId ?? null;
   },
@@ -84,8 +128,9 @@ const client = new FoxgloveClient({
   },
   onMessage: (channel, message, timestampNs) => {
     try {
-      if (channel.topic === '/tf') view.applyFrameTransforms(message);
+      if (channel.topic === '/tf') view.applyFrameTransforms(withoutStateObjects(message));
       else if (channel.topic === '/scene') view.applySceneUpdate(message);
+      else if (channel.topic === '/vdr/grasp_state') pendingState = message;
       else panel.handle(channel.topic, message, timestampNs);
     } catch (error) {
       problem(`${channel.topic}: ${error.message}`);
@@ -99,6 +144,19 @@ window.vdrViewer = {
   get framesReceived() { return client.framesReceived; },
   entityIds: () => view.entityIds(),
   frameParent: (name) => view.frames.parentOf(name),
+  graspState: () => {
+    const text = (id) => document.getElementById(id).textContent;
+    const objectId = panel.state_?.object?.object_id;
+    return {
+      sequence: text('grasp-sequence'),
+      status: text('status'),
+      parentFrame: text('parent-frame'),
+      attached: text('attached'),
+      segment: text('segment'),
+      objectParent: typeof objectId === 'string' ? view.frames.parentOf(objectId) : null,
+    };
+  },
+  nearLinks: () => view.nearLinks(),
   framePosition: (name) => {
     const T_world_frame = new Matrix4();
     if (!view.frames.worldMatrix(name, T_world_frame)) return null;
@@ -125,6 +183,11 @@ function frame() {
 client.start();
 requestAnimationFrame(frame);
 setInterval(() => {
+  if (pendingState !== null) {
+    showState(pendingState);
+    pendingState = null;
+  }
   panel.draw();
+  updateLegend();
   framesEl.textContent = String(client.framesReceived);
 }, PANEL_PERIOD_MS);

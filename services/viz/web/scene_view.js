@@ -13,6 +13,13 @@ import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { STLLoader } from 'three/addons/loaders/STLLoader.js';
 
 import { FrameTree } from './frame_tree.js';
+import { NEAR_CONTACT_M, contactState, sphereGap } from './proximity.js';
+
+// Hand links near contact (proximity.js): a light yellow, far in hue and lightness from the
+// red that the server gives links in contact, and from the hand's own grey and blue.
+export const NEAR_CONTACT_COLOR = '#ffe14d';
+export const IN_CONTACT_COLOR = '#ff0000'; // {1, 0, 0, 1} on /scene (docs/viz.md)
+export { NEAR_CONTACT_M };
 
 const UNIT_BOX = new THREE.BoxGeometry(1, 1, 1);
 const UNIT_SPHERE = new THREE.SphereGeometry(0.5, 32, 16);
@@ -262,8 +269,20 @@ export class SceneView {
     for (const model of entity.models ?? []) this.addModel_(entity, model, group, meshes, materials);
 
     const lifetimeMs = finite(entity.lifetime?.sec, 0) * 1e3 + finite(entity.lifetime?.nsec, 0) * 1e-6;
+    const meta = Object.fromEntries((entity.metadata ?? []).map((kv) => [kv?.key, kv?.value]));
+    // Shapes for the near-contact test, in the entity's frame.
+    const shapes = [];
+    for (const kind of ['cube', 'sphere', 'cylinder']) {
+      for (const primitive of entity[`${kind}s`] ?? []) {
+        shapes.push({ kind, size: vector(primitive.size, 0.01), pose: poseMatrix(primitive.pose) });
+      }
+    }
     this.entities_.set(entity.id, {
-      entity, group, meshes, materials,
+      entity, group, meshes, materials, shapes,
+      kind: meta.kind ?? '',
+      inContact: meta.in_contact === 'true',
+      baseColors: meshes.map((m) => m.material.color.clone()),
+      near: false,
       expiresAtMs: lifetimeMs > 0 ? performance.now() + lifetimeMs : Infinity,
     });
     this.scene_.add(group);
@@ -373,6 +392,53 @@ export class SceneView {
     return [...this.entities_.keys()];
   }
 
+  // "#rrggbb" of the entity's own colour (its first primitive, from /scene), whatever it is
+  // drawn in now; null when there is no such entity.
+  baseColor(name) {
+    const c = this.entities_.get(name)?.baseColors[0];
+    return c ? `#${c.getHexString(THREE.SRGBColorSpace)}` : null;
+  }
+
+  // Hand links drawn as near contact, sorted.
+  nearLinks() {
+    return [...this.entities_].filter(([, r]) => r.near).map(([id]) => id).sort();
+  }
+
+  // Marks the hand links near contact and gives them NEAR_CONTACT_COLOR (their own colour
+  // back when they are not). Needs the groups placed (render()).
+  updateNearContact_() {
+    const objects = [...this.entities_.values()].filter((r) => r.kind === 'object' && r.group.visible);
+    const centre = new THREE.Vector3();
+    const local = new THREE.Vector3();
+    const toPrimitive = new THREE.Matrix4();
+    for (const link of this.entities_.values()) {
+      if (link.kind !== 'hand') continue;
+      let gap = null;
+      if (link.group.visible) {
+        for (const sphere of link.shapes) {
+          if (sphere.kind !== 'sphere') continue;
+          centre.setFromMatrixPosition(sphere.pose).applyMatrix4(link.group.matrix);
+          for (const object of objects) {
+            for (const shape of object.shapes) {
+              // world -> object primitive: (T_world_entity * T_entity_primitive)^-1
+              toPrimitive.copy(object.group.matrix).multiply(shape.pose).invert();
+              local.copy(centre).applyMatrix4(toPrimitive);
+              const g = sphereGap(shape.kind, shape.size, local, sphere.size.x / 2);
+              if (g !== null && (gap === null || g < gap)) gap = g;
+            }
+          }
+        }
+      }
+      const near = contactState(link.inContact, gap) === 'near';
+      if (near === link.near) continue;
+      link.near = near;
+      link.meshes.forEach((mesh, i) => {
+        if (near) mesh.material.color.set(NEAR_CONTACT_COLOR);
+        else mesh.material.color.copy(link.baseColors[i]);
+      });
+    }
+  }
+
   // Places every entity at its frame and draws. Entities whose frame does not reach `world`
   // are hidden.
   render() {
@@ -395,6 +461,7 @@ export class SceneView {
         record.group.matrixWorldNeedsUpdate = true;
       }
     }
+    this.updateNearContact_();
     if (this.renderer_) {
       const begin = performance.now();
       this.renderer_.render(this.scene_, this.camera_);

@@ -1,8 +1,9 @@
 # vdr-viz with the grasp pipeline as real processes (deploy/deployments/viz.yaml
 # run by vdr-launch), one DDS domain per run (191..193).
 # viz_foxglove_test: a Node.js Foxglove client (foxglove_client.mjs, packages
-# from package-lock.json: `npm ci --prefix tests/integration/viz`) checked
-# against the pipeline's own samples. viz_backpressure_test: a client that
+# from package-lock.json: `npm ci --prefix tests/integration/viz`, with the
+# official JSON schemas of @foxglove/schemas) checked against the pipeline's
+# own samples. viz_backpressure_test: a client that
 # never reads beside one that does.
 find_program(VDR_NODE node)
 if(NOT VDR_NODE)

@@ -1,7 +1,9 @@
 // A Foxglove WebSocket client of vdr-viz, run by viz_foxglove_test: it
 // connects with @foxglove/ws-protocol's FoxgloveClient over `ws`, checks the
-// handshake, serverInfo and the advertised channels, subscribes to every
-// channel and records what arrives; a second, raw connection checks that bad
+// handshake, serverInfo and the advertised channels (every schema against the
+// official JSON schemas of @foxglove/schemas), subscribes to every channel and
+// records what arrives (message timestamps never go back on a channel; every
+// /vdr/grasp_state is one consistent state); a second, raw connection checks that bad
 // ops get an error status and that the connection stays up. It prints
 // "subscribed to N channels" once subscribed, and ends when /tf has been
 // quiet for --quiet-s seconds after the pipeline ran, or when the server
@@ -12,13 +14,15 @@
 
 import { createRequire } from "node:module";
 import { writeFileSync } from "node:fs";
+import { isDeepStrictEqual } from "node:util";
 import { parseArgs } from "node:util";
 
 const require = createRequire(import.meta.url);
-let FoxgloveClient, WebSocket;
+let FoxgloveClient, WebSocket, officialSchemas;
 try {
   ({ FoxgloveClient } = require("@foxglove/ws-protocol"));
   WebSocket = require("ws");
+  officialSchemas = require("@foxglove/schemas/jsonschema");
 } catch (error) {
   console.error(
     `node packages missing (${error.message}): run \`npm ci --prefix tests/integration/viz\``,
@@ -51,8 +55,84 @@ const kExpectedChannels = {
   "/vdr/grasp_event": "vdr.GraspEvent",
   "/vdr/object_state": "vdr.ObjectState",
   "/vdr/topic_stats": "vdr.TopicStats",
+  "/vdr/grasp_state": "vdr.GraspState",
 };
 const kRed = { r: 1, g: 0, b: 0, a: 1 };
+
+// --- The official schemas ---------------------------------------------------
+// Descriptions are documentation, not structure: everything else (titles,
+// types, properties, required lists, enums, bounds, encodings) must be equal.
+const structural = (v) =>
+  Array.isArray(v)
+    ? v.map(structural)
+    : v && typeof v === "object"
+      ? Object.fromEntries(
+          Object.entries(v)
+            .filter(([k]) => k !== "description" && k !== "$comment")
+            .map(([k, x]) => [k, structural(x)]),
+        )
+      : v;
+// Every titled sub-schema of the official schemas, by title ("foxglove.Vector3": [variants]).
+const officialByTitle = new Map();
+function collectOfficial(schema) {
+  if (Array.isArray(schema)) return schema.forEach(collectOfficial);
+  if (!schema || typeof schema !== "object") return;
+  if (typeof schema.title === "string" && schema.title.startsWith("foxglove.")) {
+    const variants = officialByTitle.get(schema.title) ?? [];
+    const s = structural(schema);
+    if (!variants.some((v) => isDeepStrictEqual(v, s))) variants.push(s);
+    officialByTitle.set(schema.title, variants);
+  }
+  for (const value of Object.values(schema)) collectOfficial(value);
+}
+collectOfficial(Object.values(officialSchemas));
+
+// The first difference between two schemas, as a path, or null.
+function firstDifference(a, b, path = "") {
+  if (isDeepStrictEqual(a, b)) return null;
+  if (a && b && typeof a === "object" && typeof b === "object" && !Array.isArray(a) && !Array.isArray(b)) {
+    for (const k of new Set([...Object.keys(a), ...Object.keys(b)])) {
+      if (!(k in a)) return `${path}.${k}: missing (official: ${JSON.stringify(b[k]).slice(0, 120)})`;
+      if (!(k in b)) return `${path}.${k}: not in the official schema`;
+      const d = firstDifference(a[k], b[k], `${path}.${k}`);
+      if (d) return d;
+    }
+  }
+  return `${path}: ${JSON.stringify(a).slice(0, 120)} vs official ${JSON.stringify(b).slice(0, 120)}`;
+}
+
+// An advertised schema: a foxglove.* schemaName must be the official schema
+// itself; in every schema, each sub-schema titled foxglove.* must equal the
+// official one of that title. Returns how many sub-schemas were compared.
+function compareWithOfficial(topic, schemaName, schema) {
+  let compared = 0;
+  if (schemaName.startsWith("foxglove.")) {
+    const official = officialSchemas[schemaName.slice("foxglove.".length)];
+    if (check(official !== undefined, `${topic}: no official schema ${schemaName}`)) {
+      const d = firstDifference(structural(schema), structural(official), schemaName);
+      check(d === null, `${topic}: ${schemaName} differs from @foxglove/schemas at ${d}`);
+      compared += 1;
+    }
+  }
+  const walk = (node, path) => {
+    if (Array.isArray(node)) return node.forEach((n, i) => walk(n, `${path}[${i}]`));
+    if (!node || typeof node !== "object") return;
+    if (typeof node.title === "string" && node.title.startsWith("foxglove.")) {
+      const variants = officialByTitle.get(node.title);
+      const s = structural(node);
+      if (check(variants !== undefined, `${topic}: ${path} is titled ${node.title}, which is no official schema`)) {
+        check(
+          variants.some((v) => isDeepStrictEqual(v, s)),
+          `${topic}: ${path} (${node.title}) differs from @foxglove/schemas: ${firstDifference(s, variants[0], node.title)}`,
+        );
+        compared += 1;
+      }
+    }
+    for (const [k, v] of Object.entries(node)) walk(v, `${path}.${k}`);
+  };
+  walk(schema, "schema");
+  return compared;
+}
 
 const failures = [];
 const check = (ok, what) => {
@@ -76,6 +156,13 @@ const out = {
   last_topic_stats: null,
   last_grasp_status: null,
   statuses: [],
+  grasp_states: [],
+  schemas_compared: 0,
+  // Message timestamps that were earlier than the one before: on the same
+  // channel (must be none), and on the connection across channels.
+  backwards_on_channel: 0,
+  backwards_on_connection: 0,
+  max_back_on_connection_ms: 0,
 };
 
 // --- Bad ops on a connection of their own --------------------------------
@@ -143,7 +230,40 @@ function checkChannels(channels) {
       check(false, `${c.topic}: schema is not JSON (${e.message})`);
     }
     check(schema && schema.type === "object", `${c.topic}: schema is not an object schema`);
+    if (schema) out.schemas_compared += compareWithOfficial(c.topic, c.schemaName, schema);
   }
+}
+
+// One state of the grasp service: both halves of one glove sample, and the
+// object's transform as the state says.
+function onGraspState(payload) {
+  const { sequence, status, object, transform } = payload;
+  const where = `/vdr/grasp_state ${sequence}`;
+  check(Number.isInteger(sequence), `${where}: no sequence`);
+  check(object && typeof object.parent_frame === "string", `${where}: no object half`);
+  check(transform?.child_frame_id === object?.object_id, `${where}: transform of ${transform?.child_frame_id}`);
+  check(transform?.parent_frame_id === object?.parent_frame, `${where}: transform parent ${transform?.parent_frame_id} vs ${object?.parent_frame}`);
+  const t = transform?.translation ?? {};
+  const p = object?.T_parent_object?.position ?? {};
+  check(t.x === p.x && t.y === p.y && t.z === p.z, `${where}: transform is not T_parent_object`);
+  check(object?.attached === (object?.parent_frame !== "world"), `${where}: attached ${object?.attached} with parent ${object?.parent_frame}`);
+  if (status !== null) {
+    check(status.sequence === sequence, `${where}: status of sample ${status.sequence}`);
+    check(status.attached === object.attached, `${where}: status attached ${status.attached}, object ${object.attached}`);
+    check(status.parent_frame === object.parent_frame, `${where}: status parent ${status.parent_frame}, object ${object.parent_frame}`);
+  }
+  const previous = out.grasp_states.at(-1);
+  // Strictly newer, but for a pair after the object alone (before any status).
+  if (previous) {
+    check(sequence > previous.sequence || (previous.status === null && sequence === previous.sequence),
+      `${where} after ${previous.sequence}`);
+  }
+  out.grasp_states.push({
+    sequence,
+    status: status === null ? null : { segment: status.segment, attached: status.attached, parent_frame: status.parent_frame },
+    object: { parent_frame: object.parent_frame, attached: object.attached },
+    transform,
+  });
 }
 
 function onTf(timestamp, payload) {
@@ -154,7 +274,9 @@ function onTf(timestamp, payload) {
     check(t.translation && t.rotation && t.timestamp, `/tf: fields of ${t.child_frame_id}`);
     stamps.add(stampNs(t.timestamp));
   }
-  check(stamps.has(timestamp), `/tf message stamp ${timestamp} is none of its transforms' stamps`);
+  // The message time is the reception time: never before the data's own time
+  // (the glove sample's source stamp, on the same clock).
+  for (const stamp of stamps) check(stamp <= timestamp, `/tf message stamp ${timestamp} before a transform's stamp ${stamp}`);
   out.tf.push({ timestamp: timestamp.toString(), transforms: payload.transforms });
 }
 
@@ -194,7 +316,11 @@ async function main() {
   client.on("serverInfo", (info) => {
     out.server_info = info;
     check(info.name === "vdr-viz", `serverInfo name ${info.name}`);
-    check(info.supportedEncodings?.includes("json"), "serverInfo: json not supported");
+    // The spec: supportedEncodings only with the clientPublish or services capability.
+    const publishing = ["clientPublish", "services"].some((c) => info.capabilities?.includes(c));
+    check(Array.isArray(info.capabilities), "serverInfo: capabilities is not an array");
+    check(publishing || !("supportedEncodings" in info),
+      `serverInfo: supportedEncodings ${JSON.stringify(info.supportedEncodings)} without clientPublish or services`);
   });
   client.on("status", (s) => check(false, `status on the main connection: ${JSON.stringify(s)}`));
   client.on("error", (e) => check(false, `client error: ${e.message}`));
@@ -205,10 +331,24 @@ async function main() {
     for (const c of channels) topicBySubscription.set(client.subscribe(c.id), c.topic);
     console.log(`subscribed to ${channels.length} channels`);
   });
+  const lastStamp = new Map(); // topic -> BigInt ns
+  let lastOnConnection = -1n;
   client.on("message", ({ subscriptionId, timestamp, data }) => {
     const topic = topicBySubscription.get(subscriptionId);
     if (!check(topic !== undefined, `frame for unknown subscription ${subscriptionId}`)) return;
     out.counts[topic] = (out.counts[topic] ?? 0) + 1;
+    const before = lastStamp.get(topic);
+    if (before !== undefined && timestamp < before) {
+      out.backwards_on_channel += 1;
+      check(false, `${topic}: message timestamp ${timestamp} after ${before} (${Number(before - timestamp) / 1e6} ms back)`);
+    }
+    lastStamp.set(topic, timestamp);
+    if (timestamp < lastOnConnection) {
+      out.backwards_on_connection += 1;
+      out.max_back_on_connection_ms = Math.max(out.max_back_on_connection_ms, Number(lastOnConnection - timestamp) / 1e6);
+    } else {
+      lastOnConnection = timestamp;
+    }
     let payload;
     try {
       payload = JSON.parse(decoder.decode(new Uint8Array(data.buffer, data.byteOffset, data.byteLength)));
@@ -226,6 +366,8 @@ async function main() {
       out.event_kinds.push(payload.kind);
     } else if (topic === "/vdr/topic_stats") {
       out.last_topic_stats = payload;
+    } else if (topic === "/vdr/grasp_state") {
+      onGraspState(payload);
     } else if (topic === "/vdr/grasp_status") {
       out.last_grasp_status = payload;
       out.statuses.push(payload.sequence);
@@ -251,6 +393,9 @@ async function main() {
     check((out.counts[topic] ?? 0) > 0, `nothing on ${topic}`);
   }
   check(out.last_topic_stats?.topics?.length === 7, "topic stats without the seven topics");
+  check(out.schemas_compared >= 2, `only ${out.schemas_compared} schemas compared with @foxglove/schemas`);
+  check(out.grasp_states.some((g) => g.object.attached) && out.grasp_states.some((g) => g.status && !g.object.attached),
+    "no grasp state with the object attached and none with it free");
   for (let i = 1; i < out.statuses.length; ++i) {
     check(out.statuses[i] > out.statuses[i - 1], `grasp status ${out.statuses[i]} after ${out.statuses[i - 1]}`);
   }
@@ -258,6 +403,9 @@ async function main() {
   writeFileSync(args.out, JSON.stringify(out));
   for (const f of failures) console.error(`FAILED: ${f}`);
   console.log(`frames: ${JSON.stringify(out.counts)}; red links: ${out.red_links.join(" ")}`);
+  console.log(`schemas compared with @foxglove/schemas: ${out.schemas_compared}; grasp states: ${out.grasp_states.length}; ` +
+    `message timestamps back on a channel: ${out.backwards_on_channel}, across channels: ${out.backwards_on_connection} ` +
+    `(at most ${out.max_back_on_connection_ms} ms, latched frames at subscription)`);
   process.exit(failures.length === 0 ? 0 : 1);
 }
 

@@ -142,7 +142,7 @@ class ReadingClient : public Client {
  private:
   struct Frame {
     std::uint32_t subscription;
-    std::uint64_t stamp_ns;  // the glove sample's
+    std::uint64_t stamp_ns;  // message time: when vdr-viz received the sample
     std::chrono::steady_clock::time_point received;
   };
   std::thread thread_;
@@ -200,7 +200,7 @@ void run(int domain, bool with_stalled_client, RunResult& out) {
     bool ready = r && (*r)["subscriptions"] == 2;
     if (stalled) {
       const auto st = client_stats(s, stalled->remote_name());
-      ready = ready && st && (*st)["subscriptions"] == 9;
+      ready = ready && st && (*st)["subscriptions"] == 10;
     }
     if (ready) break;
     ASSERT_LT(std::chrono::steady_clock::now(), subscribed_deadline) << s.dump(2);
@@ -208,7 +208,7 @@ void run(int domain, bool with_stalled_client, RunResult& out) {
   }
   ASSERT_EQ(reader.subscriptions(), 2u);
   if (stalled) {
-    ASSERT_EQ(stalled->subscriptions(), 9u);
+    ASSERT_EQ(stalled->subscriptions(), 10u);
   }
 
   pipeline.release_glove();

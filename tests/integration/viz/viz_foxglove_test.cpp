@@ -6,7 +6,9 @@
 // client decoded with the pipeline's own samples, read here over DDS: each
 // hand link's pose equals that link's pose in the HandState of the same
 // glove sample, and the cylinder hangs from the frame the ObjectState of
-// that sample names, at its T_parent_object.
+// that sample names, at its T_parent_object; every /vdr/grasp_state holds the
+// GraspStatus the grasp service published for its sample, and that sample's
+// ObjectState.
 
 #include "viz_pipeline.hpp"
 
@@ -43,6 +45,7 @@ bool same_pose(const json& t, const msg::Pose& p) {
 TEST(VizFoxglove, FrameTransformsMatchThePipelinesHandStates) {
   namespace fs = std::filesystem;
   ASSERT_TRUE(fs::exists(kTestDir + "/node_modules/@foxglove/ws-protocol/package.json") &&
+              fs::exists(kTestDir + "/node_modules/@foxglove/schemas/package.json") &&
               fs::exists(kTestDir + "/node_modules/ws/package.json"))
       << "the Node.js packages of this test are not installed: run `npm ci --prefix "
          "tests/integration/viz` in the source tree";
@@ -59,11 +62,11 @@ TEST(VizFoxglove, FrameTransformsMatchThePipelinesHandStates) {
                         "--quiet-s", "3", "--max-s", "120"},
                        pipeline.dir() + "/client.log");
   const auto subscribed_deadline = std::chrono::steady_clock::now() + 30s;
-  while (client.log().find("subscribed to 9 channels") == std::string::npos &&
+  while (client.log().find("subscribed to 10 channels") == std::string::npos &&
          std::chrono::steady_clock::now() < subscribed_deadline && client.running()) {
     std::this_thread::sleep_for(50ms);
   }
-  ASSERT_NE(client.log().find("subscribed to 9 channels"), std::string::npos) << client.log();
+  ASSERT_NE(client.log().find("subscribed to 10 channels"), std::string::npos) << client.log();
 
   pipeline.release_glove();
   // The client ends by itself once /tf is quiet after the run.
@@ -119,8 +122,9 @@ TEST(VizFoxglove, FrameTransformsMatchThePipelinesHandStates) {
     // The cylinder in its parent frame, as the grasp service placed it.
     const json& cylinder = by_child["cylinder"];
     const std::uint64_t object_stamp = stamp_of(cylinder["timestamp"]);
-    EXPECT_TRUE(message_stamp == hand_stamp || message_stamp == object_stamp)
-        << "message stamp " << message_stamp << " is neither the hand's nor the object's";
+    // Message time: when vdr-viz received the sample, after the glove took it.
+    EXPECT_GE(message_stamp, hand_stamp);
+    EXPECT_GE(message_stamp, object_stamp);
     if (cylinder["parent_frame_id"] == "palm") ++held;
     const auto object = rec.objects.find(object_stamp);
     if (object != rec.objects.end()) {
@@ -135,6 +139,36 @@ TEST(VizFoxglove, FrameTransformsMatchThePipelinesHandStates) {
             << ", link poses compared: " << links_checked
             << ", object poses compared: " << objects_checked << ", held by the palm in " << held
             << "\n";
+  // Each grasp state the client got is the grasp service's own: the status of
+  // its sample as published, with that sample's object state.
+  std::size_t states_checked = 0, objects_in_states = 0, attached_states = 0;
+  for (const auto& state : received["grasp_states"]) {
+    if (state["status"].is_null()) continue;  // the initial object state, before any status
+    const std::uint64_t sequence = state["sequence"].get<std::uint64_t>();
+    const auto status = rec.statuses_by_sequence.find(sequence);
+    ASSERT_NE(status, rec.statuses_by_sequence.end()) << "no GraspStatus " << sequence;
+    EXPECT_EQ(state["status"]["attached"], status->second.attached()) << sequence;
+    EXPECT_EQ(state["status"]["parent_frame"], status->second.parent_frame().to_string())
+        << sequence;
+    EXPECT_EQ(state["object"]["parent_frame"], status->second.parent_frame().to_string())
+        << sequence;
+    EXPECT_EQ(state["object"]["attached"], status->second.attached()) << sequence;
+    const auto object = rec.objects.find(stamp_of(state["transform"]["timestamp"]));
+    if (object != rec.objects.end()) {
+      EXPECT_EQ(object->second.header().sequence_number(), sequence);
+      EXPECT_EQ(state["object"]["parent_frame"], object->second.parent_frame().to_string());
+      EXPECT_TRUE(same_pose(state["transform"], object->second.T_parent_object())) << sequence;
+      ++objects_in_states;
+    }
+    attached_states += state["object"]["attached"].get<bool>() ? 1 : 0;
+    ++states_checked;
+  }
+  std::cout << "grasp states compared with the grasp service's samples: " << states_checked << " ("
+            << attached_states << " attached), with their ObjectState: " << objects_in_states
+            << "\n";
+  EXPECT_GT(states_checked, 100u);
+  EXPECT_GT(attached_states, 20u);
+  EXPECT_GT(objects_in_states, 50u);
   // The run lasts 13 s at 100 Hz; the client gets at most 60 rounds a second.
   EXPECT_GT(with_hand, 100u);
   EXPECT_LE(with_hand, pipeline.published());

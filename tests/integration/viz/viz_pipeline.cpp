@@ -165,6 +165,7 @@ void VizPipeline::start() {
       [&rec](const msg::GraspStatus& s, const SampleInfo&) {
         std::lock_guard<std::mutex> lock(rec.mutex);
         rec.status_sequences.push_back(s.header().sequence_number());
+        rec.statuses_by_sequence[s.header().sequence_number()] = s;
       });
   objects_ = std::make_unique<dds::Reader<msg::ObjectState>>(
       *state_participant_, dds::topics::kObjectState, QosClass::kState,

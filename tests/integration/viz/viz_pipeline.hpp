@@ -37,6 +37,7 @@ struct PipelineRecording {
   std::vector<std::uint64_t> contact_sequences;  // ContactSet
   std::vector<std::uint64_t> force_sequences;    // ContactForces
   std::vector<std::uint64_t> status_sequences;   // GraspStatus
+  std::map<std::uint64_t, msg::GraspStatus> statuses_by_sequence;
   std::map<std::uint64_t, msg::ObjectState>
       objects;  // by source stamp (keep last 1: may miss some)
 

@@ -13,9 +13,15 @@
 //   - the data window filled in: a row per hand joint, the seven DDS topics with samples,
 //     the attach and detach events;
 //   - the deployment stops cleanly on SIGTERM once the glove has finished, and the page then
-//     shows "disconnected"; a vdr-viz started again on the same port gets the page back, afresh.
-// Screenshots (viz_grasped.png, viz_carry.png; viz_failure.png when a check fails), the
-// launcher's and services' logs and the page's timeline go to --out-dir.
+//     shows "disconnected"; a vdr-viz started again on the same port gets the page back, afresh;
+//   - over the whole scenario, every sample of the page shows one grasp state: #status,
+//     #attached and #parent-frame agree with each other and with the cylinder's parent in the
+//     3D view, all from the glove sample #grasp-sequence names, which never goes back;
+//   - links near contact are drawn in a colour whose hue and lightness both differ from the red
+//     of contact, the legend shows both, and the event list scrolls to its last entry.
+// Screenshots (viz_near_contact.png, viz_grasped.png, viz_carry.png, viz_events.png;
+// viz_failure.png when a check fails), the launcher's and services' logs and the page's
+// timeline go to --out-dir.
 //
 // usage: node viz_browser_test.mjs --bin-dir <build>/bin --domain <id> --out-dir <dir>
 //                                  [--deployment <file>] [--chromium <path>]
@@ -30,6 +36,9 @@ const HERE = path.dirname(fileURLToPath(import.meta.url));
 const SOURCE_DIR = path.resolve(HERE, '../../..');
 const HAND_URDF = path.join(SOURCE_DIR, 'deploy/models/vdr_hand.urdf');
 const RED = '#ff0000';
+// Hue and lightness (HSL) that the near-contact colour must differ from the red of contact by.
+const MIN_HUE_DIFFERENCE_DEG = 30;
+const MIN_LIGHTNESS_DIFFERENCE = 0.12;
 // The grasped object of deploy/scenes/cylinder_on_table.yaml, and what the scenario
 // (deploy/glove/scenario_cylinder.yaml) does with it: a 35 mm lift, a 100 mm carry along +x,
 // put down on the table.
@@ -238,9 +247,9 @@ function replaceArgument(file, text, option, value) {
   return { text: text.replace(pair, `"${option}", "${value(Number(found[0][3]))}"`), was: Number(found[0][3]) };
 }
 
-// The deployment as the test runs it, written to the out dir, with three changes:
-//   - vdr-viz on a free port (--port 0; the port is read from its log), so that the test never
-//     meets a viewer someone runs on the file's fixed port;
+// The deployment as the test runs it, written to the out dir, with two changes (and vdr-viz on
+// a free port: `vdr-launch --set VDR_VIZ_PORT=0`, the port read from its log, so that the test
+// never meets a viewer someone runs on the file's default port):
 //   - the glove waits for one HandCommand reader more (--wait-readers + 1): vdr-monitor, which
 //     the test starts once the page is connected, so the page sees the scenario from its start
 //     however slowly the browser comes up. vdr-viz stays one of the readers the glove waits for;
@@ -249,7 +258,9 @@ function replaceArgument(file, text, option, value) {
 //     busy machine; the test stops the deployment itself once the page has shown the release.
 function deploymentForTest(options) {
   let text = readText(options.deployment);
-  text = replaceArgument(options.deployment, text, '--port', () => 0).text;
+  if (!/"--port", "\$\{VDR_VIZ_PORT:-\d+\}"/.test(text)) {
+    fatal(`${options.deployment}: vdr-viz's port is not "\${VDR_VIZ_PORT:-<default>}"`);
+  }
   const readers = replaceArgument(options.deployment, text, '--wait-readers', (n) => n + 1);
   text = readers.text;
   const ends = /^(\s*)exit_ends_deployment:\s*true\s*$/gm;
@@ -259,7 +270,7 @@ function deploymentForTest(options) {
   }
   text = text.replace(ends, '$1exit_ends_deployment: false\n$1critical: false');
   const file = path.join(options.outDir, 'deployment.yaml');
-  fs.writeFileSync(file, `# ${options.deployment} with vdr-viz on a free port, the glove waiting for ` +
+  fs.writeFileSync(file, `# ${options.deployment} with the glove waiting for ` +
     `${readers.was + 1} HandCommand readers and its exit ending nothing (viz_browser_test.mjs)\n${text}`);
   return file;
 }
@@ -269,6 +280,7 @@ class Deployment extends Program {
     const runDir = path.join(options.outDir, 'run');
     fs.rmSync(runDir, { recursive: true, force: true });
     super(options, 'vdr-launch', ['run', file, '--domain', options.domain, '--bin-dir', options.binDir,
+      '--set', 'VDR_VIZ_PORT=0',
       '--run-dir', runDir, '--timeout', String(LAUNCH_TIMEOUT_S), '--grace', String(SERVICE_GRACE_S)],
     path.join(options.outDir, 'launcher.log'));
     this.runDir = runDir;
@@ -331,6 +343,8 @@ class Sampler {
           framesReceived: viewer.framesReceived,
           object: viewer.framePosition(object),
           objectParent: viewer.frameParent(object),
+          state: viewer.graspState(),
+          near: viewer.nearLinks(),
           colors,
         });
       };
@@ -368,12 +382,57 @@ class Sampler {
   }
 }
 
+// Every sample shows one grasp state (see the top of this file); returns the inconsistent
+// samples, described.
+function inconsistentStates(samples) {
+  const bad = [];
+  let sequence = -1;
+  for (const o of samples) {
+    const s = o.state;
+    const problems = [];
+    if (s.status !== o.status || s.parentFrame !== o.parentFrame) problems.push('hooks disagree');
+    const known = s.parentFrame !== '–';
+    if (s.status === 'grasped' && !(s.attached === 'yes' && s.parentFrame === 'palm')) problems.push('grasped but not attached to the palm');
+    if (s.status !== 'grasped' && known && !(s.attached === 'no' && s.parentFrame === 'world')) problems.push(`${s.status} but attached ${s.attached} to ${s.parentFrame}`);
+    if (known && o.objectParent !== s.parentFrame) problems.push(`3D view parent ${o.objectParent}`);
+    const n = Number(s.sequence);
+    if (s.sequence !== '–' && Number.isFinite(n)) {
+      if (n < sequence) problems.push(`sample ${n} after ${sequence}`);
+      sequence = n;
+    }
+    if (problems.length > 0) bad.push(`t=${o.t_ms} ms: ${problems.join(', ')}: ${JSON.stringify(s)}`);
+  }
+  return bad;
+}
+
+// HSL of "#rrggbb": hue in degrees, lightness in 0..1.
+function hsl(hex) {
+  const [r, g, b] = [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16) / 255);
+  const max = Math.max(r, g, b);
+  const min = Math.min(r, g, b);
+  const l = (max + min) / 2;
+  let h = 0;
+  if (max !== min) {
+    const d = max - min;
+    if (max === r) h = ((g - b) / d) % 6;
+    else if (max === g) h = (b - r) / d + 2;
+    else h = (r - g) / d + 4;
+  }
+  return { h: (h * 60 + 360) % 360, l };
+}
+const hueDifference = (a, b) => Math.min(Math.abs(a - b), 360 - Math.abs(a - b));
+const rgbToHex = (css) => {
+  const m = /rgba?\((\d+),\s*(\d+),\s*(\d+)/.exec(css ?? '');
+  return m ? `#${m.slice(1, 4).map((v) => Number(v).toString(16).padStart(2, '0')).join('')}` : null;
+};
+
 const redLinks = (o) => Object.entries(o.colors).filter(([, c]) => c === RED).map(([name]) => name).sort();
 const describe = (o) => (o ? JSON.stringify({ ...o, colors: undefined, red: redLinks(o) }) : 'no sample');
 
 async function run(options) {
   fs.mkdirSync(options.outDir, { recursive: true });
-  for (const f of ['viz_grasped.png', 'viz_carry.png', 'viz_failure.png', 'timeline.json', 'deployment.yaml',
+  for (const f of ['viz_near_contact.png', 'viz_grasped.png', 'viz_carry.png', 'viz_events.png', 'viz_failure.png',
+    'timeline.json', 'deployment.yaml',
     'monitor.log', 'viz_restarted.log']) {
     fs.rmSync(path.join(options.outDir, f), { force: true });
   }
@@ -433,6 +492,16 @@ async function run(options) {
     check(['/tf', '/scene', '/vdr/grasp_status', '/vdr/grasp_event', '/vdr/topic_stats'].every((t) => channels.includes(t)),
       'the page subscribed to the advertised channels', channels.join(', '));
 
+    // Near contact before the grasp: links close to the cylinder, drawn in the near colour.
+    const nearColor = await page.evaluate(() => getComputedStyle(document.getElementById('legend-near')).backgroundColor);
+    const near = await sampler.until(GRASP_TIMEOUT_MS, (o) => o.near.length > 0 || o.status === 'grasped');
+    const nearHex = rgbToHex(nearColor);
+    if (check(near !== null && near.near.length > 0 && near.near.every((l) => near.colors[l] === nearHex),
+      `links near contact are drawn in the legend's near-contact colour ${nearHex}`, describe(near ?? sampler.last()))) {
+      await page.screenshot({ path: path.join(options.outDir, 'viz_near_contact.png') });
+      console.log(`near contact at t=${near.t_ms} ms: ${near.near.join(', ')}`);
+    }
+
     // The grasp: every fingertip red while the object is attached.
     const grasped = await sampler.until(GRASP_TIMEOUT_MS, (o) => o.status === 'grasped' && tips(o, RED));
     if (!check(grasped !== null, `while grasped, ${hand.tips.join(', ')} are rendered ${RED} and #status reads "grasped"`,
@@ -491,6 +560,48 @@ async function run(options) {
       'the event list shows segment changes, the attach and the detach',
       `events: ${panel.events.join(', ')}; vdr-viz's count: ${JSON.stringify(panel.topics.find((t) => /GraspEvent/.test(t.topic)))}`);
     check(panel.conditions.every((c) => c === 'yes' || c === 'no'), 'conditions (a), (b), (c) are shown', panel.conditions.join(', '));
+
+    // One state per sample, over the whole scenario so far.
+    const bad = inconsistentStates(sampler.samples);
+    const withState = sampler.samples.filter((o) => o.state.parentFrame !== '–').length;
+    check(bad.length === 0 && withState > 50,
+      `every one of the ${sampler.samples.length} page samples shows one grasp state (${withState} with a state)`,
+      bad.slice(0, 10).join('\n'));
+
+    // The legend and the contact colours: hue and lightness apart.
+    const legend = await page.evaluate(() => Object.fromEntries(['contact', 'near', 'tip', 'hand'].map((k) => {
+      const el = document.getElementById(`legend-${k}`);
+      const r = el.getBoundingClientRect();
+      return [k, { color: getComputedStyle(el).backgroundColor, visible: r.width > 0 && r.height > 0 }];
+    })));
+    const contactHex = rgbToHex(legend.contact.color);
+    const [c, n] = [hsl(contactHex ?? '#000000'), hsl(rgbToHex(legend.near.color) ?? '#000000')];
+    check(Object.values(legend).every((e) => e.visible) && contactHex === RED,
+      `the legend shows in contact (${contactHex}), near contact (${rgbToHex(legend.near.color)}), fingertip and hand`, JSON.stringify(legend));
+    check(hueDifference(c.h, n.h) >= MIN_HUE_DIFFERENCE_DEG && Math.abs(c.l - n.l) >= MIN_LIGHTNESS_DIFFERENCE,
+      `near contact differs from in contact by at least ${MIN_HUE_DIFFERENCE_DEG}° in hue and ${MIN_LIGHTNESS_DIFFERENCE} in lightness`,
+      `in contact h ${c.h.toFixed(0)}° l ${c.l.toFixed(2)}, near h ${n.h.toFixed(0)}° l ${n.l.toFixed(2)}`);
+    const tipHex = rgbToHex(legend.tip.color);
+    check(tipHex !== null && hueDifference(hsl(tipHex).h, c.h) >= MIN_HUE_DIFFERENCE_DEG && hueDifference(hsl(tipHex).h, n.h) >= MIN_HUE_DIFFERENCE_DEG,
+      'the fingertips\' own colour is far in hue from both contact colours', `tip ${tipHex}`);
+
+    // The event list: a scrollbar, and its last entry in view once scrolled to the end.
+    const events = await page.evaluate(() => {
+      const list = document.getElementById('events');
+      list.scrollTop = list.scrollHeight;
+      const last = list.lastElementChild?.getBoundingClientRect();
+      const box = list.getBoundingClientRect();
+      return {
+        overflowY: getComputedStyle(list).overflowY,
+        scrollable: list.scrollHeight > list.clientHeight,
+        scrollbar: list.offsetWidth - list.clientWidth,
+        lastInView: last !== undefined && last.bottom <= box.bottom + 1 && last.top >= box.top - 1,
+        entries: list.children.length,
+      };
+    });
+    check(events.overflowY === 'scroll' && events.scrollbar > 0 && (!events.scrollable || events.lastInView),
+      `the event list has a scrollbar and scrolls to its last entry (${events.entries} entries)`, JSON.stringify(events));
+    await page.locator('#events-card').screenshot({ path: path.join(options.outDir, 'viz_events.png') });
     check(panel.rendering, 'the 3D view renders (WebGL)');
     check(panel.problems.length === 0, 'the page reported no problems', panel.problems.join('\n'));
 

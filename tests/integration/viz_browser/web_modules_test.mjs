@@ -19,6 +19,7 @@ if (!fs.existsSync(path.join(WEB, 'node_modules/three/build/three.module.js'))) 
 const { FoxgloveClient, SUBPROTOCOL, decodeMessageData } = await import(`${WEB}/foxglove_client.js`);
 const { FrameTree } = await import(`${WEB}/frame_tree.js`);
 const { ForcePlot } = await import(`${WEB}/force_plot.js`);
+const { NEAR_CONTACT_M, contactState, signedDistance, sphereGap } = await import(`${WEB}/proximity.js`);
 const THREE = await import(`${WEB}/node_modules/three/build/three.module.js`);
 
 // A message data frame as the server sends it.
@@ -257,4 +258,25 @@ test('the force plot keeps the last 10 s of source time per link, and restarts w
   assert.deepEqual([...dut.current()], [['middle_tip', 1]]);
   assert.notEqual(dut.colorOf('thumb_tip'), dut.colorOf('index_tip'));
   assert.equal(dut.colorOf('thumb_tip'), dut.colorOf('thumb_tip'));
+});
+
+test('near contact: signed distances to cubes, spheres and cylinders, and the state a link is drawn in', () => {
+  const close = (a, b) => assert.ok(Math.abs(a - b) < 1e-12, `${a} vs ${b}`);
+  // A cylinder of diameter 60 mm and length 120 mm along z.
+  const cylinder = { x: 0.06, y: 0.06, z: 0.12 };
+  close(signedDistance('cylinder', cylinder, { x: 0.04, y: 0, z: 0 }), 0.01);   // beside it
+  close(signedDistance('cylinder', cylinder, { x: 0, y: 0, z: 0.08 }), 0.02);   // above it
+  close(signedDistance('cylinder', cylinder, { x: 0.033, y: 0, z: 0.064 }), 0.005); // off the rim
+  close(signedDistance('cylinder', cylinder, { x: 0.02, y: 0, z: 0 }), -0.01);  // inside
+  close(signedDistance('cube', { x: 0.2, y: 0.1, z: 0.02 }, { x: 0, y: 0, z: 0.03 }), 0.02);
+  close(signedDistance('cube', { x: 0.2, y: 0.1, z: 0.02 }, { x: 0, y: 0, z: 0 }), -0.01);
+  close(signedDistance('sphere', { x: 0.02, y: 0.02, z: 0.02 }, { x: 0, y: 0.03, z: 0 }), 0.02);
+  assert.equal(signedDistance('model', cylinder, { x: 0, y: 0, z: 0 }), null);
+  // A fingertip sphere of radius 8 mm, 5 mm from the cylinder's side: near, not in contact.
+  const gap = sphereGap('cylinder', cylinder, { x: 0.043, y: 0, z: 0 }, 0.008);
+  close(gap, 0.005);
+  assert.equal(contactState(false, gap), 'near');
+  assert.equal(contactState(true, gap), 'contact', 'the server\'s contact wins');
+  assert.equal(contactState(false, NEAR_CONTACT_M + 1e-6), 'none');
+  assert.equal(contactState(false, null), 'none');
 });

@@ -268,6 +268,20 @@ TEST(LauncherExpandVariables, ReplacesKnownVariables) {
   EXPECT_EQ(expand_variables({"$${HOME} ${A}", "here"}, lookup), "${HOME} alpha");
 }
 
+TEST(LauncherExpandVariables, DefaultsApplyWhenTheVariableIsUnsetOrEmpty) {
+  const auto lookup = [](const std::string& name) -> std::optional<std::string> {
+    if (name == "PORT") return "9001";
+    if (name == "EMPTY") return "";
+    return std::nullopt;
+  };
+  EXPECT_EQ(expand_variables({"${PORT:-8080}", "here"}, lookup), "9001");
+  EXPECT_EQ(expand_variables({"${UNSET:-8080}", "here"}, lookup), "8080");
+  EXPECT_EQ(expand_variables({"${EMPTY:-127.0.0.1}", "here"}, lookup), "127.0.0.1");
+  EXPECT_EQ(expand_variables({"${UNSET:-}x", "here"}, lookup), "x");
+  // The default is literal text: no expansion inside it.
+  EXPECT_EQ(expand_variables({"${UNSET:-$PORT a:-b}", "here"}, lookup), "$PORT a:-b");
+}
+
 TEST(LauncherExpandVariables, NamesTheVariableAndTheLocation) {
   const auto none = [](const std::string&) -> std::optional<std::string> { return std::nullopt; };
   const auto error = [&none](const std::string& text) {
@@ -287,6 +301,11 @@ TEST(LauncherExpandVariables, NamesTheVariableAndTheLocation) {
             "f.yaml:3:4: services[0] (a).args[1]: empty variable reference '${}' in '${}'");
   EXPECT_EQ(error("${9X}"),
             "f.yaml:3:4: services[0] (a).args[1]: invalid variable name '9X' in '${9X}'");
+  EXPECT_EQ(error("${:-8080}"),
+            "f.yaml:3:4: services[0] (a).args[1]: empty variable reference '${:-8080}' in "
+            "'${:-8080}'");
+  EXPECT_EQ(error("${9X:-1}"),
+            "f.yaml:3:4: services[0] (a).args[1]: invalid variable name '9X' in '${9X:-1}'");
   EXPECT_EQ(error("${A-B}"),
             "f.yaml:3:4: services[0] (a).args[1]: invalid variable name 'A-B' in '${A-B}'");
 }

@@ -391,6 +391,42 @@ TEST_F(LauncherVdrLaunch, CommandLineErrorsExitWith2) {
   EXPECT_EQ(launch({"run", "x.yaml", "--grace", "-1"}).exit_code, 2);
 }
 
+// A file names a setting with a default (${NAME:-default}); --set and the environment change it
+// without editing the file, --set winning.
+TEST_F(LauncherVdrLaunch, SetGivesVariablesOverTheEnvironmentAndDefaults) {
+  const std::string file = deployment(
+      "  - name: a\n    program: /bin/sh\n"
+      "    args: [-c, 'echo \"port=$0 bind=$1 env=$VDR_TEST_PORT\"', '${VDR_TEST_PORT:-8080}',\n"
+      "           '${VDR_TEST_BIND:-127.0.0.1}']\n"
+      "    exit_ends_deployment: true\n",
+      "settings");
+  ASSERT_EQ(run(file).exit_code, 0);
+  EXPECT_THAT(log_of("a"), HasSubstr("port=8080 bind=127.0.0.1 env=\n"));
+  fs::remove_all(run_dir_);
+  const Finished set = run(file, {"--set", "VDR_TEST_PORT=9123", "--set", "VDR_TEST_BIND=0.0.0.0"});
+  ASSERT_EQ(set.exit_code, 0) << set.output;
+  EXPECT_THAT(log_of("a"), HasSubstr("port=9123 bind=0.0.0.0 env=9123\n"));
+
+  ::setenv("VDR_TEST_PORT", "9200", 1);
+  fs::remove_all(run_dir_);
+  ASSERT_EQ(run(file).exit_code, 0);
+  EXPECT_THAT(log_of("a"), HasSubstr("port=9200 bind=127.0.0.1"));
+  fs::remove_all(run_dir_);
+  ASSERT_EQ(run(file, {"--set", "VDR_TEST_PORT=9300"}).exit_code, 0);
+  EXPECT_THAT(log_of("a"), HasSubstr("port=9300 bind=127.0.0.1"));
+  ::unsetenv("VDR_TEST_PORT");
+
+  const Finished not_pair = run(file, {"--set", "VDR_TEST_PORT"});
+  EXPECT_EQ(not_pair.exit_code, 2);
+  EXPECT_THAT(not_pair.output, HasSubstr("'VDR_TEST_PORT' is not KEY=VALUE"));
+  const Finished bad_name = run(file, {"--set", "9X=1"});
+  EXPECT_EQ(bad_name.exit_code, 2);
+  EXPECT_THAT(bad_name.output, HasSubstr("'9X' (in '9X=1') is not a variable name"));
+  const Finished builtin = run(file, {"--set", "VDR_DOMAIN=3"});
+  EXPECT_EQ(builtin.exit_code, 2);
+  EXPECT_THAT(builtin.output, HasSubstr("'VDR_DOMAIN' is set by the launcher itself"));
+}
+
 TEST_F(LauncherVdrLaunch, HelpOnEveryCommand) {
   for (const std::string command : {"run", "start", "status", "stop"}) {
     const Finished help = launch({command, "--help"});

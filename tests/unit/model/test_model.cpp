@@ -174,7 +174,7 @@ TEST(VdrHand, VisualsCarryMaterialColours) {
   const Link& tip = dut.link("middle_tip");
   ASSERT_EQ(tip.visuals.size(), 1u);
   // urdfdom keeps colours as float.
-  EXPECT_TRUE(tip.visuals[0].rgba.isApprox(Eigen::Vector4d(0.95, 0.55, 0.15, 1.0), 1e-6));
+  EXPECT_TRUE(tip.visuals[0].rgba.isApprox(Eigen::Vector4d(0.20, 0.45, 0.85, 1.0), 1e-6));
 }
 
 TEST(ObjectModels, SphereCylinderTable) {

@@ -97,11 +97,11 @@ TEST_F(VizExporter, ANewSubscriberGetsTheSceneAndTheStartPosesAtOnce) {
 
 TEST_F(VizExporter, EveryLinkOfAHandStateIsInTf) {
   round();
-  dut.on_hand_state(hand_state(7, 5'000'000'000ull), 0);
+  dut.on_hand_state(hand_state(7, 5'000'000'000ull), kStart + 9);
   auto frames = round();
   ASSERT_EQ(frames.count(kTfChannel), 1u);
   const auto& [stamp, payload] = frames.find(kTfChannel)->second;
-  EXPECT_EQ(stamp, 5'000'000'000ull);
+  EXPECT_EQ(stamp, static_cast<std::uint64_t>(kStart + 9)) << "the frame is stamped on reception";
   const auto tf = transforms_by_child(payload);
   EXPECT_EQ(tf.size(), hand.links().size() + 2);
   for (const auto& l : hand.links()) {
@@ -115,19 +115,34 @@ TEST_F(VizExporter, EveryLinkOfAHandStateIsInTf) {
   EXPECT_EQ(frames.find(kHandStateChannel)->second.second["sequence"], 7);
 }
 
+msg::ObjectState object_state(std::uint64_t sequence, std::uint64_t stamp, bool attached) {
+  msg::ObjectState o;
+  o.header(header(sequence, stamp));
+  o.object_id("cylinder");
+  o.parent_frame(attached ? "palm" : "world");
+  o.attached(attached);
+  o.T_parent_object(attached ? pose_at(0.05, 0.0, -0.04) : pose_at(0.0, 0.0, 0.06));
+  o.T_world_object(pose_at(0.0, 0.0, attached ? 0.2 : 0.06));
+  return o;
+}
+
+msg::GraspStatus grasp_status(std::uint64_t sequence, std::uint64_t stamp, bool attached) {
+  msg::GraspStatus s;
+  s.header(header(sequence, stamp));
+  s.object("cylinder");
+  s.attached(attached);
+  s.parent_frame(attached ? "palm" : "world");
+  s.segment(attached ? msg::SEGMENT_TRANSLATE : msg::SEGMENT_GRASP);
+  return s;
+}
+
 TEST_F(VizExporter, AHeldObjectHangsFromThePalmWithTheLatestHand) {
   round();
   dut.on_hand_state(hand_state(1, 10), 0);
-  msg::ObjectState o;
-  o.header(header(1, 10));
-  o.object_id("cylinder");
-  o.parent_frame("palm");
-  o.attached(true);
-  o.T_parent_object(pose_at(0.05, 0.0, -0.04));
-  o.T_world_object(pose_at(0.0, 0.0, 0.2));
-  dut.on_object_state(o, 0);
+  dut.on_object_state(object_state(1, 10, true), 0);
+  dut.on_grasp_status(grasp_status(1, 10, true), 0);
   auto frames = round();
-  // Coalesced: the newest /tf (from the ObjectState) holds the hand as well.
+  // Coalesced: the newest /tf (from the grasp state) holds the hand as well.
   ASSERT_EQ(frames.count(kTfChannel), 1u);
   const auto tf = transforms_by_child(frames.find(kTfChannel)->second.second);
   EXPECT_EQ(tf.size(), hand.links().size() + 2);
@@ -138,19 +153,145 @@ TEST_F(VizExporter, AHeldObjectHangsFromThePalmWithTheLatestHand) {
   EXPECT_EQ(frames.find(kObjectStateChannel)->second.second["parent_frame"], "palm");
 }
 
-TEST_F(VizExporter, TheFirstObjectStateWithoutStampTakesTheNewestSamplesStamp) {
+// Status, parent frame, attached flag and object pose shown together come
+// from one glove sample: the halves wait for each other, in either order.
+TEST_F(VizExporter, StatusAndObjectStateArePublishedTogetherOnlyFromTheSameSample) {
+  round();
+  // ObjectState 1 then GraspStatus 1 (the grasp service's order). Before any
+  // status the object alone is the state; then the pair replaces it.
+  dut.on_object_state(object_state(1, 10, false), 100);
+  auto frames = round();
+  ASSERT_EQ(frames.count(kGraspStateChannel), 1u);
+  EXPECT_TRUE(frames.find(kGraspStateChannel)->second.second["status"].is_null());
+  dut.on_grasp_status(grasp_status(1, 10, false), 101);
+  frames = round();
+  ASSERT_EQ(frames.count(kGraspStateChannel), 1u);
+  json state = frames.find(kGraspStateChannel)->second.second;
+  EXPECT_EQ(state["sequence"], 1);
+  EXPECT_EQ(state["status"]["sequence"], 1);
+  EXPECT_EQ(state["object"]["parent_frame"], "world");
+  EXPECT_EQ(frames.count(kGraspStatusChannel), 1u);
+  EXPECT_EQ(frames.count(kObjectStateChannel), 1u);
+
+  // From now on only pairs. The status of sample 2 comes first, then its
+  // object state; an object state of sample 3 whose status is lost never
+  // shows up.
+  dut.on_grasp_status(grasp_status(2, 20, true), 102);
+  EXPECT_EQ(round().size(), 0u) << "half a state is not shown";
+  dut.on_object_state(object_state(3, 30, true), 103);
+  EXPECT_EQ(round().size(), 0u);
+  dut.on_object_state(object_state(2, 20, true), 104);
+  frames = round();
+  ASSERT_EQ(frames.count(kGraspStateChannel), 1u);
+  state = frames.find(kGraspStateChannel)->second.second;
+  EXPECT_EQ(state["sequence"], 2);
+  EXPECT_EQ(state["status"]["attached"], true);
+  EXPECT_EQ(state["status"]["parent_frame"], "palm");
+  EXPECT_EQ(state["object"]["attached"], true);
+  EXPECT_EQ(state["object"]["parent_frame"], "palm");
+  EXPECT_EQ(state["transform"]["parent_frame_id"], "palm");
+  EXPECT_EQ(state["transform"]["timestamp"], (json{{"sec", 0}, {"nsec", 20}}));
+  const auto tf = transforms_by_child(frames.find(kTfChannel)->second.second);
+  EXPECT_EQ(tf.at("cylinder"), state["transform"]);
+  EXPECT_EQ(frames.find(kGraspStatusChannel)->second.second["parent_frame"], "palm");
+  EXPECT_EQ(frames.find(kObjectStateChannel)->second.second["parent_frame"], "palm");
+
+  // Sample 4 pairs; the late status of 3 (older than the state shown) is ignored.
+  dut.on_object_state(object_state(4, 40, false), 105);
+  dut.on_grasp_status(grasp_status(4, 40, false), 106);
+  dut.on_grasp_status(grasp_status(3, 30, true), 107);
+  frames = round();
+  ASSERT_EQ(frames.count(kGraspStateChannel), 1u);
+  EXPECT_EQ(frames.find(kGraspStateChannel)->second.second["sequence"], 4);
+  EXPECT_EQ(frames.find(kGraspStatusChannel)->second.second["sequence"], 4);
+  EXPECT_EQ(
+      transforms_by_child(frames.find(kTfChannel)->second.second).at("cylinder")["parent_frame_id"],
+      "world");
+}
+
+TEST_F(VizExporter, BeforeAnyStatusTheObjectStateAloneIsTheState) {
   round();
   dut.on_hand_state(hand_state(3, 30), 0);
-  msg::ObjectState o;
-  o.object_id("cylinder");
-  o.parent_frame("world");
-  o.T_parent_object(pose_at(0, 0, 0.06));
+  msg::ObjectState o = object_state(0, 0, false);  // the grasp service's first: no sample
   dut.on_object_state(o, 0);
   auto frames = round();
   const auto& [stamp, payload] = frames.find(kTfChannel)->second;
-  EXPECT_EQ(stamp, 30u);
   EXPECT_EQ(transforms_by_child(payload).at("cylinder")["timestamp"],
-            (json{{"sec", 0}, {"nsec", 30}}));
+            (json{{"sec", 0}, {"nsec", 30}}))
+      << "stamped like the newest sample seen";
+  ASSERT_EQ(frames.count(kGraspStateChannel), 1u);
+  const json& state = frames.find(kGraspStateChannel)->second.second;
+  EXPECT_TRUE(state["status"].is_null());
+  EXPECT_EQ(state["object"]["parent_frame"], "world");
+  EXPECT_EQ(frames.count(kGraspStatusChannel), 0u);
+}
+
+// The viewer stays up across runs: a new grasp service (first state with
+// sequence 0) or newer glove samples with lower sequence numbers start afresh.
+TEST_F(VizExporter, APipelineStartedAgainIsShownFromItsFirstState) {
+  round();
+  for (std::uint64_t i = 1; i <= 50; ++i) {
+    dut.on_object_state(object_state(i, i * 10, i > 20), 0);
+    dut.on_grasp_status(grasp_status(i, i * 10, i > 20), 0);
+  }
+  EXPECT_EQ(round().find(kGraspStateChannel)->second.second["sequence"], 50);
+  // A new run without its initial state (a viewer that missed it): newer stamps.
+  dut.on_object_state(object_state(1, 10'000, false), 0);
+  dut.on_grasp_status(grasp_status(1, 10'000, false), 0);
+  auto frames = round();
+  ASSERT_EQ(frames.count(kGraspStateChannel), 1u);
+  EXPECT_EQ(frames.find(kGraspStateChannel)->second.second["sequence"], 1);
+  EXPECT_EQ(frames.find(kGraspStateChannel)->second.second["object"]["attached"], false);
+  // And one with it.
+  dut.on_object_state(object_state(2, 10'010, true), 0);
+  dut.on_grasp_status(grasp_status(2, 10'010, true), 0);
+  round();
+  dut.on_object_state(object_state(0, 0, false), 0);
+  frames = round();
+  ASSERT_EQ(frames.count(kGraspStateChannel), 1u);
+  EXPECT_TRUE(frames.find(kGraspStateChannel)->second.second["status"].is_null());
+  dut.on_object_state(object_state(1, 20'000, false), 0);
+  dut.on_grasp_status(grasp_status(1, 20'000, false), 0);
+  frames = round();
+  ASSERT_EQ(frames.count(kGraspStateChannel), 1u);
+  EXPECT_EQ(frames.find(kGraspStateChannel)->second.second["status"]["sequence"], 1);
+}
+
+// The message time is the reception time, never decreasing on any channel
+// whatever the order and the stamps of the samples.
+TEST_F(VizExporter, FrameTimestampsNeverGoBack) {
+  round();
+  std::map<std::uint32_t, std::uint64_t> last;
+  std::uint64_t last_any = 0;
+  const auto check = [&] {
+    std::vector<OutgoingFrame> frames;
+    hub.take_round(client, frames);
+    for (const auto& f : frames) {
+      EXPECT_GE(f.timestamp_ns, last[f.channel_id]) << "channel " << f.channel_id;
+      EXPECT_GE(f.timestamp_ns, last_any) << "channel " << f.channel_id << " behind another";
+      last[f.channel_id] = f.timestamp_ns;
+      last_any = f.timestamp_ns;
+    }
+  };
+  // Source stamps jump back and forth; receptions are out of order, and the
+  // topic statistics come on the system clock in between.
+  const std::int64_t t = kStart + 1'000'000'000;
+  dut.on_hand_state(hand_state(2, 200), t + 50);
+  check();
+  dut.on_hand_state(hand_state(1, 100), t + 40);  // received "earlier" on another thread
+  check();
+  dut.on_object_state(object_state(1, 100, false), t + 30);
+  dut.on_grasp_status(grasp_status(1, 100, false), t + 60);
+  check();
+  dut.publish_topic_stats(t + 1'000);
+  check();
+  dut.on_hand_state(hand_state(3, 300), t + 70);
+  check();
+  const std::uint64_t stats_stamp = last.at(kTopicStatsChannel);
+  EXPECT_EQ(last.at(kTfChannel), stats_stamp) << "clamped to the newest frame";
+  dut.on_hand_state(hand_state(4, 400), t + 2'000);
+  check();
+  EXPECT_EQ(last.at(kTfChannel), static_cast<std::uint64_t>(t + 2'000));
 }
 
 TEST_F(VizExporter, SceneIsSentAgainOnlyWhenTheContactSetChanges) {
@@ -183,10 +324,13 @@ TEST_F(VizExporter, SceneIsSentAgainOnlyWhenTheContactSetChanges) {
   c.contacts().clear();
   c.links_in_contact().clear();
   c.header(header(3, 300));
-  dut.on_contact_set(c, 0);
+  dut.on_contact_set(c, kStart + 5);
   frames = round();
   ASSERT_EQ(frames.count(kSceneChannel), 1u);
-  EXPECT_EQ(frames.find(kSceneChannel)->second.first, 300u);
+  // Message time: the reception; the entities keep the sample's own time.
+  EXPECT_EQ(frames.find(kSceneChannel)->second.first, static_cast<std::uint64_t>(kStart + 5));
+  EXPECT_EQ(frames.find(kSceneChannel)->second.second["entities"][0]["timestamp"],
+            (json{{"sec", 0}, {"nsec", 300}}));
   EXPECT_TRUE(dut.in_contact().empty());
 }
 
@@ -197,9 +341,8 @@ TEST_F(VizExporter, EventsQueueWhileStatusesCoalesce) {
     e.header(header(i, i));
     e.kind(msg::EVENT_SEGMENT_CHANGED);
     dut.on_grasp_event(e, 0);
-    msg::GraspStatus s;
-    s.header(header(i, i));
-    dut.on_grasp_status(s, 0);
+    dut.on_object_state(object_state(i, i, false), 0);
+    dut.on_grasp_status(grasp_status(i, i, false), 0);
     msg::ContactForces f;
     f.header(header(i, i));
     dut.on_contact_forces(f, 0);

@@ -23,12 +23,14 @@ std::string error_of(const std::string& text) {
   return "";
 }
 
-TEST(VizProtocol, ServerInfoNamesTheServerAndOffersJsonOnly) {
+// supportedEncodings belongs to client publishing and services; with no
+// capability declared the spec has no place for it.
+TEST(VizProtocol, ServerInfoNamesTheServerWithoutCapabilitiesOrEncodings) {
   const json dut = json::parse(server_info_message("vdr-viz", "s-42"));
   EXPECT_EQ(dut["op"], "serverInfo");
   EXPECT_EQ(dut["name"], "vdr-viz");
   EXPECT_EQ(dut["capabilities"], json::array());
-  EXPECT_EQ(dut["supportedEncodings"], json::array({"json"}));
+  EXPECT_FALSE(dut.contains("supportedEncodings")) << dut.dump();
   EXPECT_EQ(dut["metadata"], json::object());
   EXPECT_EQ(dut["sessionId"], "s-42");
 }

@@ -216,10 +216,11 @@ TEST_F(VizServer, HandshakeEchoesTheSubprotocolThenServerInfoAndAdvertise) {
   EXPECT_EQ(info["op"], "serverInfo");
   EXPECT_EQ(info["name"], "vdr-viz");
   EXPECT_EQ(info["sessionId"], "test-session");
-  EXPECT_EQ(info["supportedEncodings"], json::array({"json"}));
+  EXPECT_EQ(info["capabilities"], json::array());
+  EXPECT_FALSE(info.contains("supportedEncodings"));
   const json advertise = client.read_json();
   EXPECT_EQ(advertise["op"], "advertise");
-  ASSERT_EQ(advertise["channels"].size(), 9u);
+  ASSERT_EQ(advertise["channels"].size(), 10u);
   std::vector<std::string> topics;
   for (const auto& c : advertise["channels"]) {
     topics.push_back(c["topic"]);
@@ -227,10 +228,10 @@ TEST_F(VizServer, HandshakeEchoesTheSubprotocolThenServerInfoAndAdvertise) {
     EXPECT_EQ(c["schemaEncoding"], "jsonschema");
     EXPECT_TRUE(json::parse(c["schema"].get<std::string>()).is_object()) << c["topic"];
   }
-  EXPECT_EQ(topics,
-            (std::vector<std::string>{
-                "/tf", "/scene", "/vdr/hand_state", "/vdr/contact_set", "/vdr/contact_forces",
-                "/vdr/grasp_status", "/vdr/grasp_event", "/vdr/object_state", "/vdr/topic_stats"}));
+  EXPECT_EQ(topics, (std::vector<std::string>{
+                        "/tf", "/scene", "/vdr/hand_state", "/vdr/contact_set",
+                        "/vdr/contact_forces", "/vdr/grasp_status", "/vdr/grasp_event",
+                        "/vdr/object_state", "/vdr/topic_stats", "/vdr/grasp_state"}));
 }
 
 TEST_F(VizServer, HandshakeWithoutTheSubprotocolIsRefused) {

@@ -67,6 +67,12 @@ inline constexpr int kMaxDomainId = 232;
 
 // Parses YAML text; `file_label` names the input in messages.
 DeploymentSpec parse_deployment(std::string_view yaml_text, const std::string& file_label);
+// [A-Za-z_][A-Za-z0-9_]*, the names ${...} and env keys may use.
+bool is_variable_name(const std::string& name);
+// The variables the launcher sets for every service (VDR_DEPLOYMENT, VDR_SERVICE, VDR_DOMAIN,
+// VDR_SEGMENT, VDR_MODELS, VDR_DEPLOY, VDR_RUN_DIR): neither a file nor --set may set them.
+bool is_launcher_variable(const std::string& name);
+
 // Reads and parses a file; a missing or unreadable file is a DeploymentError too.
 DeploymentSpec parse_deployment_file(const std::filesystem::path& file);
 

@@ -1,5 +1,7 @@
 #pragma once
-// ${NAME} expansion in deployment files. NAME is [A-Za-z_][A-Za-z0-9_]*; "$${" stands for a
+// ${NAME} expansion in deployment files. NAME is [A-Za-z_][A-Za-z0-9_]*; ${NAME:-default} gives
+// the default (literal text up to the first '}') when NAME is unset or empty, so a file can name
+// a setting that `vdr-launch --set NAME=...` or the environment may change; "$${" stands for a
 // literal "${" (so shell scripts can still use ${x}); any other '$' is kept as it is.
 
 #include <functional>

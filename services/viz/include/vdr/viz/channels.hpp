@@ -1,5 +1,5 @@
 #pragma once
-// The nine channels vdr-viz advertises (docs/viz.md): ids, topics, schema
+// The ten channels vdr-viz advertises (docs/viz.md): ids, topics, schema
 // names and JSON Schemas, and how each one queues.
 
 #include <vdr/viz/hub.hpp>
@@ -20,6 +20,7 @@ enum ChannelId : std::uint32_t {
   kGraspEventChannel = 7,     // /vdr/grasp_event     vdr.GraspEvent (queued, never coalesced)
   kObjectStateChannel = 8,    // /vdr/object_state    vdr.ObjectState
   kTopicStatsChannel = 9,     // /vdr/topic_stats     vdr.TopicStats
+  kGraspStateChannel = 10,    // /vdr/grasp_state     vdr.GraspState (status + object, one sample)
 };
 
 // Every channel, in id order. Events queue; every other channel coalesces

@@ -40,7 +40,7 @@ struct Channel {
 
 enum class StatusLevel { kInfo = 0, kWarning = 1, kError = 2 };
 
-// {"op":"serverInfo","name":...,"capabilities":[],"supportedEncodings":["json"],
+// {"op":"serverInfo","name":...,"capabilities":[],
 //  "metadata":{},"sessionId":...}
 std::string server_info_message(const std::string& name, const std::string& session_id);
 // {"op":"advertise","channels":[{"id","topic","encoding","schemaName","schema","schemaEncoding"}]}
