@@ -72,7 +72,8 @@ document.getElementById('legend-contact').style.background = IN_CONTACT_COLOR;
 document.getElementById('legend-near').style.background = NEAR_CONTACT_COLOR;
 document.getElementById('legend-near-mm').textContent = String(NEAR_CONTACT_M * 1e3);
 function updateLegend() {
-  const tip = view.entityIds().find((id) => id.endsWith('_tip'));
+  // A fingertip not in contact now (in contact it is drawn in the contact colour).
+  const tip = view.entityIds().find((id) => id.endsWith('_tip') && view.baseColor(id) !== null);
   for (const [id, name] of [['legend-tip', tip], ['legend-hand', 'palm']]) {
     const colour = name ? view.baseColor(name) : null;
     if (colour) document.getElementById(id).style.background = colour;

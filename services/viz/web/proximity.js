@@ -1,7 +1,8 @@
 // "Near contact": a hand link that is not in contact but whose surface is within NEAR_CONTACT_M
-// of an object's. The page works it out from what /scene and /tf give (the links' spheres and
-// the objects' cubes, spheres and cylinders, placed at their frames); links and objects with
-// other shapes (meshes) are not considered. Pure functions on plain numbers, no three.js.
+// of an object's. The page works it out from what /scene and /tf give (the links' spheres, and
+// their cylinders as a row of spheres along the axis; the objects' cubes, spheres and
+// cylinders; placed at their frames); meshes and the links' boxes are not considered. Pure
+// functions on plain numbers, no three.js.
 
 export const NEAR_CONTACT_M = 0.01;
 

@@ -20,6 +20,8 @@ import { NEAR_CONTACT_M, contactState, sphereGap } from './proximity.js';
 export const NEAR_CONTACT_COLOR = '#ffe14d';
 export const IN_CONTACT_COLOR = '#ff0000'; // {1, 0, 0, 1} on /scene (docs/viz.md)
 export { NEAR_CONTACT_M };
+// Spheres along a hand link's cylinder (a phalanx) for the near-contact test.
+const PROBES_PER_CYLINDER = 5;
 
 const UNIT_BOX = new THREE.BoxGeometry(1, 1, 1);
 const UNIT_SPHERE = new THREE.SphereGeometry(0.5, 32, 16);
@@ -270,15 +272,27 @@ export class SceneView {
 
     const lifetimeMs = finite(entity.lifetime?.sec, 0) * 1e3 + finite(entity.lifetime?.nsec, 0) * 1e-6;
     const meta = Object.fromEntries((entity.metadata ?? []).map((kv) => [kv?.key, kv?.value]));
-    // Shapes for the near-contact test, in the entity's frame.
+    // Shapes for the near-contact test, in the entity's frame: an object's primitives, and the
+    // spheres a hand link is made of (a sphere; a cylinder as PROBES_PER_CYLINDER spheres of
+    // its radius along its axis).
     const shapes = [];
+    const probes = [];
     for (const kind of ['cube', 'sphere', 'cylinder']) {
       for (const primitive of entity[`${kind}s`] ?? []) {
-        shapes.push({ kind, size: vector(primitive.size, 0.01), pose: poseMatrix(primitive.pose) });
+        const size = vector(primitive.size, 0.01);
+        const pose = poseMatrix(primitive.pose);
+        shapes.push({ kind, size, pose });
+        if (kind === 'sphere') probes.push({ centre: new THREE.Vector3().setFromMatrixPosition(pose), r: size.x / 2 });
+        if (kind === 'cylinder') {
+          for (let i = 0; i < PROBES_PER_CYLINDER; ++i) {
+            const z = size.z * (i / (PROBES_PER_CYLINDER - 1) - 0.5);
+            probes.push({ centre: new THREE.Vector3(0, 0, z).applyMatrix4(pose), r: size.x / 2 });
+          }
+        }
       }
     }
     this.entities_.set(entity.id, {
-      entity, group, meshes, materials, shapes,
+      entity, group, meshes, materials, shapes, probes,
       kind: meta.kind ?? '',
       inContact: meta.in_contact === 'true',
       baseColors: meshes.map((m) => m.material.color.clone()),
@@ -392,10 +406,12 @@ export class SceneView {
     return [...this.entities_.keys()];
   }
 
-  // "#rrggbb" of the entity's own colour (its first primitive, from /scene), whatever it is
-  // drawn in now; null when there is no such entity.
+  // "#rrggbb" of the entity's own colour (its first primitive, from /scene) while it is not in
+  // contact (in contact, /scene gives it the contact colour); null otherwise or when there is
+  // no such entity.
   baseColor(name) {
-    const c = this.entities_.get(name)?.baseColors[0];
+    const record = this.entities_.get(name);
+    const c = record && !record.inContact ? record.baseColors[0] : null;
     return c ? `#${c.getHexString(THREE.SRGBColorSpace)}` : null;
   }
 
@@ -415,15 +431,14 @@ export class SceneView {
       if (link.kind !== 'hand') continue;
       let gap = null;
       if (link.group.visible) {
-        for (const sphere of link.shapes) {
-          if (sphere.kind !== 'sphere') continue;
-          centre.setFromMatrixPosition(sphere.pose).applyMatrix4(link.group.matrix);
+        for (const probe of link.probes) {
+          centre.copy(probe.centre).applyMatrix4(link.group.matrix);
           for (const object of objects) {
             for (const shape of object.shapes) {
               // world -> object primitive: (T_world_entity * T_entity_primitive)^-1
               toPrimitive.copy(object.group.matrix).multiply(shape.pose).invert();
               local.copy(centre).applyMatrix4(toPrimitive);
-              const g = sphereGap(shape.kind, shape.size, local, sphere.size.x / 2);
+              const g = sphereGap(shape.kind, shape.size, local, probe.r);
               if (g !== null && (gap === null || g < gap)) gap = g;
             }
           }

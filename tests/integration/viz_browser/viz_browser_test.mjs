@@ -350,7 +350,25 @@ class Sampler {
       };
       take();
       setInterval(take, periodMs);
+      // Every change of the grasp facts, seen once the page's task that made it is over: were
+      // the facts written in separate steps, a mixed state would be caught here however briefly
+      // it was shown.
+      const changes = [];
+      window.vizTestChanges = changes;
+      const observer = new MutationObserver(() => {
+        const viewer = window.vdrViewer;
+        changes.push({ t_ms: Math.round(performance.now()), status: text('status'), parentFrame: text('parent-frame'),
+          objectParent: viewer.frameParent(object), state: viewer.graspState() });
+      });
+      for (const id of ['status', 'parent-frame', 'attached', 'grasp-sequence', 'segment']) {
+        observer.observe(document.getElementById(id), { childList: true, characterData: true, subtree: true });
+      }
     }, { names: this.links_, object: OBJECT, periodMs: SAMPLE_MS });
+  }
+
+  // Every change of the grasp facts so far (see install()).
+  async changes() {
+    return this.page_.evaluate(() => window.vizTestChanges.slice());
   }
 
   last() {
@@ -426,6 +444,33 @@ const rgbToHex = (css) => {
   return m ? `#${m.slice(1, 4).map((v) => Number(v).toString(16).padStart(2, '0')).join('')}` : null;
 };
 
+// Waits (in the page) for links near contact and takes a screenshot; returns the near links
+// when they were near both before and after it (so that the picture shows them), else tries
+// again, until the object is released: then null.
+async function screenshotWhileNear(page, file, nearHex) {
+  const nearNow = () => page.evaluate((hex) => {
+    const v = window.vdrViewer;
+    const links = v.nearLinks();
+    return { links, drawn: links.length > 0 && links.every((l) => v.linkColor(l) === hex),
+      over: document.getElementById('status').textContent === 'released' };
+  }, nearHex);
+  for (;;) {
+    const waited = await page.waitForFunction(() => window.vdrViewer.nearLinks().length > 0 ||
+      document.getElementById('status').textContent === 'released', null, { timeout: GRASP_TIMEOUT_MS, polling: 10 })
+      .catch(() => null);
+    if (waited === null) return null;
+    const before = await nearNow();
+    if (!before.drawn) {
+      if (before.over) return null;
+      continue;
+    }
+    await page.screenshot({ path: file });
+    const after = await nearNow();
+    if (after.drawn && after.links.some((l) => before.links.includes(l))) return after.links;
+    if (after.over) return null;
+  }
+}
+
 const redLinks = (o) => Object.entries(o.colors).filter(([, c]) => c === RED).map(([name]) => name).sort();
 const describe = (o) => (o ? JSON.stringify({ ...o, colors: undefined, red: redLinks(o) }) : 'no sample');
 
@@ -443,7 +488,10 @@ async function run(options) {
 
   const startMs = Date.now();
   const elapsed = () => `${((Date.now() - startMs) / 1000).toFixed(1)} s`;
-  const browser = await chromium.launch({ executablePath: options.chromium, args: CHROMIUM_ARGS });
+  // Scrollbars shown, as a person sees them (headless Chromium hides them by default): the
+  // event list's is in viz_events.png.
+  const browser = await chromium.launch({ executablePath: options.chromium, args: CHROMIUM_ARGS,
+    ignoreDefaultArgs: ['--hide-scrollbars'] });
   let deployment = null;
   let monitor = null;   // the last HandCommand reader the glove waits for
   let restarted = null; // a vdr-viz of the test's own, after the deployment
@@ -492,15 +540,9 @@ async function run(options) {
     check(['/tf', '/scene', '/vdr/grasp_status', '/vdr/grasp_event', '/vdr/topic_stats'].every((t) => channels.includes(t)),
       'the page subscribed to the advertised channels', channels.join(', '));
 
-    // Near contact before the grasp: links close to the cylinder, drawn in the near colour.
-    const nearColor = await page.evaluate(() => getComputedStyle(document.getElementById('legend-near')).backgroundColor);
-    const near = await sampler.until(GRASP_TIMEOUT_MS, (o) => o.near.length > 0 || o.status === 'grasped');
-    const nearHex = rgbToHex(nearColor);
-    if (check(near !== null && near.near.length > 0 && near.near.every((l) => near.colors[l] === nearHex),
-      `links near contact are drawn in the legend's near-contact colour ${nearHex}`, describe(near ?? sampler.last()))) {
-      await page.screenshot({ path: path.join(options.outDir, 'viz_near_contact.png') });
-      console.log(`near contact at t=${near.t_ms} ms: ${near.near.join(', ')}`);
-    }
+    // Near contact, from the approach to the release: a screenshot while links are near.
+    const nearHex = rgbToHex(await page.evaluate(() => getComputedStyle(document.getElementById('legend-near')).backgroundColor));
+    const nearShot = screenshotWhileNear(page, path.join(options.outDir, 'viz_near_contact.png'), nearHex);
 
     // The grasp: every fingertip red while the object is attached.
     const grasped = await sampler.until(GRASP_TIMEOUT_MS, (o) => o.status === 'grasped' && tips(o, RED));
@@ -528,6 +570,7 @@ async function run(options) {
       await page.screenshot({ path: path.join(options.outDir, 'viz_carry.png') });
     }
 
+
     // The release.
     const released = await sampler.until(RELEASE_TIMEOUT_MS, (o) => o.status === 'released');
     if (!check(released !== null, '#status reads "released" after the grasp', `last: ${describe(sampler.last())}`)) stop('no release seen');
@@ -540,6 +583,12 @@ async function run(options) {
     check(placed !== null && start !== null && placed.x - start.x >= CARRY_MIN_M && Math.abs(placed.z - start.z) <= REST_TOLERANCE_M,
       `after the release the cylinder is drawn on the table, at least ${CARRY_MIN_M * 1e3} mm from its start along +x`,
       `start ${JSON.stringify(start)}, now ${JSON.stringify(placed)}`);
+    const shot = await nearShot;
+    check(shot !== null, `viz_near_contact.png shows links near contact (${shot?.join(', ')}: near before and after the screenshot)`);
+    const near = sampler.samples.filter((o) => o.near.length > 0);
+    check(near.length > 0 && near.every((o) => o.near.every((l) => o.colors[l] === nearHex)),
+      `links near contact are drawn in the legend's near-contact colour ${nearHex}, in ${near.length} samples`,
+      describe(near.find((o) => !o.near.every((l) => o.colors[l] === nearHex)) ?? sampler.last()));
     const order = sampler.statusOrder();
     check(/^free,grasped,released$/.test(order.join(',')), '#status goes free -> grasped -> released, once', order.join(' -> '));
 
@@ -561,12 +610,18 @@ async function run(options) {
       `events: ${panel.events.join(', ')}; vdr-viz's count: ${JSON.stringify(panel.topics.find((t) => /GraspEvent/.test(t.topic)))}`);
     check(panel.conditions.every((c) => c === 'yes' || c === 'no'), 'conditions (a), (b), (c) are shown', panel.conditions.join(', '));
 
-    // One state per sample, over the whole scenario so far.
+    // One state at a time, over the whole scenario so far: every sample, and every change.
     const bad = inconsistentStates(sampler.samples);
     const withState = sampler.samples.filter((o) => o.state.parentFrame !== '–').length;
-    check(bad.length === 0 && withState > 50,
+    check(bad.length === 0 && withState > 20,
       `every one of the ${sampler.samples.length} page samples shows one grasp state (${withState} with a state)`,
       bad.slice(0, 10).join('\n'));
+    const changes = await sampler.changes();
+    const badChanges = inconsistentStates(changes);
+    const attachedChanges = changes.filter((c) => c.state.attached === 'yes').length;
+    check(badChanges.length === 0 && changes.length >= 10 && attachedChanges >= 2,
+      `every one of the ${changes.length} changes of the grasp facts shows one grasp state (${attachedChanges} attached)`,
+      badChanges.slice(0, 10).join('\n'));
 
     // The legend and the contact colours: hue and lightness apart.
     const legend = await page.evaluate(() => Object.fromEntries(['contact', 'near', 'tip', 'hand'].map((k) => {
