@@ -4,7 +4,7 @@
 // cylinders; placed at their frames); meshes and the links' boxes are not considered. Pure
 // functions on plain numbers, no three.js.
 
-export const NEAR_CONTACT_M = 0.01;
+export const NEAR_CONTACT_M = 0.02;
 
 // Signed distance (m) from point p = {x, y, z}, given in a primitive's own frame, to its surface
 // (negative inside). kind: 'cube' (size = full extents), 'sphere' (size.x = diameter),

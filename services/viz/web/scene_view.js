@@ -245,6 +245,9 @@ export class SceneView {
   }
 
   addEntity_(entity) {
+    // A link near contact stays so when /scene sends it again (the set in contact changed
+    // elsewhere): no flicker until the next frame is drawn.
+    const wasNear = this.entities_.get(entity.id)?.near === true;
     this.removeEntity_(entity.id);
     const group = new THREE.Group();
     group.name = entity.id;
@@ -299,6 +302,11 @@ export class SceneView {
       near: false,
       expiresAtMs: lifetimeMs > 0 ? performance.now() + lifetimeMs : Infinity,
     });
+    const record = this.entities_.get(entity.id);
+    if (wasNear && record.kind === 'hand' && !record.inContact) {
+      record.near = true;
+      for (const mesh of meshes) mesh.material.color.set(NEAR_CONTACT_COLOR);
+    }
     this.scene_.add(group);
   }
 
