@@ -29,6 +29,8 @@
 //                        the page shows of the grasp, and the object's parent in the 3D view
 //     .nearLinks()       hand links drawn as near contact (within the near distance, not in
 //                        contact), sorted
+//     .snapshot()        the 3D view as drawn now, a "data:image/png;base64,..." URL (null
+//                        without WebGL)
 //     .framePosition(name) {x, y, z} (m) of a /tf frame in the world, composed along its
 //                        parent chain as drawn; null when the chain does not reach "world"
 //     .channels()        topics subscribed on the current connection
@@ -158,6 +160,7 @@ window.vdrViewer = {
     };
   },
   nearLinks: () => view.nearLinks(),
+  snapshot: () => view.snapshot(),
   framePosition: (name) => {
     const T_world_frame = new Matrix4();
     if (!view.frames.worldMatrix(name, T_world_frame)) return null;

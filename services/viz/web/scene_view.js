@@ -423,6 +423,15 @@ export class SceneView {
     return c ? `#${c.getHexString(THREE.SRGBColorSpace)}` : null;
   }
 
+  // The 3D view as a "data:image/png" URL (null without WebGL): placed, drawn and read in one
+  // go, so the picture is the scene as it stands, near-contact colours included.
+  snapshot() {
+    if (!this.renderer_) return null;
+    this.placeEntities_();
+    this.renderer_.render(this.scene_, this.camera_);
+    return this.renderer_.domElement.toDataURL('image/png');
+  }
+
   // Hand links drawn as near contact, sorted.
   nearLinks() {
     return [...this.entities_].filter(([, r]) => r.near).map(([id]) => id).sort();
@@ -462,6 +471,20 @@ export class SceneView {
     }
   }
 
+  // Each entity at its frame (hidden when its frame does not reach `world`), and the links near
+  // contact marked.
+  placeEntities_() {
+    for (const record of this.entities_.values()) {
+      const placed = this.frames.worldMatrix(record.entity.frame_id, this.scratch_);
+      record.group.visible = placed;
+      if (placed) {
+        record.group.matrix.copy(this.scratch_);
+        record.group.matrixWorldNeedsUpdate = true;
+      }
+    }
+    this.updateNearContact_();
+  }
+
   // Places every entity at its frame and draws. Entities whose frame does not reach `world`
   // are hidden.
   render() {
@@ -476,15 +499,7 @@ export class SceneView {
     if (now - this.lastRenderMs_ < 1000 / (this.softwareGl ? MAX_FPS_SOFTWARE : MAX_FPS_GPU) - 1) return;
     this.lastRenderMs_ = now;
     this.dirty_ = false;
-    for (const record of this.entities_.values()) {
-      const placed = this.frames.worldMatrix(record.entity.frame_id, this.scratch_);
-      record.group.visible = placed;
-      if (placed) {
-        record.group.matrix.copy(this.scratch_);
-        record.group.matrixWorldNeedsUpdate = true;
-      }
-    }
-    this.updateNearContact_();
+    this.placeEntities_();
     if (this.renderer_) {
       const begin = performance.now();
       this.renderer_.render(this.scene_, this.camera_);

@@ -19,8 +19,9 @@
 //     3D view, all from the glove sample #grasp-sequence names, which never goes back;
 //   - links near contact are drawn in a colour whose hue and lightness both differ from the red
 //     of contact, the legend shows both, and the event list scrolls to its last entry.
-// Screenshots (viz_near_contact.png, viz_grasped.png, viz_carry.png, viz_events.png;
-// viz_failure.png when a check fails), the launcher's and services' logs and the page's
+// Screenshots (viz_grasped.png, viz_carry.png: the page with the legend; viz_events.png: the
+// event list; viz_near_contact.png: the 3D view while links are near contact; viz_failure.png
+// when a check fails), the launcher's and services' logs and the page's
 // timeline go to --out-dir.
 //
 // usage: node viz_browser_test.mjs --bin-dir <build>/bin --domain <id> --out-dir <dir>
@@ -444,34 +445,29 @@ const rgbToHex = (css) => {
   return m ? `#${m.slice(1, 4).map((v) => Number(v).toString(16).padStart(2, '0')).join('')}` : null;
 };
 
-// Waits (in the page) for links near contact and takes a screenshot; returns the near links
-// when they were near both before and after it (so that the picture shows them), else tries
-// again, until the object is released: then null.
+// Waits (in the page) for links near contact, then takes the 3D view's picture in the same step
+// as it reads which links are near and in what colour they are drawn (window.vdrViewer.snapshot:
+// a full-page screenshot takes seconds with a software WebGL, longer than a link may stay near).
+// Returns the near links, or null when the object was released before any picture showed them.
 async function screenshotWhileNear(page, file, nearHex, attempts = []) {
-  const nearNow = () => page.evaluate((hex) => {
-    const v = window.vdrViewer;
-    const links = v.nearLinks();
-    return { links, drawn: links.length > 0 && links.every((l) => v.linkColor(l) === hex),
-      over: document.getElementById('status').textContent === 'released' };
-  }, nearHex);
   for (;;) {
     const waited = await page.waitForFunction(() => window.vdrViewer.nearLinks().length > 0 ||
       document.getElementById('status').textContent === 'released', null, { timeout: GRASP_TIMEOUT_MS, polling: 10 })
       .catch(() => null);
     if (waited === null) return null;
-    const before = await nearNow();
-    if (!before.drawn) {
-      attempts.push(`before: ${JSON.stringify(before)}`);
-      if (before.over) return null;
-      continue;
+    const now = await page.evaluate((hex) => {
+      const v = window.vdrViewer;
+      const image = v.snapshot();
+      const links = v.nearLinks();
+      const drawn = links.length > 0 && links.every((l) => v.linkColor(l) === hex);
+      return { links, drawn, image, over: document.getElementById('status').textContent === 'released' };
+    }, nearHex);
+    if (now.drawn && typeof now.image === 'string' && now.image.startsWith('data:image/png;base64,')) {
+      fs.writeFileSync(file, Buffer.from(now.image.slice('data:image/png;base64,'.length), 'base64'));
+      return now.links;
     }
-    const begin = Date.now();
-    await page.screenshot({ path: file });
-    attempts.push(`screenshot in ${Date.now() - begin} ms`);
-    const after = await nearNow();
-    if (after.drawn) return after.links;
-    attempts.push(`before ${JSON.stringify(before)}, after ${JSON.stringify(after)}`);
-    if (after.over) return null;
+    attempts.push(JSON.stringify({ ...now, image: typeof now.image === 'string' ? now.image.slice(0, 22) : null }));
+    if (now.over) return null;
   }
 }
 
@@ -547,11 +543,10 @@ async function run(options) {
     const nearHex = rgbToHex(await page.evaluate(() => getComputedStyle(document.getElementById('legend-near')).backgroundColor));
 
     // Near contact, from the approach (fingers closing on the cylinder) through the carry (the
-    // distal phalanges next to it): a screenshot while links are drawn near. A screenshot takes
-    // seconds with a software WebGL; the samples of the page keep coming meanwhile.
+    // distal phalanges next to it): a picture of the 3D view while links are drawn near.
     const nearAttempts = [];
     const shot = await screenshotWhileNear(page, path.join(options.outDir, 'viz_near_contact.png'), nearHex, nearAttempts);
-    check(shot !== null, `viz_near_contact.png shows links near contact (${shot?.join(', ')}: near before and after the screenshot)`,
+    check(shot !== null, `viz_near_contact.png (the 3D view) shows links near contact: ${shot?.join(', ')}`,
       nearAttempts.slice(-10).join('\n'));
 
     // The grasp: every fingertip red while the object is attached.
