@@ -11,10 +11,13 @@ if(NOT VDR_NODE_EXECUTABLE)
   set(VDR_NODE_EXECUTABLE node)
 endif()
 
+# The DDS domain: 196, unless the build is configured with another
+# (-DVDR_VIZ_BROWSER_TEST_DOMAIN=N), for checkouts on one machine whose runs would meet.
+set(VDR_VIZ_BROWSER_TEST_DOMAIN 196 CACHE STRING "DDS domain of viz_browser_test")
 add_test(NAME viz_browser_test
          COMMAND ${VDR_NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/viz_browser_test.mjs
                  --bin-dir ${CMAKE_BINARY_DIR}/bin
-                 --domain 196
+                 --domain ${VDR_VIZ_BROWSER_TEST_DOMAIN}
                  --out-dir ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
 set_tests_properties(viz_browser_test PROPERTIES LABELS integration TIMEOUT 180)
 
