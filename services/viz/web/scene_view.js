@@ -13,6 +13,15 @@ import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { STLLoader } from 'three/addons/loaders/STLLoader.js';
 
 import { FrameTree } from './frame_tree.js';
+import { NEAR_CONTACT_M, contactState, sphereGap } from './proximity.js';
+
+// Hand links near contact (proximity.js): a light yellow, far in hue and lightness from the
+// red that the server gives links in contact, and from the hand's own grey and blue.
+export const NEAR_CONTACT_COLOR = '#ffe14d';
+export const IN_CONTACT_COLOR = '#ff0000'; // {1, 0, 0, 1} on /scene (docs/viz.md)
+export { NEAR_CONTACT_M };
+// Spheres along a hand link's cylinder (a phalanx) for the near-contact test.
+const PROBES_PER_CYLINDER = 5;
 
 const UNIT_BOX = new THREE.BoxGeometry(1, 1, 1);
 const UNIT_SPHERE = new THREE.SphereGeometry(0.5, 32, 16);
@@ -236,6 +245,9 @@ export class SceneView {
   }
 
   addEntity_(entity) {
+    // A link near contact stays so when /scene sends it again (the set in contact changed
+    // elsewhere): no flicker until the next frame is drawn.
+    const wasNear = this.entities_.get(entity.id)?.near === true;
     this.removeEntity_(entity.id);
     const group = new THREE.Group();
     group.name = entity.id;
@@ -262,10 +274,39 @@ export class SceneView {
     for (const model of entity.models ?? []) this.addModel_(entity, model, group, meshes, materials);
 
     const lifetimeMs = finite(entity.lifetime?.sec, 0) * 1e3 + finite(entity.lifetime?.nsec, 0) * 1e-6;
+    const meta = Object.fromEntries((entity.metadata ?? []).map((kv) => [kv?.key, kv?.value]));
+    // Shapes for the near-contact test, in the entity's frame: an object's primitives, and the
+    // spheres a hand link is made of (a sphere; a cylinder as PROBES_PER_CYLINDER spheres of
+    // its radius along its axis).
+    const shapes = [];
+    const probes = [];
+    for (const kind of ['cube', 'sphere', 'cylinder']) {
+      for (const primitive of entity[`${kind}s`] ?? []) {
+        const size = vector(primitive.size, 0.01);
+        const pose = poseMatrix(primitive.pose);
+        shapes.push({ kind, size, pose });
+        if (kind === 'sphere') probes.push({ centre: new THREE.Vector3().setFromMatrixPosition(pose), r: size.x / 2 });
+        if (kind === 'cylinder') {
+          for (let i = 0; i < PROBES_PER_CYLINDER; ++i) {
+            const z = size.z * (i / (PROBES_PER_CYLINDER - 1) - 0.5);
+            probes.push({ centre: new THREE.Vector3(0, 0, z).applyMatrix4(pose), r: size.x / 2 });
+          }
+        }
+      }
+    }
     this.entities_.set(entity.id, {
-      entity, group, meshes, materials,
+      entity, group, meshes, materials, shapes, probes,
+      kind: meta.kind ?? '',
+      inContact: meta.in_contact === 'true',
+      baseColors: meshes.map((m) => m.material.color.clone()),
+      near: false,
       expiresAtMs: lifetimeMs > 0 ? performance.now() + lifetimeMs : Infinity,
     });
+    const record = this.entities_.get(entity.id);
+    if (wasNear && record.kind === 'hand' && !record.inContact) {
+      record.near = true;
+      for (const mesh of meshes) mesh.material.color.set(NEAR_CONTACT_COLOR);
+    }
     this.scene_.add(group);
   }
 
@@ -373,6 +414,77 @@ export class SceneView {
     return [...this.entities_.keys()];
   }
 
+  // "#rrggbb" of the entity's own colour (its first primitive, from /scene) while it is not in
+  // contact (in contact, /scene gives it the contact colour); null otherwise or when there is
+  // no such entity.
+  baseColor(name) {
+    const record = this.entities_.get(name);
+    const c = record && !record.inContact ? record.baseColors[0] : null;
+    return c ? `#${c.getHexString(THREE.SRGBColorSpace)}` : null;
+  }
+
+  // The 3D view as a "data:image/png" URL (null without WebGL): placed, drawn and read in one
+  // go, so the picture is the scene as it stands, near-contact colours included.
+  snapshot() {
+    if (!this.renderer_) return null;
+    this.placeEntities_();
+    this.renderer_.render(this.scene_, this.camera_);
+    return this.renderer_.domElement.toDataURL('image/png');
+  }
+
+  // Hand links drawn as near contact, sorted.
+  nearLinks() {
+    return [...this.entities_].filter(([, r]) => r.near).map(([id]) => id).sort();
+  }
+
+  // Marks the hand links near contact and gives them NEAR_CONTACT_COLOR (their own colour
+  // back when they are not). Needs the groups placed (render()).
+  updateNearContact_() {
+    const objects = [...this.entities_.values()].filter((r) => r.kind === 'object' && r.group.visible);
+    const centre = new THREE.Vector3();
+    const local = new THREE.Vector3();
+    const toPrimitive = new THREE.Matrix4();
+    for (const link of this.entities_.values()) {
+      if (link.kind !== 'hand') continue;
+      let gap = null;
+      if (link.group.visible) {
+        for (const probe of link.probes) {
+          centre.copy(probe.centre).applyMatrix4(link.group.matrix);
+          for (const object of objects) {
+            for (const shape of object.shapes) {
+              // world -> object primitive: (T_world_entity * T_entity_primitive)^-1
+              toPrimitive.copy(object.group.matrix).multiply(shape.pose).invert();
+              local.copy(centre).applyMatrix4(toPrimitive);
+              const g = sphereGap(shape.kind, shape.size, local, probe.r);
+              if (g !== null && (gap === null || g < gap)) gap = g;
+            }
+          }
+        }
+      }
+      const near = contactState(link.inContact, gap) === 'near';
+      if (near === link.near) continue;
+      link.near = near;
+      link.meshes.forEach((mesh, i) => {
+        if (near) mesh.material.color.set(NEAR_CONTACT_COLOR);
+        else mesh.material.color.copy(link.baseColors[i]);
+      });
+    }
+  }
+
+  // Each entity at its frame (hidden when its frame does not reach `world`), and the links near
+  // contact marked.
+  placeEntities_() {
+    for (const record of this.entities_.values()) {
+      const placed = this.frames.worldMatrix(record.entity.frame_id, this.scratch_);
+      record.group.visible = placed;
+      if (placed) {
+        record.group.matrix.copy(this.scratch_);
+        record.group.matrixWorldNeedsUpdate = true;
+      }
+    }
+    this.updateNearContact_();
+  }
+
   // Places every entity at its frame and draws. Entities whose frame does not reach `world`
   // are hidden.
   render() {
@@ -387,14 +499,7 @@ export class SceneView {
     if (now - this.lastRenderMs_ < 1000 / (this.softwareGl ? MAX_FPS_SOFTWARE : MAX_FPS_GPU) - 1) return;
     this.lastRenderMs_ = now;
     this.dirty_ = false;
-    for (const record of this.entities_.values()) {
-      const placed = this.frames.worldMatrix(record.entity.frame_id, this.scratch_);
-      record.group.visible = placed;
-      if (placed) {
-        record.group.matrix.copy(this.scratch_);
-        record.group.matrixWorldNeedsUpdate = true;
-      }
-    }
+    this.placeEntities_();
     if (this.renderer_) {
       const begin = performance.now();
       this.renderer_.render(this.scene_, this.camera_);
