@@ -324,10 +324,18 @@ TEST_F(VizServer, AClientThatNeverReadsLosesOnlyItsOwnFrames) {
     ASSERT_EQ(d.timestamp_ns, static_cast<std::uint64_t>(i));
   }
   ClientStats s, r;
-  for (const auto& c : hub.stats()) {
-    if (c.remote == "127.0.0.1:" + std::to_string(stalled.local_port())) s = c;
-    if (c.remote == "127.0.0.1:" + std::to_string(reader.local_port())) r = c;
-  }
+  const auto read_stats = [&] {
+    for (const auto& c : hub.stats()) {
+      if (c.remote == "127.0.0.1:" + std::to_string(stalled.local_port())) s = c;
+      if (c.remote == "127.0.0.1:" + std::to_string(reader.local_port())) r = c;
+    }
+  };
+  // The reader has every frame; the server counts a frame as sent once its
+  // write completes, which may be just after the client read it.
+  EXPECT_TRUE(eventually([&] {
+    read_stats();
+    return r.sent_frames == static_cast<std::uint64_t>(kEvents);
+  }));
   EXPECT_EQ(r.dropped, 0u);
   EXPECT_EQ(r.sent_frames, static_cast<std::uint64_t>(kEvents));
   EXPECT_LE(s.queued, hub.queue_limit());
