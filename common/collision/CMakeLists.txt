@@ -6,6 +6,7 @@ add_library(vdr_collision STATIC
   src/geometry.cpp
   src/mesh.cpp
   src/mesh_io.cpp
+  src/object_placement.cpp
   src/point_query.cpp
   src/signed_distance.cpp
   src/tessellation.cpp)

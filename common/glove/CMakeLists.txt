@@ -4,6 +4,7 @@ add_library(vdr_glove STATIC
   src/glove_model.cpp
   src/mapping.cpp
   src/operator_source.cpp
+  src/perception_inbox.cpp
   src/pose.cpp
   src/reject.cpp
   src/replay_source.cpp

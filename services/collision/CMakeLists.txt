@@ -1,6 +1,6 @@
 # The IDL <-> library conversions, a library of their own so that unit tests
 # reach them (tests/unit/services); included as "collision/conversions.hpp".
-add_library(vdr_collision_conversions STATIC conversions.cpp)
+add_library(vdr_collision_conversions STATIC conversions.cpp bodies.cpp)
 target_include_directories(vdr_collision_conversions PUBLIC ${VDR_SOURCE_DIR}/services)
 target_link_libraries(vdr_collision_conversions PUBLIC vdr_service vdr_collision vdr_scene vdr_model vdr_kinematics)
 

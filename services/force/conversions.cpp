@@ -6,6 +6,29 @@
 
 namespace vdr::force_service {
 
+double surface_distance_m(const model::Model& object) {
+  using Kind = model::Geometry::Kind;
+  for (const auto& link : object.links()) {
+    for (const auto& shape : link.collisions) {
+      const auto& g = shape.geometry;
+      if (g.kind == Kind::kSphere || g.kind == Kind::kCylinder) return g.radius_m;
+      if (g.kind == Kind::kBox) return 0.5 * g.box_size_m.x();
+    }
+  }
+  throw std::invalid_argument(object.source() +
+                              ": no sphere, cylinder or box collision element "
+                              "to take D_o (eq. 2) from");
+}
+
+SurfaceDistances load_surface_distances(const std::vector<std::string>& object_paths) {
+  SurfaceDistances out;
+  for (const auto& path : object_paths) {
+    const auto object = model::Model::from_urdf_file(path);
+    out[object.root().name] = surface_distance_m(object);
+  }
+  return out;
+}
+
 bool is_fingertip(const std::string& link) {
   return link.size() > 4 && link.compare(link.size() - 4, 4, "_tip") == 0;
 }

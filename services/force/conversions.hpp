@@ -3,6 +3,7 @@
 // the force service's only contact with the IDL types.
 
 #include <vdr/force/contact.hpp>
+#include <vdr/model/model.hpp>
 
 #include <vdr_idl/contact.h>
 #include <vdr_idl/force.h>
@@ -15,6 +16,15 @@ namespace vdr::force_service {
 
 // D_o of eq. (2) per object name, m (from the objects' models).
 using SurfaceDistances = std::map<std::string, double, std::less<>>;
+
+// D_o of an object model: the distance from its origin to its surface along
+// the approach direction, from its first collision primitive (sphere or
+// cylinder: the radius; box: half its x edge). Throws std::invalid_argument
+// naming the model's file when it has none of these.
+double surface_distance_m(const model::Model& object);
+// D_o of each object URDF, keyed by its root link's name (the object name in
+// ContactSet). Throws what the loader throws, or as surface_distance_m.
+SurfaceDistances load_surface_distances(const std::vector<std::string>& object_paths);
 
 // A fingertip (a link whose name ends in "_tip") pushes along its own +z
 // (docs/hand_model.md); any other link is taken to push along the inward

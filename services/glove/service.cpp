@@ -10,10 +10,11 @@
 #include <vdr/dds/topics.hpp>
 #include <vdr/glove/error.hpp>
 #include <vdr/glove/operator_source.hpp>
+#include <vdr/glove/perception_inbox.hpp>
 #include <vdr/glove/replay_source.hpp>
 #include <vdr/glove/scenario_source.hpp>
 #include <vdr/glove/udp_source.hpp>
-#include <vdr/service/common.hpp>
+#include <vdr/service/service.hpp>
 
 #include <vdr_idl/force.h>
 #include <vdr_idl/grasp.h>
@@ -31,7 +32,6 @@
 #include <vector>
 
 namespace {
-constexpr const char* kProgram = "vdr-glove";
 
 struct Options {
   std::string source;
@@ -91,66 +91,6 @@ std::int64_t diff_ns(const timespec& a, const timespec& b) {
          (a.tv_nsec - b.tv_nsec);
 }
 
-std::int64_t monotonic_ns() {
-  timespec now{};
-  clock_gettime(CLOCK_MONOTONIC, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000LL + now.tv_nsec;
-}
-
-// Feedback for the operator model, filled by the readers' callbacks (the
-// middleware's threads) and drained by the publishing loop, which alone uses
-// the model. Times are on the source clock: s since the first tick.
-class PerceptionInbox {
- public:
-  // Before start(), nothing is perceived: no command has been sent yet.
-  void start(std::int64_t start_monotonic_ns, std::uint64_t start_system_ns) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    start_monotonic_ns_ = start_monotonic_ns;
-    start_system_ns_ = start_system_ns;
-    started_ = true;
-  }
-  // `source_stamp_ns`: the header's stamp of the glove sample the feedback derives from.
-  void add(std::uint64_t source_stamp_ns, std::optional<double> force_n,
-           std::optional<bool> attached) {
-    const std::int64_t arrival_ns = monotonic_ns();
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (!started_) return;
-    vdr::glove::Perception p;
-    p.arrival_s = static_cast<double>(arrival_ns - start_monotonic_ns_) * 1e-9;
-    p.command_time_s =
-        static_cast<double>(static_cast<std::int64_t>(source_stamp_ns - start_system_ns_)) * 1e-9;
-    p.fingertip_force_n = force_n;
-    p.attached = attached;
-    pending_.push_back(p);
-    if (delays_s_.size() < kMaxDelays) delays_s_.push_back(p.arrival_s - p.command_time_s);
-  }
-  // Median of arrival - command time over the feedback so far: the round trip
-  // the operator lives with (link both ways plus the stages), s; NaN if none.
-  double median_delay_s() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (delays_s_.empty()) return std::numeric_limits<double>::quiet_NaN();
-    auto mid = delays_s_.begin() + static_cast<std::ptrdiff_t>(delays_s_.size() / 2);
-    std::nth_element(delays_s_.begin(), mid, delays_s_.end());
-    return *mid;
-  }
-  void drain_into(vdr::glove::OperatorSource& model) {
-    std::vector<vdr::glove::Perception> batch;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      batch.swap(pending_);
-    }
-    for (const auto& p : batch) model.perceive(p);
-  }
-
- private:
-  std::mutex mutex_;                    // guards every member below
-  bool started_{false};                 // set once by start(); feedback before it is dropped
-  std::int64_t start_monotonic_ns_{0};  // CLOCK_MONOTONIC at source time 0
-  std::uint64_t start_system_ns_{0};    // system clock at source time 0 (the first tick's stamp)
-  std::vector<vdr::glove::Perception> pending_;  // not yet handed to the model, arrival order
-  static constexpr std::size_t kMaxDelays = 1'000'000;
-  std::vector<double> delays_s_;  // arrival - command time of each perception, s; <= kMaxDelays
-};
 }  // namespace
 
 namespace vdr::glove_service {
@@ -158,13 +98,12 @@ namespace vdr::glove_service {
 // The whole service; main.cpp calls it, and vdr-compose runs it in a thread
 // beside others (docs/performance.md, "Composition").
 int run(int argc, char** argv) {
-  using namespace vdr;
-  CLI::App app{
-      "Glove service: reads a glove source and publishes HandCommand (wrist pose and "
-      "joint targets) at a fixed rate.",
-      kProgram};
+  service::Service svc("vdr-glove",
+                       "Glove service: reads a glove source and publishes HandCommand (wrist pose "
+                       "and joint targets) at a fixed rate.",
+                       "glove");
+  CLI::App& app = svc.cli();
   Options o;
-  service::DdsOptions dds_options;
   app.add_option("--source", o.source, "scenario | replay | udp | operator")
       ->required()
       ->check(CLI::IsMember({"scenario", "replay", "udp", "operator"}));
@@ -213,11 +152,9 @@ int run(int argc, char** argv) {
                  "At the end, seconds to wait for readers to acknowledge (reliable QoS)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  service::add_dds_options(app, dds_options, "glove");
-  if (const int code = service::parse_command_line(app, argc, argv); code >= 0) return code;
+  if (const int code = svc.parse(argc, argv); code >= 0) return code;
 
-  dds::install_shutdown_handlers();
-  try {
+  return svc.run([&] {
     auto source = make_source(o);
     auto* const operator_model = dynamic_cast<glove::OperatorSource*>(source.get());
     // The operator's length is known only once it has finished: read it every tick.
@@ -228,57 +165,51 @@ int run(int argc, char** argv) {
     const auto duration_s = [&] {
       return o.duration_s > 0 ? o.duration_s : source->duration_s() * o.time_scale;
     };
-    service::log(kProgram, source->describe());
+    svc.log(source->describe());
 
-    dds::Participant participant(dds_options.participant_config(kProgram));
-    dds::Writer<msg::HandCommand> writer(participant, dds::topics::kHandCommand,
-                                         dds_options.stream_class());
-    PerceptionInbox inbox;
-    std::unique_ptr<dds::Reader<msg::ContactForces>> forces_reader;
-    std::unique_ptr<dds::Reader<msg::GraspStatus>> status_reader;
+    service::Output<msg::HandCommand> writer(svc, dds::topics::kHandCommand, svc.stream_class());
+    glove::PerceptionInbox inbox;
+    std::unique_ptr<service::Listener<msg::ContactForces>> forces_reader;
+    std::unique_ptr<service::Listener<msg::GraspStatus>> status_reader;
     if (operator_model) {
       const glove::OperatorConfig& config = operator_model->config();
-      forces_reader = std::make_unique<dds::Reader<msg::ContactForces>>(
-          participant, dds::topics::kContactForces, dds_options.stream_class(),
+      forces_reader = std::make_unique<service::Listener<msg::ContactForces>>(
+          svc, dds::topics::kContactForces, svc.stream_class(),
           [&inbox, &config](const msg::ContactForces& s, const dds::SampleInfo&) {
             inbox.add(s.header().source_stamp_ns(),
-                      glove_service::fingertip_force_n(s, config.object, config.fingertip_links),
-                      std::nullopt);
+                      fingertip_force_n(s, config.object, config.fingertip_links), std::nullopt);
           });
-      status_reader = std::make_unique<dds::Reader<msg::GraspStatus>>(
-          participant, dds::topics::kGraspStatus, dds_options.stream_class(),
+      status_reader = std::make_unique<service::Listener<msg::GraspStatus>>(
+          svc, dds::topics::kGraspStatus, svc.stream_class(),
           [&inbox, &config](const msg::GraspStatus& s, const dds::SampleInfo&) {
             if (s.object() != config.object) return;
             inbox.add(s.header().source_stamp_ns(), std::nullopt, s.attached());
           });
     }
     const auto wait_timeout = std::chrono::milliseconds(static_cast<long>(o.wait_timeout_s * 1000));
-    if (o.wait_readers > 0 && !writer.wait_for_readers(o.wait_readers, wait_timeout)) {
-      service::log(kProgram, "error: " + std::to_string(writer.stats().matched_readers) + " of " +
-                                 std::to_string(o.wait_readers) +
-                                 " readers matched HandCommand within " +
-                                 std::to_string(o.wait_timeout_s) + " s");
-      return 1;
+    if (o.wait_readers > 0 && !writer.writer().wait_for_readers(o.wait_readers, wait_timeout)) {
+      throw glove::GloveError(
+          std::to_string(writer.stats().matched_readers) + " of " + std::to_string(o.wait_readers) +
+          " readers matched HandCommand within " + std::to_string(o.wait_timeout_s) + " s");
     }
     // The operator closes its loop through the force and grasp stages: do not
     // start before their feedback can arrive.
     if (operator_model && o.wait_readers > 0) {
-      const bool forces_up = forces_reader->wait_for_writers(1, wait_timeout);
-      const bool status_up = forces_up && status_reader->wait_for_writers(1, wait_timeout);
+      const bool forces_up = forces_reader->reader().wait_for_writers(1, wait_timeout);
+      const bool status_up = forces_up && status_reader->reader().wait_for_writers(1, wait_timeout);
       if (!status_up) {
-        service::log(kProgram,
-                     std::string("error: no ") +
-                         (forces_up ? dds::topics::kGraspStatus : dds::topics::kContactForces) +
-                         " writer matched within " + std::to_string(o.wait_timeout_s) +
-                         " s: the operator would perceive nothing");
-        return 1;
+        throw glove::GloveError(
+            std::string("no ") +
+            (forces_up ? dds::topics::kGraspStatus : dds::topics::kContactForces) +
+            " writer matched within " + std::to_string(o.wait_timeout_s) +
+            " s: the operator would perceive nothing");
       }
     }
     {
       std::ostringstream line;
       line << "publishing " << dds::topics::kHandCommand << " at " << o.rate_hz << " Hz on domain "
-           << participant.domain_id();
-      service::log(kProgram, line.str());
+           << svc.participant().domain_id();
+      svc.log(line.str());
     }
 
     // Absolute deadlines: tick k is due at start + k * period, so the period
@@ -313,7 +244,7 @@ int run(int argc, char** argv) {
         std::ostringstream line;
         line << std::fixed << std::setprecision(3) << "operator t=" << change.time_s
              << " s: " << glove::to_string(change.phase) << " (" << change.reason << ")";
-        service::log(kProgram, line.str());
+        svc.log(line.str());
       }
     };
     for (;;) {
@@ -323,13 +254,12 @@ int run(int argc, char** argv) {
       while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &due, nullptr) == EINTR) {
         if (dds::shutdown_requested()) break;
       }
-      if (dds::shutdown_requested()) break;
+      if (svc.stopping()) break;
       if (operator_model) inbox.drain_into(*operator_model);
       if (auto sample = source->sample_at(t_s / o.time_scale)) {
-        glove_service::to_hand_command(
-            *sample, dds_options.source_id, ++sequence,
-            start_system_ns + static_cast<std::uint64_t>(tick * period_ns), service::now_ns(),
-            command);
+        to_hand_command(*sample, svc.source_id(), ++sequence,
+                        start_system_ns + static_cast<std::uint64_t>(tick * period_ns),
+                        service::now_ns(), command);
         writer.write(command);
       } else {
         ++no_sample;
@@ -352,38 +282,37 @@ int run(int argc, char** argv) {
              << static_cast<double>(sequence - published_at_report) / since.count()
              << " Hz, readers " << writer.stats().matched_readers << ", rejected "
              << source->rejects().to_string();
-        service::log(kProgram, line.str());
+        svc.log(line.str());
         last_report = wall;
         published_at_report = sequence;
       }
     }
-    if (o.linger_s > 0) {
-      writer.wait_for_acknowledgments(
-          dds::shutdown_requested()
-              ? dds::exit_ack_budget_left()
-              : std::chrono::milliseconds(static_cast<long>(o.linger_s * 1000)));
-    }
     log_phases();
-    std::ostringstream line;
-    line << "summary: published=" << sequence << " skipped_ticks=" << skipped
-         << " without_sample=" << no_sample << " rejected=" << source->rejects().total() << " ("
-         << source->rejects().to_string() << ")";
-    if (operator_model) {
-      double lift_s = std::numeric_limits<double>::quiet_NaN();
-      for (const auto& change : operator_model->history()) {
-        if (change.phase == glove::OperatorPhase::kLift) lift_s = change.time_s;
+    svc.summary([&] {
+      std::ostringstream line;
+      line << "published=" << sequence << " skipped_ticks=" << skipped
+           << " without_sample=" << no_sample << " rejected=" << source->rejects().total() << " ("
+           << source->rejects().to_string() << ")";
+      if (operator_model) {
+        double lift_s = std::numeric_limits<double>::quiet_NaN();
+        for (const auto& change : operator_model->history()) {
+          if (change.phase == glove::OperatorPhase::kLift) lift_s = change.time_s;
+        }
+        line << " operator=" << glove::to_string(operator_model->outcome())
+             << " stop_closure=" << operator_model->stop_closure()
+             << " feedback_delay_p50_s=" << inbox.median_delay_s() << " lift_s=" << lift_s
+             << " start_stamp_ns=" << start_system_ns;
       }
-      line << " operator=" << glove::to_string(operator_model->outcome())
-           << " stop_closure=" << operator_model->stop_closure()
-           << " feedback_delay_p50_s=" << inbox.median_delay_s() << " lift_s=" << lift_s
-           << " start_stamp_ns=" << start_system_ns;
+      return line.str();
+    });
+    // At the natural end the readers get --linger to acknowledge; after a
+    // shutdown request, what is left of the exit budget.
+    if (dds::shutdown_requested()) {
+      svc.finish();
+    } else {
+      svc.finish(std::chrono::milliseconds(static_cast<long>(o.linger_s * 1000)));
     }
-    service::log(kProgram, line.str());
-  } catch (const std::exception& e) {
-    service::log(kProgram, std::string("error: ") + e.what());
-    return 1;
-  }
-  return 0;
+  });
 }
 
 }  // namespace vdr::glove_service

@@ -1,6 +1,6 @@
 # The IDL <-> library conversions, a library of their own so that unit tests
 # reach them (tests/unit/services); included as "grasp/conversions.hpp".
-add_library(vdr_grasp_conversions STATIC conversions.cpp)
+add_library(vdr_grasp_conversions STATIC conversions.cpp world.cpp)
 target_include_directories(vdr_grasp_conversions PUBLIC ${VDR_SOURCE_DIR}/services)
 target_link_libraries(vdr_grasp_conversions PUBLIC vdr_service vdr_grasp vdr_scene vdr_model)
 

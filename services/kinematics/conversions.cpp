@@ -2,6 +2,7 @@
 
 #include <vdr/service/common.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace vdr::kinematics_service {
@@ -81,6 +82,32 @@ void to_hand_state(const model::Model& model, const kinematics::Workspace& ws,
     if (!(lp.link() == link.name)) lp.link() = link.name;
     service::to_msg(ws.T_world_link[static_cast<std::size_t>(link.index)], lp.T_world_link());
   }
+}
+
+Stage::Stage(const model::Model& hand)
+    : hand_(hand),
+      ws_(hand),
+      mapper_(hand),
+      q_(Eigen::VectorXd::Zero(hand.num_positions())),
+      lower_(hand.lower_limits()),
+      upper_(hand.upper_limits()),
+      clamped_(static_cast<std::size_t>(hand.num_positions()), false) {
+  hand.clamp(q_);
+  q_clamped_ = q_;
+}
+
+std::optional<CommandError> Stage::process(const msg::HandCommand& command,
+                                           const std::string& source_id, msg::HandState& out) {
+  if (auto error = mapper_.apply(command, q_, T_world_root_)) return error;
+  for (Eigen::Index i = 0; i < q_.size(); ++i) {
+    q_clamped_[i] = std::clamp(q_[i], lower_[i], upper_[i]);
+    clamped_[static_cast<std::size_t>(i)] = q_clamped_[i] != q_[i];
+  }
+  kinematics::forward_kinematics(hand_, T_world_root_, q_clamped_, ws_);
+  out.source_id(source_id);
+  out.header(command.header());
+  to_hand_state(hand_, ws_, clamped_, out);
+  return std::nullopt;
 }
 
 }  // namespace vdr::kinematics_service

@@ -36,6 +36,26 @@ class CommandMapper {
   std::vector<int> cached_q_index_;        // q index of cached_names_[i]
 };
 
+// The stage, one sample at a time: command -> limits and couplings -> forward
+// kinematics -> HandState, every buffer kept between samples.
+class Stage {
+ public:
+  explicit Stage(const model::Model& hand);
+  // Fills `out` (header and source carried from the command, `source_id` as
+  // the instance key) and returns nullopt, or returns why the command was
+  // rejected and leaves `out` as it was.
+  std::optional<CommandError> process(const msg::HandCommand& command, const std::string& source_id,
+                                      msg::HandState& out);
+
+ private:
+  const model::Model& hand_;
+  kinematics::Workspace ws_;
+  CommandMapper mapper_;
+  Eigen::VectorXd q_, q_clamped_, lower_, upper_;
+  Eigen::Isometry3d T_world_root_{Eigen::Isometry3d::Identity()};
+  std::vector<bool> clamped_;
+};
+
 // HandState from the FK workspace. `clamped[q]` says whether actuated joint q was clamped.
 void to_hand_state(const model::Model& model, const kinematics::Workspace& ws,
                    const std::vector<bool>& clamped, msg::HandState& out);

@@ -3,6 +3,9 @@
 #include "link_transport.hpp"
 #include "type_handle.hpp"
 
+#include <fastdds/dds/core/condition/GuardCondition.hpp>
+#include <fastdds/dds/core/condition/StatusCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -33,6 +36,7 @@
 #endif
 
 #include <array>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -395,7 +399,17 @@ struct ReaderBase::Impl : public fdds::DataReaderListener {
     while (r->take_next_sample(scratch, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       received.fetch_add(1, std::memory_order_relaxed);
-      callback(scratch, SampleInfo{to_ns(info.source_timestamp), to_ns(info.reception_timestamp)});
+      try {
+        callback(scratch,
+                 SampleInfo{to_ns(info.source_timestamp), to_ns(info.reception_timestamp)});
+      } catch (const std::exception& e) {
+        // An exception must not leave the middleware's thread (std::terminate).
+        // Callers that need to carry it to their own thread catch it first
+        // (services/service's Listener); here the process is asked to stop.
+        std::fprintf(stderr, "[vdr-dds] error: a callback on topic '%s' threw: %s; stopping\n",
+                     topic.c_str(), e.what());
+        request_shutdown();
+      }
     }
   }
 };
@@ -479,4 +493,41 @@ const std::string& ReaderBase::topic() const { return impl_->topic; }
 const std::string& ReaderBase::profile() const { return impl_->profile; }
 
 }  // namespace detail
+
+struct WaitSet::Impl {
+  fdds::WaitSet waitset;
+  fdds::GuardCondition guard;
+  int waker_id{0};
+  fdds::ConditionSeq active;
+};
+
+WaitSet::WaitSet() : impl_(std::make_unique<Impl>()) {
+  impl_->waitset.attach_condition(impl_->guard);
+  impl_->waker_id =
+      add_shutdown_waker([impl = impl_.get()] { impl->guard.set_trigger_value(true); });
+}
+
+WaitSet::~WaitSet() {
+  remove_shutdown_waker(impl_->waker_id);
+  impl_->waitset.detach_condition(impl_->guard);
+}
+
+void WaitSet::attach_erased(detail::ReaderBase& reader) {
+  fdds::StatusCondition& condition = reader.impl().reader->get_statuscondition();
+  condition.set_enabled_statuses(fdds::StatusMask::data_available());
+  impl_->waitset.attach_condition(condition);
+}
+
+void WaitSet::detach_erased(detail::ReaderBase& reader) {
+  impl_->waitset.detach_condition(reader.impl().reader->get_statuscondition());
+}
+
+bool WaitSet::wait(std::chrono::nanoseconds timeout) {
+  if (timeout < std::chrono::nanoseconds::zero()) timeout = std::chrono::nanoseconds::zero();
+  const ReturnCode_t rc = impl_->waitset.wait(impl_->active, to_duration(timeout));
+  impl_->guard.set_trigger_value(false);
+  return rc == ReturnCode_t::RETCODE_OK;
+}
+
+void WaitSet::wake() { impl_->guard.set_trigger_value(true); }
 }  // namespace vdr::dds

@@ -1,5 +1,7 @@
 #include <vdr/dds/shutdown.hpp>
 
+#include <pthread.h>
+#include <semaphore.h>
 #include <time.h>
 
 #include <atomic>
@@ -8,6 +10,7 @@
 #include <condition_variable>
 #include <csignal>
 #include <cstdlib>
+#include <map>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -35,15 +38,56 @@ void note_request() {
   g_requested.store(true);
 }
 
+// The wakers: a signal handler may not take a lock or call into the
+// middleware, so it posts a semaphore (async-signal-safe) and a thread of
+// ours, with SIGINT/SIGTERM blocked, calls the wakers.
+struct Wakers {
+  std::mutex mutex;  // guards every member below
+  std::map<int, std::function<void()>> wakers;
+  int next_id{1};
+  bool fired{false};  // the wakers were called for the request
+
+  void fire() {
+    std::lock_guard<std::mutex> lock(mutex);
+    fired = true;
+    for (auto& [id, wake] : wakers) wake();
+  }
+};
+Wakers& wakers() {
+  static Wakers* w = new Wakers;  // never destroyed: the watcher may outlive main's statics
+  return *w;
+}
+sem_t g_signal_posted;
+std::once_flag g_watcher_once;
+
+void start_watcher() {
+  std::call_once(g_watcher_once, [] {
+    sem_init(&g_signal_posted, 0, 0);
+    sigset_t block, previous;
+    sigemptyset(&block);
+    sigaddset(&block, SIGINT);
+    sigaddset(&block, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &block, &previous);  // the watcher inherits the mask
+    std::thread([] {
+      while (sem_wait(&g_signal_posted) != 0) {
+      }
+      wakers().fire();
+    }).detach();
+    pthread_sigmask(SIG_SETMASK, &previous, nullptr);
+  });
+}
+
 extern "C" void on_signal(int sig) {
   const int saved_errno = errno;
   g_signal.store(sig);
   note_request();
+  sem_post(&g_signal_posted);
   errno = saved_errno;
 }
 }  // namespace
 
 void install_shutdown_handlers() {
+  start_watcher();
   struct sigaction action {};
   action.sa_handler = on_signal;
   sigemptyset(&action.sa_mask);
@@ -53,7 +97,25 @@ void install_shutdown_handlers() {
 }
 
 bool shutdown_requested() { return g_requested.load(); }
-void request_shutdown() { note_request(); }
+void request_shutdown() {
+  note_request();
+  wakers().fire();
+}
+
+int add_shutdown_waker(std::function<void()> wake) {
+  Wakers& w = wakers();
+  std::lock_guard<std::mutex> lock(w.mutex);
+  const int id = w.next_id++;
+  if (w.fired || shutdown_requested()) wake();
+  w.wakers.emplace(id, std::move(wake));
+  return id;
+}
+
+void remove_shutdown_waker(int id) {
+  Wakers& w = wakers();
+  std::lock_guard<std::mutex> lock(w.mutex);
+  w.wakers.erase(id);
+}
 int shutdown_signal() { return g_signal.load(); }
 
 bool sleep_or_shutdown(std::chrono::nanoseconds duration) {

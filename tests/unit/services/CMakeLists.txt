@@ -8,3 +8,6 @@ vdr_add_unit_test(test_service_conversions SOURCES test_conversions.cpp conversi
 vdr_add_unit_test(test_service_conversions_no_allocation
                   SOURCES test_conversions_no_allocation.cpp conversion_inputs.cpp
                   LIBS ${conversion_libs} vdr_counting_new)
+# The logic the services drive, out of their mains (docs/architecture.md, "The service skeleton").
+vdr_add_unit_test(test_service_libraries SOURCES test_service_libraries.cpp conversion_inputs.cpp
+                  LIBS ${conversion_libs} vdr_scene vdr_glove)

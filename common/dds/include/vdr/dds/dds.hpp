@@ -143,8 +143,10 @@ class ReaderBase {
   const std::string& topic() const;
   const std::string& profile() const;
 
- private:
   struct Impl;
+  Impl& impl() { return *impl_; }
+
+ private:
   std::unique_ptr<Impl> impl_;
 };
 }  // namespace detail
@@ -200,9 +202,46 @@ class Reader {
   const std::string& topic() const { return base_.topic(); }
   // The XML profile the reader was made from (see Participant).
   const std::string& profile() const { return base_.profile(); }
+  // The untyped half, for WaitSet.
+  detail::ReaderBase& erased() { return base_; }
 
  private:
   detail::ReaderBase base_;
+};
+
+// Blocks a thread until one of its readers has data, wake() is called, or
+// shutdown is requested: Fast DDS's WaitSet with each reader's
+// data-available StatusCondition and one GuardCondition, which wake() and
+// the shutdown request trigger, so no one polls a flag. Readers attached
+// must have no callback. Used by one thread at a time (wake(): any thread).
+class WaitSet {
+ public:
+  WaitSet();
+  ~WaitSet();
+  WaitSet(const WaitSet&) = delete;
+  WaitSet& operator=(const WaitSet&) = delete;
+
+  // The reader must stay attached no longer than it lives.
+  template <class T>
+  void attach(Reader<T>& reader) {
+    attach_erased(reader.erased());
+  }
+  template <class T>
+  void detach(Reader<T>& reader) {
+    detach_erased(reader.erased());
+  }
+  // Returns within `timeout`: true when a reader has data or the guard was
+  // triggered (wake() or shutdown), false on timeout. The guard is reset on
+  // return, so every wake() ends one wait.
+  bool wait(std::chrono::nanoseconds timeout);
+  void wake();
+
+  void attach_erased(detail::ReaderBase& reader);
+  void detach_erased(detail::ReaderBase& reader);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 // One DDS domain participant, created from an XML profile. Not copyable.

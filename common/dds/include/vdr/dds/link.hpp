@@ -83,8 +83,8 @@ std::string to_string(const LinkConfig& config);
 // one_way_delay_s + jitter_s (queueing behind a bandwidth cap is left out on
 // purpose: a command that waited that long is stale).
 struct QosTier {
-  std::string_view name;        // "geo", "iss", "moon", "etsvii": profile names' suffix
-  double max_arrival_s{0.0};    // latest one-way arrival the tier's profiles are tuned for
+  std::string_view name;      // "geo", "iss", "moon", "etsvii": profile names' suffix
+  double max_arrival_s{0.0};  // latest one-way arrival the tier's profiles are tuned for
 };
 // The tiers, shortest first.
 const std::vector<QosTier>& qos_tiers();

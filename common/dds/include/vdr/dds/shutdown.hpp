@@ -4,6 +4,7 @@
 // (no shared-memory segments or half-acknowledged samples left behind).
 
 #include <chrono>
+#include <functional>
 
 namespace vdr::dds {
 
@@ -13,6 +14,13 @@ void install_shutdown_handlers();
 // True once SIGINT or SIGTERM arrived (or request_shutdown() was called).
 bool shutdown_requested();
 void request_shutdown();
+// Calls `wake` once shutdown is requested (from a thread of the library's, never
+// from the signal handler; at once when it already was), so that a thread
+// blocked on a DDS WaitSet wakes for it instead of polling the flag. Returns
+// an id for remove_shutdown_waker(), which must be called before whatever
+// `wake` refers to is destroyed. `wake` must not block.
+int add_shutdown_waker(std::function<void()> wake);
+void remove_shutdown_waker(int id);
 // Sleeps up to `duration`, returning early (true) when shutdown is requested.
 bool sleep_or_shutdown(std::chrono::nanoseconds duration);
 // The signal that asked for shutdown, 0 if none.

@@ -1,0 +1,214 @@
+#pragma once
+// The service skeleton: what every service of the pipeline does the same way
+// (docs/architecture.md, "The service skeleton"). A service's run() is its
+// declaration — its own options, the library objects it drives, its inputs
+// and outputs, its report — and the skeleton does the rest: the shared DDS
+// options, the participant, the wake-up (a WaitSet with a guard condition
+// for shutdown, no polling), the drain at the end, the acknowledgements
+// within the exit budget, the summary line, and errors as messages:
+//
+//   service::Service svc("vdr-kinematics", "Kinematics service: ...", "kinematics");
+//   svc.cli().add_option("--model", model_path, "Hand URDF")->required();
+//   if (const int code = svc.parse(argc, argv); code >= 0) return code;
+//   return svc.run([&] {
+//     const model::Model hand = model::Model::from_urdf_file(model_path);
+//     service::Output<msg::HandState> states(svc, topics::kHandState, svc.stream_class());
+//     service::Input<msg::HandCommand> commands(svc, topics::kHandCommand, svc.stream_class(),
+//                                               [&](const msg::HandCommand& c) { ... });
+//     svc.summary([&] { return "processed=" + ...; });
+//     svc.spin();
+//   });
+//
+// Inputs, listeners and outputs are objects of run()'s body, declared after
+// what their handlers use, so they are gone before it is.
+
+#include <vdr/dds/dds.hpp>
+#include <vdr/service/common.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace vdr::service {
+
+class Service;
+
+namespace detail {
+// What the skeleton needs of an Input<T> and an Output<T>, whatever T.
+class InputBase {
+ public:
+  virtual ~InputBase() = default;
+  // Takes and handles at most one sample; false when none was there.
+  virtual bool handle_one() = 0;
+};
+class OutputBase {
+ public:
+  virtual ~OutputBase() = default;
+  virtual bool wait_for_acknowledgments(std::chrono::milliseconds timeout) const = 0;
+};
+}  // namespace detail
+
+class Service {
+ public:
+  // `program`: "vdr-kinematics", the log prefix and participant name;
+  // `description`: the first line of --help; `default_source_id`: --source-id's default.
+  Service(std::string program, std::string description, std::string default_source_id);
+  ~Service();
+  Service(const Service&) = delete;
+  Service& operator=(const Service&) = delete;
+
+  // The service's own options; add them before parse().
+  CLI::App& cli() { return app_; }
+  // Parses the command line (the service's options and the shared DDS ones).
+  // >= 0: the exit code to return at once (0 after --help, 2 for a bad
+  // option, with the message printed); -1: go on.
+  int parse(int argc, char** argv);
+  // Installs the shutdown handlers and runs `body` (load, declare, spin());
+  // an exception from it — or from a listener, carried to this thread — is
+  // logged as "error: ..." and gives exit code 1. Else 0.
+  int run(const std::function<void()>& body);
+
+  const std::string& program() const { return program_; }
+  const DdsOptions& dds_options() const { return dds_options_; }
+  // The class of the stream topics (--qos stream | lockstep).
+  dds::QosClass stream_class() const { return dds_options_.stream_class(); }
+  // The instance key of the samples this service writes (--source-id).
+  const std::string& source_id() const { return dds_options_.source_id; }
+  // The participant, created on first use (after parse()).
+  dds::Participant& participant();
+
+  // "[program] message" on stderr.
+  void log(const std::string& message) const;
+  // A status line every `period_s` seconds while spinning (0: none).
+  void report_every(double period_s, std::function<std::string()> line);
+  // The "summary: ..." line, logged at the end of spin() and finish().
+  void summary(std::function<std::string()> line);
+
+  // The main loop of a data-driven service: handles the inputs' samples on
+  // this thread, as they arrive, until shutdown is requested, then finish().
+  // Rethrows a listener's exception.
+  void spin();
+  // For a service whose loop is its own (the glove's clock): true once it
+  // should stop. Rethrows a listener's exception.
+  bool stopping();
+  // The end: handles what already arrived (within the exit budget: a writer
+  // blocked by a reader that never acknowledges must not hold the exit),
+  // waits for every output's acknowledgements — against the exit budget, or
+  // for at most `ack_wait` when given (the glove's --linger after a natural
+  // end) — and logs the summary. spin() calls it; later calls do nothing.
+  void finish(std::optional<std::chrono::milliseconds> ack_wait = std::nullopt);
+
+  // Internal, for Input, Listener and Output.
+  void add_input(detail::InputBase* input, dds::detail::ReaderBase& reader);
+  void remove_input(detail::InputBase* input, dds::detail::ReaderBase& reader);
+  void add_output(detail::OutputBase* output);
+  void remove_output(detail::OutputBase* output);
+  // A listener failed: spin() or stopping() rethrows `error` on the main
+  // thread, naming `topic`. Thread-safe; the first failure wins.
+  void fail(const std::string& topic, std::exception_ptr error);
+
+ private:
+  void rethrow_failure();
+
+  std::string program_;
+  CLI::App app_;
+  DdsOptions dds_options_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::WaitSet> waitset_;
+  std::vector<detail::InputBase*> inputs_;
+  std::vector<detail::OutputBase*> outputs_;
+  double report_period_s_{0};
+  std::function<std::string()> report_;
+  std::function<std::string()> summary_;
+  bool finished_{false};
+  std::mutex failure_mutex_;  // guards the two members below
+  std::exception_ptr failure_;
+  std::string failure_topic_;
+};
+
+// An output: a writer of `topic`, whose samples are waited for at the end.
+template <class T>
+class Output final : public detail::OutputBase {
+ public:
+  Output(Service& service, const std::string& topic, dds::QosClass qos)
+      : service_(service), writer_(service.participant(), topic, qos) {
+    service_.add_output(this);
+  }
+  ~Output() override { service_.remove_output(this); }
+  Output(const Output&) = delete;
+  Output& operator=(const Output&) = delete;
+
+  // False when the middleware refused the sample (counted in stats()).
+  bool write(const T& sample) { return writer_.write(sample); }
+  dds::WriterStats stats() const { return writer_.stats(); }
+  dds::Writer<T>& writer() { return writer_; }
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) const override {
+    return writer_.wait_for_acknowledgments(timeout);
+  }
+
+ private:
+  Service& service_;
+  dds::Writer<T> writer_;
+};
+
+// A main input: every sample of `topic` is taken on the service's thread
+// (spin(), finish()) into one reused T and handed to `handle`, in arrival order.
+template <class T>
+class Input final : public detail::InputBase {
+ public:
+  using Handler = std::function<void(const T& sample)>;
+  Input(Service& service, const std::string& topic, dds::QosClass qos, Handler handle)
+      : service_(service), reader_(service.participant(), topic, qos), handle_(std::move(handle)) {
+    service_.add_input(this, reader_.erased());
+  }
+  ~Input() override { service_.remove_input(this, reader_.erased()); }
+  Input(const Input&) = delete;
+  Input& operator=(const Input&) = delete;
+
+  bool handle_one() override {
+    if (!reader_.take(sample_, nullptr, std::chrono::nanoseconds::zero())) return false;
+    handle_(sample_);
+    return true;
+  }
+  dds::ReaderStats stats() const { return reader_.stats(); }
+  dds::Reader<T>& reader() { return reader_; }
+
+ private:
+  Service& service_;
+  dds::Reader<T> reader_;
+  Handler handle_;
+  T sample_;
+};
+
+// A side input: `handle` runs on the middleware's thread for every sample
+// (state that the main input's handler reads, under the caller's lock). An
+// exception it throws stops the service with a message on the main thread.
+template <class T>
+class Listener {
+ public:
+  using Handler = std::function<void(const T& sample, const dds::SampleInfo& info)>;
+  Listener(Service& service, const std::string& topic, dds::QosClass qos, Handler handle)
+      : reader_(
+            service.participant(), topic, qos,
+            [&service, topic, handle = std::move(handle)](const T& s, const dds::SampleInfo& info) {
+              try {
+                handle(s, info);
+              } catch (...) {
+                service.fail(topic, std::current_exception());
+              }
+            }) {}
+  dds::ReaderStats stats() const { return reader_.stats(); }
+  dds::Reader<T>& reader() { return reader_; }
+
+ private:
+  dds::Reader<T> reader_;
+};
+
+}  // namespace vdr::service

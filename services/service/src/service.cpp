@@ -1,0 +1,150 @@
+#include <vdr/service/service.hpp>
+
+#include <vdr/dds/shutdown.hpp>
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace vdr::service {
+namespace {
+// The longest a spinning service sleeps without a report due: a bound on a
+// wake-up the middleware might miss, not a polling period (data and
+// shutdown wake it at once).
+constexpr std::chrono::seconds kMaxWait{1};
+}  // namespace
+
+Service::Service(std::string program, std::string description, std::string default_source_id)
+    : program_(std::move(program)), app_(std::move(description), program_) {
+  add_dds_options(app_, dds_options_, default_source_id);
+}
+
+Service::~Service() = default;
+
+int Service::parse(int argc, char** argv) { return parse_command_line(app_, argc, argv); }
+
+int Service::run(const std::function<void()>& body) {
+  dds::install_shutdown_handlers();
+  try {
+    body();
+    rethrow_failure();
+  } catch (const std::exception& e) {
+    log(std::string("error: ") + e.what());
+    return 1;
+  }
+  return 0;
+}
+
+dds::Participant& Service::participant() {
+  if (!participant_) {
+    participant_ = std::make_unique<dds::Participant>(dds_options_.participant_config(program_));
+  }
+  return *participant_;
+}
+
+void Service::log(const std::string& message) const { service::log(program_, message); }
+
+void Service::report_every(double period_s, std::function<std::string()> line) {
+  report_period_s_ = period_s;
+  report_ = std::move(line);
+}
+
+void Service::summary(std::function<std::string()> line) { summary_ = std::move(line); }
+
+void Service::add_input(detail::InputBase* input, dds::detail::ReaderBase& reader) {
+  if (!waitset_) waitset_ = std::make_unique<dds::WaitSet>();
+  waitset_->attach_erased(reader);
+  inputs_.push_back(input);
+}
+
+void Service::remove_input(detail::InputBase* input, dds::detail::ReaderBase& reader) {
+  waitset_->detach_erased(reader);
+  inputs_.erase(std::remove(inputs_.begin(), inputs_.end(), input), inputs_.end());
+}
+
+void Service::add_output(detail::OutputBase* output) { outputs_.push_back(output); }
+
+void Service::remove_output(detail::OutputBase* output) {
+  outputs_.erase(std::remove(outputs_.begin(), outputs_.end(), output), outputs_.end());
+}
+
+void Service::fail(const std::string& topic, std::exception_ptr error) {
+  {
+    std::lock_guard<std::mutex> lock(failure_mutex_);
+    if (failure_) return;
+    failure_ = std::move(error);
+    failure_topic_ = topic;
+  }
+  if (waitset_) waitset_->wake();
+}
+
+void Service::rethrow_failure() {
+  std::exception_ptr error;
+  std::string topic;
+  {
+    std::lock_guard<std::mutex> lock(failure_mutex_);
+    error = failure_;
+    topic = failure_topic_;
+  }
+  if (!error) return;
+  try {
+    std::rethrow_exception(error);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("handling a sample of " + topic + ": " + e.what());
+  } catch (...) {
+    throw std::runtime_error("handling a sample of " + topic + ": unknown exception");
+  }
+}
+
+bool Service::stopping() {
+  rethrow_failure();
+  return dds::shutdown_requested();
+}
+
+void Service::spin() {
+  if (!waitset_) waitset_ = std::make_unique<dds::WaitSet>();
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(report_period_s_));
+  auto next_report = std::chrono::steady_clock::now() + period;
+  while (!stopping()) {
+    // Round robin, one sample per input per pass, until every input is empty.
+    for (bool any = true; any && !dds::shutdown_requested();) {
+      any = false;
+      for (auto* input : inputs_) any = input->handle_one() || any;
+    }
+    auto timeout = std::chrono::steady_clock::duration(kMaxWait);
+    if (report_ && report_period_s_ > 0) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now >= next_report) {
+        log(report_());
+        next_report = now + period;
+      }
+      timeout = std::min(timeout, next_report - now);
+    }
+    if (dds::shutdown_requested()) break;
+    waitset_->wait(timeout);
+  }
+  finish();
+}
+
+void Service::finish(std::optional<std::chrono::milliseconds> ack_wait) {
+  if (finished_) return;
+  finished_ = true;
+  for (bool any = true; any && dds::exit_ack_budget_left().count() > 0;) {
+    any = false;
+    for (auto* input : inputs_) any = input->handle_one() || any;
+  }
+  // A reader that never acknowledges is the exit budget's case, not an error.
+  const auto deadline = std::chrono::steady_clock::now() + ack_wait.value_or(kMaxWait);
+  for (const auto* output : outputs_) {
+    if (ack_wait) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+          deadline - std::chrono::steady_clock::now());
+      output->wait_for_acknowledgments(std::max(left, std::chrono::milliseconds::zero()));
+    } else {
+      output->wait_for_acknowledgments(dds::exit_ack_budget_left());
+    }
+  }
+  if (summary_) log("summary: " + summary_());
+}
+
+}  // namespace vdr::service

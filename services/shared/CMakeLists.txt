@@ -1,4 +1,0 @@
-# Shared by the service programs: DDS options, IDL <-> Eigen conversions, logging.
-add_library(vdr_service STATIC src/common.cpp)
-target_include_directories(vdr_service PUBLIC include)
-target_link_libraries(vdr_service PUBLIC vdr_dds vdr_idl Eigen3::Eigen CLI11::CLI11)

@@ -1,0 +1,210 @@
+// The logic the services drive, out of their mains: the kinematics stage, the
+// collision world of a scene and the placement of attached objects, the force
+// stage's surface distances, the grasp service's object model, supports and
+// palm history, and the glove's perception inbox.
+
+#include "collision/bodies.hpp"
+#include "force/conversions.hpp"
+#include "glove/conversions.hpp"
+#include "grasp/world.hpp"
+#include "kinematics/conversions.hpp"
+
+#include <vdr/collision/object_placement.hpp>
+#include <vdr/glove/perception_inbox.hpp>
+#include <vdr/scene/scene.hpp>
+#include <vdr/service/common.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "conversion_inputs.hpp"
+
+namespace vdr {
+namespace {
+
+const std::string kModels = VDR_MODELS_DIR;
+const std::string kScene = std::string(VDR_SOURCE_DIR) + "/deploy/scenes/cylinder_on_table.yaml";
+
+Eigen::Isometry3d pose(double x, double y, double z, double yaw = 0.0) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(x, y, z);
+  return T;
+}
+
+TEST(KinematicsStage, FillsEveryLinkFromForwardKinematics) {
+  const model::Model hand = test::shipped_hand();
+  kinematics_service::Stage stage(hand);
+  const glove::GloveSample sample = test::glove_sample(hand, 0.3, 0.05);
+  msg::HandCommand cmd;
+  glove_service::to_hand_command(sample, "glove", 11, 100, 200, cmd);
+  msg::HandState out;
+  ASSERT_FALSE(stage.process(cmd, "kinematics", out));
+  EXPECT_EQ(out.header().sequence_number(), 11u);
+  EXPECT_EQ(out.source_id().to_string(), "kinematics");
+  ASSERT_EQ(out.links().size(), hand.links().size());
+
+  // The same configuration computed directly.
+  kinematics::Workspace ws(hand);
+  Eigen::VectorXd q(hand.num_positions());
+  for (Eigen::Index i = 0; i < q.size(); ++i) q[i] = 0.3;
+  hand.clamp(q);
+  kinematics::forward_kinematics(hand, sample.T_world_wrist, q, ws);
+  for (const auto& l : out.links()) {
+    const int index = hand.link_index(l.link().to_string());
+    ASSERT_GE(index, 0) << l.link().to_string();
+    const Eigen::Isometry3d expected = ws.T_world_link[static_cast<std::size_t>(index)];
+    EXPECT_LT((service::from_msg(l.T_world_link()).translation() - expected.translation()).norm(),
+              1e-12)
+        << l.link().to_string();
+  }
+}
+
+TEST(KinematicsStage, ARejectedCommandLeavesTheStateAsItWas) {
+  const model::Model hand = test::shipped_hand();
+  kinematics_service::Stage stage(hand);
+  msg::HandCommand cmd;
+  glove_service::to_hand_command(test::glove_sample(hand, 0.2, 0.0), "glove", 1, 1, 1, cmd);
+  msg::HandState out;
+  ASSERT_FALSE(stage.process(cmd, "kinematics", out));
+  cmd.joints()[0].joint("no_such_joint");
+  cmd.header().sequence_number(2);
+  const auto error = stage.process(cmd, "kinematics", out);
+  ASSERT_TRUE(error);
+  EXPECT_NE(error->what.find("no_such_joint"), std::string::npos) << error->what;
+  EXPECT_EQ(out.header().sequence_number(), 1u);
+}
+
+TEST(CollisionBodies, TheSceneGivesObjectsThenSupports) {
+  const scene::Scene world = scene::load_scene(kScene, kModels);
+  const collision_service::SceneBodies bodies = collision_service::load_bodies(world);
+  ASSERT_EQ(bodies.num_objects, 1u);
+  ASSERT_EQ(bodies.names.size(), 2u);
+  EXPECT_EQ(bodies.names[0], "cylinder");
+  EXPECT_EQ(bodies.names[1], "table");
+  ASSERT_EQ(bodies.specs.size(), 2u);
+  EXPECT_EQ(bodies.specs[0].role, collision::ObjectRole::kGraspable);
+  EXPECT_EQ(bodies.specs[1].role, collision::ObjectRole::kSupport);
+  EXPECT_EQ(bodies.specs[0].model, &bodies.models[0]);
+  EXPECT_NEAR(bodies.T_world_body[0].translation().z(), 0.06, 1e-12);
+  EXPECT_GT(bodies.hand.links().size(), 10u);
+}
+
+TEST(ObjectPlacement, AnAttachedObjectFollowsItsLinkAndTheOthersStay) {
+  const model::Model hand = test::shipped_hand();
+  kinematics::Workspace ws(hand);
+  const int palm = hand.link_index("palm");
+  ASSERT_GE(palm, 0);
+  ws.T_world_link[static_cast<std::size_t>(palm)] = pose(0.1, 0.2, 0.3, 0.5);
+
+  collision::ObjectPlacement placement({pose(1, 0, 0), pose(2, 0, 0)});
+  std::vector<Eigen::Isometry3d> bodies{Eigen::Isometry3d::Identity(),
+                                        Eigen::Isometry3d::Identity(), pose(9, 9, 9)};
+  placement.place(ws, bodies);
+  EXPECT_NEAR(bodies[0].translation().x(), 1.0, 1e-12);
+  EXPECT_NEAR(bodies[1].translation().x(), 2.0, 1e-12);
+  EXPECT_NEAR(bodies[2].translation().x(), 9.0, 1e-12);  // a support: not the placement's
+
+  const Eigen::Isometry3d T_palm_object = pose(0, 0, -0.05);
+  placement.set(1, pose(5, 5, 5), palm, T_palm_object);
+  placement.place(ws, bodies);
+  const Eigen::Isometry3d expected =
+      ws.T_world_link[static_cast<std::size_t>(palm)] * T_palm_object;
+  EXPECT_LT((bodies[1].translation() - expected.translation()).norm(), 1e-12);
+  EXPECT_LT((bodies[1].linear() - expected.linear()).norm(), 1e-12);
+  EXPECT_NEAR(bodies[0].translation().x(), 1.0, 1e-12);
+
+  // Released: its world pose again.
+  placement.set(1, pose(3, 0, 0), -1, Eigen::Isometry3d::Identity());
+  placement.place(ws, bodies);
+  EXPECT_NEAR(bodies[1].translation().x(), 3.0, 1e-12);
+  EXPECT_THROW(placement.set(2, pose(0, 0, 0), -1, pose(0, 0, 0)), std::out_of_range);
+}
+
+TEST(ForceSurfaceDistance, FromTheObjectsFirstPrimitive) {
+  const auto distances = force_service::load_surface_distances(
+      {kModels + "/cylinder.urdf", kModels + "/sphere_r10mm.urdf", kModels + "/table.urdf"});
+  ASSERT_EQ(distances.size(), 3u);
+  EXPECT_NEAR(distances.at("cylinder"), 0.025, 1e-12);
+  EXPECT_NEAR(distances.at("sphere"), 0.010, 1e-12);
+  EXPECT_NEAR(distances.at("table"), 0.4, 1e-12);  // a box: half its x edge
+}
+
+TEST(ForceSurfaceDistance, AModelWithoutPrimitivesIsRefusedNamingItsFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "vdr_surface_distance_test";
+  std::filesystem::create_directories(dir);
+  const auto path = (dir / "no_primitive.urdf").string();
+  std::ofstream(path) << "<robot name=\"r\"><link name=\"blob\"/></robot>\n";
+  try {
+    force_service::load_surface_distances({path});
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no_primitive.urdf"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(GraspWorld, TheCylinderAndTheTableTop) {
+  const scene::Scene world = scene::load_scene(kScene, kModels);
+  const grasp::ObjectModel object = grasp_service::object_model(world.objects.front());
+  EXPECT_EQ(object.shape, grasp::ObjectShape::kCylinder);
+  EXPECT_NEAR(object.radius_m, 0.025, 1e-12);
+  EXPECT_NEAR(object.half_length_m, 0.06, 1e-12);
+  EXPECT_NEAR(object.mass_kg, 0.2, 1e-12);
+  EXPECT_LT((object.axis_object - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
+
+  const grasp_service::Supports supports(world, -1.0);
+  EXPECT_EQ(supports.size(), 1u);
+  EXPECT_NEAR(supports.below({0.0, 0.0, 0.5}).top_z_m, 0.0, 1e-12);    // over the table
+  EXPECT_NEAR(supports.below({0.39, 0.29, 0.5}).top_z_m, 0.0, 1e-12);  // at its corner
+  EXPECT_NEAR(supports.below({0.5, 0.0, 0.5}).top_z_m, -1.0, 1e-12);   // beside it: the floor
+}
+
+TEST(GraspPalmHistory, TheSamplesOwnPalmElseTheLatest) {
+  grasp_service::PalmHistory palms;
+  EXPECT_FALSE(palms.palm_for(1, std::chrono::milliseconds(0)));
+  palms.add(1, pose(1, 0, 0));
+  palms.add(2, pose(2, 0, 0));
+  EXPECT_NEAR(palms.palm_for(1, std::chrono::milliseconds(0))->translation().x(), 1.0, 0.0);
+  EXPECT_NEAR(palms.palm_for(2, std::chrono::milliseconds(0))->translation().x(), 2.0, 0.0);
+  // Not (yet) in: the latest.
+  EXPECT_NEAR(palms.palm_for(7, std::chrono::milliseconds(0))->translation().x(), 2.0, 0.0);
+  // Overwritten by a sample kSize later: the latest, never the newer sample's slot.
+  palms.add(1 + grasp_service::PalmHistory::kSize, pose(3, 0, 0));
+  EXPECT_NEAR(palms.palm_for(1, std::chrono::milliseconds(0))->translation().x(), 3.0, 0.0);
+}
+
+TEST(GraspPalmHistory, AWaitEndsWhenTheSampleArrives) {
+  grasp_service::PalmHistory palms;
+  palms.add(1, pose(1, 0, 0));
+  std::thread writer([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    palms.add(2, pose(2, 0, 0));
+  });
+  // Waits for sample 2 (the test's timeout, not a wall-clock assertion, bounds it).
+  const auto palm = palms.palm_for(2, std::chrono::minutes(5));
+  writer.join();
+  ASSERT_TRUE(palm);
+  EXPECT_NEAR(palm->translation().x(), 2.0, 0.0);
+}
+
+TEST(GlovePerceptionInbox, DropsWhatCameBeforeTheStartAndTakesTheMedianDelay) {
+  glove::PerceptionInbox inbox;
+  EXPECT_TRUE(std::isnan(inbox.median_delay_s()));
+  inbox.add(0, 1.0, std::nullopt, 5'000'000'000);  // before start: no command sent yet
+  EXPECT_TRUE(std::isnan(inbox.median_delay_s()));
+  const std::uint64_t start_system_ns = 1'700'000'000'000'000'000ULL;
+  inbox.start(1'000'000'000, start_system_ns);
+  // Commands at 0.1, 0.2, 0.3 s; feedback 0.05, 0.50, 0.10 s later.
+  inbox.add(start_system_ns + 100'000'000, 1.0, std::nullopt, 1'000'000'000 + 150'000'000);
+  inbox.add(start_system_ns + 200'000'000, std::nullopt, true, 1'000'000'000 + 700'000'000);
+  inbox.add(start_system_ns + 300'000'000, 2.0, std::nullopt, 1'000'000'000 + 400'000'000);
+  EXPECT_NEAR(inbox.median_delay_s(), 0.10, 1e-9);
+}
+
+}  // namespace
+}  // namespace vdr
