@@ -18,10 +18,9 @@ namespace vdr::collision_service {
 // The whole service; main.cpp calls it, and vdr-compose runs it in a thread
 // beside others (docs/performance.md, "Composition").
 int run(int argc, char** argv) {
-  service::Service svc("vdr-collision",
+  service::Service svc("collision",
                        "Collision service: HandState + ObjectState -> FCL contacts between hand "
-                       "links, objects and supports -> ContactSet.",
-                       "collision");
+                       "links, objects and supports -> ContactSet.");
   std::string scene_path;
   std::string models_dir = std::string(VDR_SOURCE_DIR) + "/deploy/models";
   svc.cli()

@@ -15,10 +15,9 @@ namespace vdr::force_service {
 // The whole service; main.cpp calls it, and vdr-compose runs it in a thread
 // beside others (docs/performance.md, "Composition").
 int run(int argc, char** argv) {
-  service::Service svc("vdr-force",
+  service::Service svc("force",
                        "Force service: ContactSet -> virtual contact force, friction angle and "
-                       "friction cone per contact (paper eq. 1-8) -> ContactForces.",
-                       "force");
+                       "friction cone per contact (paper eq. 1-8) -> ContactForces.");
   std::string config_path;
   std::string mode;
   std::vector<std::string> object_paths;

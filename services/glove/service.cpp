@@ -98,10 +98,9 @@ namespace vdr::glove_service {
 // The whole service; main.cpp calls it, and vdr-compose runs it in a thread
 // beside others (docs/performance.md, "Composition").
 int run(int argc, char** argv) {
-  service::Service svc("vdr-glove",
+  service::Service svc("glove",
                        "Glove service: reads a glove source and publishes HandCommand (wrist pose "
-                       "and joint targets) at a fixed rate.",
-                       "glove");
+                       "and joint targets) at a fixed rate.");
   CLI::App& app = svc.cli();
   Options o;
   app.add_option("--source", o.source, "scenario | replay | udp | operator")

@@ -23,11 +23,10 @@ namespace vdr::grasp_service {
 // The whole service; main.cpp calls it, and vdr-compose runs it in a thread
 // beside others (docs/performance.md, "Composition").
 int run(int argc, char** argv) {
-  service::Service svc("vdr-grasp",
+  service::Service svc("grasp",
                        "Grasp service: ContactForces + HandState -> stable grasping conditions, "
                        "the grasp cycle and the object's parent frame -> GraspStatus, GraspEvent, "
-                       "ObjectState.",
-                       "grasp");
+                       "ObjectState.");
   std::string scene_path;
   std::string config_path;
   std::string models_dir = std::string(VDR_SOURCE_DIR) + "/deploy/models";

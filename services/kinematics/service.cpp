@@ -13,10 +13,9 @@ namespace vdr::kinematics_service {
 // The whole service; main.cpp calls it, and vdr-compose runs it in a thread
 // beside others (docs/performance.md, "Composition").
 int run(int argc, char** argv) {
-  service::Service svc("vdr-kinematics",
+  service::Service svc("kinematics",
                        "Kinematics service: HandCommand -> limits, couplings, forward kinematics "
-                       "-> HandState (every link's pose in the world frame).",
-                       "kinematics");
+                       "-> HandState (every link's pose in the world frame).");
   std::string model_path;
   double report_period_s = 5.0;
   svc.cli().add_option("--model", model_path, "Hand URDF")->required()->check(CLI::ExistingFile);

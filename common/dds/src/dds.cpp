@@ -60,13 +60,7 @@ namespace detail {
         []() -> fdds::TopicDataType* { return new vdr::msg::Msg##PubSubType(); }}; \
     return handle;                                                                 \
   }
-VDR_DDS_TYPE(HandCommand)
-VDR_DDS_TYPE(HandState)
-VDR_DDS_TYPE(ContactSet)
-VDR_DDS_TYPE(ContactForces)
-VDR_DDS_TYPE(GraspStatus)
-VDR_DDS_TYPE(GraspEvent)
-VDR_DDS_TYPE(ObjectState)
+VDR_DDS_MESSAGE_TYPES(VDR_DDS_TYPE)
 #undef VDR_DDS_TYPE
 }  // namespace detail
 

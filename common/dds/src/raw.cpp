@@ -113,13 +113,13 @@ detail::TypeHandle raw_handle() {
 const std::map<std::string, detail::TypeHandle>& raw_types() {
   static const std::map<std::string, detail::TypeHandle> types = [] {
     std::map<std::string, detail::TypeHandle> m;
-    for (auto h :
-         {raw_handle<msg::HandCommandPubSubType>(), raw_handle<msg::HandStatePubSubType>(),
-          raw_handle<msg::ContactSetPubSubType>(), raw_handle<msg::ContactForcesPubSubType>(),
-          raw_handle<msg::GraspStatusPubSubType>(), raw_handle<msg::GraspEventPubSubType>(),
-          raw_handle<msg::ObjectStatePubSubType>()}) {
-      m.emplace(h.name, h);
-    }
+#define VDR_DDS_RAW_TYPE(Msg)                    \
+  {                                              \
+    auto h = raw_handle<msg::Msg##PubSubType>(); \
+    m.emplace(h.name, h);                        \
+  }
+    VDR_DDS_MESSAGE_TYPES(VDR_DDS_RAW_TYPE)
+#undef VDR_DDS_RAW_TYPE
     return m;
   }();
   return types;
@@ -198,7 +198,7 @@ const std::vector<std::string>& raw_type_names() {
 
 RawWriter::RawWriter(Participant& participant, const std::string& topic,
                      const std::string& type_name, QosClass qos)
-    : base_(participant, raw_type(type_name), topic, qos) {}
+    : WriterEndpoint(participant, raw_type(type_name), topic, qos) {}
 
 bool RawWriter::write(const std::uint8_t* cdr, std::size_t size) {
   scratch_.cdr.assign(cdr, cdr + size);
@@ -207,10 +207,10 @@ bool RawWriter::write(const std::uint8_t* cdr, std::size_t size) {
 
 RawReader::RawReader(Participant& participant, const std::string& topic,
                      const std::string& type_name, QosClass qos, Callback callback)
-    : base_(participant, raw_type(type_name), topic, qos,
-            [cb = std::move(callback)](const void* sample, const SampleInfo& info) {
-              cb(*static_cast<const RawSample*>(sample), info);
-            }) {}
+    : ReaderEndpoint(participant, raw_type(type_name), topic, qos,
+                     [cb = std::move(callback)](const void* sample, const SampleInfo& info) {
+                       cb(*static_cast<const RawSample*>(sample), info);
+                     }) {}
 
 ProfileQos reader_profile_qos(const std::string& profile) {
   eprosima::fastrtps::SubscriberAttributes atts;
@@ -239,13 +239,7 @@ ProfileQos writer_profile_qos(const std::string& profile) {
   std::vector<std::uint8_t> encode<msg::Msg>(const msg::Msg& sample) {                 \
     return encode_with<msg::Msg, msg::Msg##PubSubType>(sample);                        \
   }
-VDR_DDS_RAW_CODEC(HandCommand)
-VDR_DDS_RAW_CODEC(HandState)
-VDR_DDS_RAW_CODEC(ContactSet)
-VDR_DDS_RAW_CODEC(ContactForces)
-VDR_DDS_RAW_CODEC(GraspStatus)
-VDR_DDS_RAW_CODEC(GraspEvent)
-VDR_DDS_RAW_CODEC(ObjectState)
+VDR_DDS_MESSAGE_TYPES(VDR_DDS_RAW_CODEC)
 #undef VDR_DDS_RAW_CODEC
 
 }  // namespace vdr::dds

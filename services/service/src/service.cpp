@@ -13,9 +13,9 @@ namespace {
 constexpr std::chrono::seconds kMaxWait{1};
 }  // namespace
 
-Service::Service(std::string program, std::string description, std::string default_source_id)
-    : program_(std::move(program)), app_(std::move(description), program_) {
-  add_dds_options(app_, dds_options_, default_source_id);
+Service::Service(const std::string& name, std::string description)
+    : program_("vdr-" + name), app_(std::move(description), program_) {
+  add_dds_options(app_, dds_options_, name);
 }
 
 Service::~Service() = default;

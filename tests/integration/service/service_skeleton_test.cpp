@@ -57,7 +57,7 @@ struct Peer {
 };
 
 TEST(ServiceSkeleton, InputsAreHandledOnTheServiceThreadInOrderAndDrainedAtTheEnd) {
-  service::Service svc("vdr-test", "test", "test");
+  service::Service svc("test", "test");
   auto args = service_args();
   ASSERT_EQ(svc.parse(args.argc(), args.argv()), -1);
   std::vector<std::uint64_t> got;
@@ -98,7 +98,7 @@ TEST(ServiceSkeleton, InputsAreHandledOnTheServiceThreadInOrderAndDrainedAtTheEn
 }
 
 TEST(ServiceSkeleton, AListenersExceptionStopsTheServiceWithAMessage) {
-  service::Service svc("vdr-test", "test", "test");
+  service::Service svc("test", "test");
   auto args = service_args();
   ASSERT_EQ(svc.parse(args.argc(), args.argv()), -1);
   Peer peer;
@@ -123,7 +123,7 @@ TEST(ServiceSkeleton, AListenersExceptionStopsTheServiceWithAMessage) {
 }
 
 TEST(ServiceSkeleton, AnInputHandlersExceptionStopsTheServiceWithAMessage) {
-  service::Service svc("vdr-test", "test", "test");
+  service::Service svc("test", "test");
   auto args = service_args();
   ASSERT_EQ(svc.parse(args.argc(), args.argv()), -1);
   Peer peer;
@@ -158,7 +158,7 @@ TEST(ServiceSkeleton, ShutdownWakesAWaitSetWithoutPolling) {
 
 TEST(ServiceSkeleton, HelpAndBadOptionsGiveTheirExitCodes) {
   {
-    service::Service svc("vdr-test", "A test service.", "test");
+    service::Service svc("test", "A test service.");
     Argv help({"vdr-test", "--help"});
     testing::internal::CaptureStdout();
     EXPECT_EQ(svc.parse(help.argc(), help.argv()), 0);
@@ -167,7 +167,7 @@ TEST(ServiceSkeleton, HelpAndBadOptionsGiveTheirExitCodes) {
     EXPECT_NE(out.find("--domain"), std::string::npos) << out;
   }
   {
-    service::Service svc("vdr-test", "A test service.", "test");
+    service::Service svc("test", "A test service.");
     Argv bad({"vdr-test", "--no-such-option"});
     testing::internal::CaptureStderr();
     EXPECT_EQ(svc.parse(bad.argc(), bad.argv()), 2);

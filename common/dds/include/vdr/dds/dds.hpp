@@ -16,14 +16,21 @@
 #include <vdr/dds/link.hpp>
 #include <vdr/dds/shutdown.hpp>
 
+// Every IDL type that has a topic, for code that must name each one:
+// VDR_DDS_MESSAGE_TYPES(X) expands X(HandCommand) ... X(ObjectState).
+#define VDR_DDS_MESSAGE_TYPES(X) \
+  X(HandCommand)                 \
+  X(HandState)                   \
+  X(ContactSet)                  \
+  X(ContactForces)               \
+  X(GraspStatus)                 \
+  X(GraspEvent)                  \
+  X(ObjectState)
+
 namespace vdr::msg {
-class HandCommand;
-class HandState;
-class ContactSet;
-class ContactForces;
-class GraspStatus;
-class GraspEvent;
-class ObjectState;
+#define VDR_DDS_DECLARE(Msg) class Msg;
+VDR_DDS_MESSAGE_TYPES(VDR_DDS_DECLARE)
+#undef VDR_DDS_DECLARE
 }  // namespace vdr::msg
 
 namespace vdr::dds {
@@ -93,20 +100,11 @@ namespace detail {
 struct TypeHandle;
 template <class T>
 const TypeHandle& type_handle();
-template <>
-const TypeHandle& type_handle<msg::HandCommand>();
-template <>
-const TypeHandle& type_handle<msg::HandState>();
-template <>
-const TypeHandle& type_handle<msg::ContactSet>();
-template <>
-const TypeHandle& type_handle<msg::ContactForces>();
-template <>
-const TypeHandle& type_handle<msg::GraspStatus>();
-template <>
-const TypeHandle& type_handle<msg::GraspEvent>();
-template <>
-const TypeHandle& type_handle<msg::ObjectState>();
+#define VDR_DDS_TYPE_HANDLE(Msg) \
+  template <>                    \
+  const TypeHandle& type_handle<msg::Msg>();
+VDR_DDS_MESSAGE_TYPES(VDR_DDS_TYPE_HANDLE)
+#undef VDR_DDS_TYPE_HANDLE
 
 class WriterBase {
  public:
@@ -149,16 +147,9 @@ class ReaderBase {
  private:
   std::unique_ptr<Impl> impl_;
 };
-}  // namespace detail
-
-// A typed writer. `participant` must outlive it.
-template <class T>
-class Writer {
+// What every writer offers (Writer<T>, RawWriter), over its untyped half.
+class WriterEndpoint {
  public:
-  Writer(Participant& participant, const std::string& topic, QosClass qos)
-      : base_(participant, detail::type_handle<T>(), topic, qos) {}
-  // False when the middleware refused the sample (counted in stats()).
-  bool write(const T& sample) { return base_.write_erased(&sample); }
   WriterStats stats() const { return base_.stats(); }
   bool wait_for_readers(int count, std::chrono::milliseconds timeout) const {
     return base_.wait_for_readers(count, timeout);
@@ -171,30 +162,16 @@ class Writer {
   // The XML profile the writer was made from (see Participant).
   const std::string& profile() const { return base_.profile(); }
 
- private:
-  detail::WriterBase base_;
+ protected:
+  WriterEndpoint(Participant& participant, const TypeHandle& type, const std::string& topic,
+                 QosClass qos)
+      : base_(participant, type, topic, qos) {}
+  WriterBase base_;
 };
 
-// A typed reader, used either by pulling (take) or with a callback that runs
-// on the middleware's thread for every valid sample (then take is not used).
-// `participant` must outlive it.
-template <class T>
-class Reader {
+// What every reader offers (Reader<T>, RawReader), over its untyped half.
+class ReaderEndpoint {
  public:
-  using Callback = std::function<void(const T& sample, const SampleInfo& info)>;
-
-  Reader(Participant& participant, const std::string& topic, QosClass qos)
-      : base_(participant, detail::type_handle<T>(), topic, qos, nullptr) {}
-  Reader(Participant& participant, const std::string& topic, QosClass qos, Callback callback)
-      : base_(participant, detail::type_handle<T>(), topic, qos,
-              [cb = std::move(callback)](const void* sample, const SampleInfo& info) {
-                cb(*static_cast<const T*>(sample), info);
-              }) {}
-
-  // Waits up to `timeout` for a sample and takes the oldest one. False on timeout.
-  bool take(T& sample, SampleInfo* info, std::chrono::nanoseconds timeout) {
-    return base_.take_erased(&sample, info, timeout);
-  }
   ReaderStats stats() const { return base_.stats(); }
   bool wait_for_writers(int count, std::chrono::milliseconds timeout) const {
     return base_.wait_for_writers(count, timeout);
@@ -203,10 +180,46 @@ class Reader {
   // The XML profile the reader was made from (see Participant).
   const std::string& profile() const { return base_.profile(); }
   // The untyped half, for WaitSet.
-  detail::ReaderBase& erased() { return base_; }
+  ReaderBase& erased() { return base_; }
 
- private:
-  detail::ReaderBase base_;
+ protected:
+  ReaderEndpoint(Participant& participant, const TypeHandle& type, const std::string& topic,
+                 QosClass qos, ReaderBase::ErasedCallback callback)
+      : base_(participant, type, topic, qos, std::move(callback)) {}
+  ReaderBase base_;
+};
+}  // namespace detail
+
+// A typed writer. `participant` must outlive it.
+template <class T>
+class Writer : public detail::WriterEndpoint {
+ public:
+  Writer(Participant& participant, const std::string& topic, QosClass qos)
+      : WriterEndpoint(participant, detail::type_handle<T>(), topic, qos) {}
+  // False when the middleware refused the sample (counted in stats()).
+  bool write(const T& sample) { return base_.write_erased(&sample); }
+};
+
+// A typed reader, used either by pulling (take) or with a callback that runs
+// on the middleware's thread for every valid sample (then take is not used).
+// `participant` must outlive it.
+template <class T>
+class Reader : public detail::ReaderEndpoint {
+ public:
+  using Callback = std::function<void(const T& sample, const SampleInfo& info)>;
+
+  Reader(Participant& participant, const std::string& topic, QosClass qos)
+      : ReaderEndpoint(participant, detail::type_handle<T>(), topic, qos, nullptr) {}
+  Reader(Participant& participant, const std::string& topic, QosClass qos, Callback callback)
+      : ReaderEndpoint(participant, detail::type_handle<T>(), topic, qos,
+                       [cb = std::move(callback)](const void* sample, const SampleInfo& info) {
+                         cb(*static_cast<const T*>(sample), info);
+                       }) {}
+
+  // Waits up to `timeout` for a sample and takes the oldest one. False on timeout.
+  bool take(T& sample, SampleInfo* info, std::chrono::nanoseconds timeout) {
+    return base_.take_erased(&sample, info, timeout);
+  }
 };
 
 // Blocks a thread until one of its readers has data, wake() is called, or

@@ -24,44 +24,25 @@ const std::vector<std::string>& raw_type_names();
 
 // A writer of serialized samples of `type_name` (one of raw_type_names(),
 // else DdsError). `participant` must outlive it.
-class RawWriter {
+class RawWriter : public detail::WriterEndpoint {
  public:
   RawWriter(Participant& participant, const std::string& topic, const std::string& type_name,
             QosClass qos);
   // `cdr` must be a complete payload of the type (encapsulation first);
   // false when the middleware refused it (counted in stats()).
   bool write(const std::uint8_t* cdr, std::size_t size);
-  WriterStats stats() const { return base_.stats(); }
-  bool wait_for_readers(int count, std::chrono::milliseconds timeout) const {
-    return base_.wait_for_readers(count, timeout);
-  }
-  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) const {
-    return base_.wait_for_acknowledgments(timeout);
-  }
-  const std::string& topic() const { return base_.topic(); }
-  const std::string& profile() const { return base_.profile(); }
 
  private:
-  detail::WriterBase base_;
   RawSample scratch_;  // reused: write() copies into it
 };
 
 // A reader of serialized samples; `callback` runs on the middleware's
 // thread for every valid sample. `participant` must outlive it.
-class RawReader {
+class RawReader : public detail::ReaderEndpoint {
  public:
   using Callback = std::function<void(const RawSample& sample, const SampleInfo& info)>;
   RawReader(Participant& participant, const std::string& topic, const std::string& type_name,
             QosClass qos, Callback callback);
-  ReaderStats stats() const { return base_.stats(); }
-  bool wait_for_writers(int count, std::chrono::milliseconds timeout) const {
-    return base_.wait_for_writers(count, timeout);
-  }
-  const std::string& topic() const { return base_.topic(); }
-  const std::string& profile() const { return base_.profile(); }
-
- private:
-  detail::ReaderBase base_;
 };
 
 // The policies of a reader or writer profile of the loaded profile files,
@@ -89,13 +70,7 @@ std::vector<std::uint8_t> encode(const T& sample);
   bool decode<msg::Msg>(const std::uint8_t* cdr, std::size_t size, msg::Msg& sample); \
   template <>                                                                         \
   std::vector<std::uint8_t> encode<msg::Msg>(const msg::Msg& sample);
-VDR_DDS_RAW_CODEC(HandCommand)
-VDR_DDS_RAW_CODEC(HandState)
-VDR_DDS_RAW_CODEC(ContactSet)
-VDR_DDS_RAW_CODEC(ContactForces)
-VDR_DDS_RAW_CODEC(GraspStatus)
-VDR_DDS_RAW_CODEC(GraspEvent)
-VDR_DDS_RAW_CODEC(ObjectState)
+VDR_DDS_MESSAGE_TYPES(VDR_DDS_RAW_CODEC)
 #undef VDR_DDS_RAW_CODEC
 
 }  // namespace vdr::dds

@@ -7,7 +7,7 @@
 // for shutdown, no polling), the drain at the end, the acknowledgements
 // within the exit budget, the summary line, and errors as messages:
 //
-//   service::Service svc("vdr-kinematics", "Kinematics service: ...", "kinematics");
+//   service::Service svc("kinematics", "Kinematics service: ...");
 //   svc.cli().add_option("--model", model_path, "Hand URDF")->required();
 //   if (const int code = svc.parse(argc, argv); code >= 0) return code;
 //   return svc.run([&] {
@@ -57,9 +57,10 @@ class OutputBase {
 
 class Service {
  public:
-  // `program`: "vdr-kinematics", the log prefix and participant name;
-  // `description`: the first line of --help; `default_source_id`: --source-id's default.
-  Service(std::string program, std::string description, std::string default_source_id);
+  // `name`: "kinematics": the program is "vdr-<name>" (the log prefix and
+  // participant name) and --source-id defaults to it; `description`: the
+  // first line of --help.
+  Service(const std::string& name, std::string description);
   ~Service();
   Service(const Service&) = delete;
   Service& operator=(const Service&) = delete;
