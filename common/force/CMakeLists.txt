@@ -6,4 +6,4 @@ add_library(vdr_force STATIC
   src/friction.cpp
   src/parameters.cpp)
 target_include_directories(vdr_force PUBLIC include)
-target_link_libraries(vdr_force PUBLIC Eigen3::Eigen PRIVATE vdr_config)
+target_link_libraries(vdr_force PUBLIC Eigen3::Eigen PRIVATE vdr_core vdr_yaml)

@@ -5,11 +5,11 @@ add_library(vdr_glove STATIC
   src/mapping.cpp
   src/operator_source.cpp
   src/pose.cpp
+  src/profile.cpp
   src/reject.cpp
   src/replay_source.cpp
   src/scenario_source.cpp
   src/scenario_yaml.cpp
-  src/udp_source.cpp
-  src/yaml_util.cpp)
+  src/udp_source.cpp)
 target_include_directories(vdr_glove PUBLIC include PRIVATE src)
-target_link_libraries(vdr_glove PUBLIC vdr_core Eigen3::Eigen PRIVATE yaml-cpp Threads::Threads)
+target_link_libraries(vdr_glove PUBLIC vdr_core Eigen3::Eigen PRIVATE vdr_yaml Threads::Threads)

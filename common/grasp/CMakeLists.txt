@@ -12,4 +12,4 @@ add_library(vdr_grasp STATIC
   src/types.cpp
   src/wrench_space.cpp)
 target_include_directories(vdr_grasp PUBLIC include)
-target_link_libraries(vdr_grasp PUBLIC vdr_core Eigen3::Eigen PRIVATE vdr_config Qhull::qhull_r)
+target_link_libraries(vdr_grasp PUBLIC vdr_core Eigen3::Eigen PRIVATE vdr_yaml Qhull::qhull_r)

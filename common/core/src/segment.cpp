@@ -1,23 +1,32 @@
 #include <vdr/core/segment.hpp>
 
-#include <array>
+#include <cctype>
 
 namespace vdr::core {
 namespace {
-constexpr std::array<std::string_view, 7> kNames{"idle",      "move",  "approach", "grasp",
-                                                 "translate", "place", "release"};
+
+std::string capitals(std::string_view prefix, std::string_view name) {
+  std::string out{prefix};
+  for (const char c : name) out += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return out;
+}
+
 }  // namespace
 
-std::string_view to_string(Segment segment) {
-  const auto i = static_cast<std::size_t>(segment);
-  return i < kNames.size() ? kNames[i] : std::string_view{"unknown"};
-}
+std::string_view to_string(Segment segment) { return kSegmentNames(segment); }
 
 std::optional<Segment> segment_from_string(std::string_view text) {
-  for (std::size_t i = 0; i < kNames.size(); ++i) {
-    if (kNames[i] == text) return static_cast<Segment>(i);
-  }
-  return std::nullopt;
+  return kSegmentNames.parse(text);
 }
+
+std::string_view to_string(EventKind kind) { return kEventKindNames(kind); }
+
+std::optional<EventKind> event_kind_from_string(std::string_view text) {
+  return kEventKindNames.parse(text);
+}
+
+std::string idl_name(Segment segment) { return capitals("SEGMENT_", to_string(segment)); }
+
+std::string idl_name(EventKind kind) { return capitals("EVENT_", to_string(kind)); }
 
 }  // namespace vdr::core

@@ -1,33 +1,26 @@
 #include <vdr/force/parameters.hpp>
 
-#include <vdr/config/keys.hpp>
-
-#include <yaml-cpp/yaml.h>
+#include <vdr/core/enum_names.hpp>
+#include <vdr/yaml/fields.hpp>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <functional>
 
 namespace vdr::force {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr std::array<std::string_view, 3> kModeNames{"paper", "paper_radial", "exact"};
+constexpr auto kModeNames = core::enum_names<DeformationMode>("paper", "paper_radial", "exact");
+static_assert(kModeNames.size() == static_cast<std::size_t>(DeformationMode::kExact) + 1);
 
-using config::check_range;
-using config::fail;
-using config::for_each_entry;
-using config::format_number;
-using config::KeySet;
-using config::Range;
-using config::read_name;
-using config::read_number;
-using config::scalar_text;
+using yaml::format_number;
+using yaml::Range;
+using yaml::Reader;
+using MuTable = std::map<std::string, double, std::less<>>;
 
-Eigen::Vector3d read_axis(const YAML::Node& node, const YAML::Mark& at, std::string_view source,
-                          std::string_view key) {
-  const std::string text = scalar_text(node, at, source, key);
+Eigen::Vector3d read_axis(const Reader& r, const YAML::Node& node, const std::string& path) {
+  const std::string text = r.scalar(node, path);
   static const std::array<std::pair<std::string_view, Eigen::Vector3d>, 9> kAxes{{
       {"x", Eigen::Vector3d::UnitX()},
       {"+x", Eigen::Vector3d::UnitX()},
@@ -42,132 +35,155 @@ Eigen::Vector3d read_axis(const YAML::Node& node, const YAML::Mark& at, std::str
   for (const auto& [name, axis] : kAxes) {
     if (name == text) return axis;
   }
-  fail(source, at, key, "must be one of +x, -x, +y, -y, +z, -z, got '" + text + "'");
+  r.fail(node, path, "must be one of +x, -x, +y, -y, +z, -z, got '" + text + "'");
 }
 
-void read_mu_table(const YAML::Node& node, const YAML::Mark& at, std::string_view source,
-                   const std::string& key, std::map<std::string, double, std::less<>>& table) {
+// friction.links, friction.objects: a map of names to mu.
+void read_mu_table(const Reader& r, const YAML::Node& node, const std::string& path,
+                   MuTable& table) {
   table.clear();
   if (node.IsNull()) return;
-  for_each_entry(node, at, source, key, nullptr,
-                 [&](const std::string& entry_key, const YAML::Node& mu, const YAML::Mark& mark) {
-                   const std::string name = entry_key.substr(key.size() + 1);
-                   if (name.empty()) fail(source, mark, entry_key, "empty name");
-                   table[name] = read_number(mu, mark, Range::kNonNegative, source, entry_key);
-                 });
+  r.check_unique_keys(node, path);
+  for (const auto& entry : node) {
+    const std::string name = entry.first.Scalar();
+    table[name] = r.number(entry.second, yaml::join_path(path, name), Range::kNonNegative);
+  }
 }
 
-// friction.pairs: a sequence of {link, object, mu}.
-void read_mu_pairs(const YAML::Node& node, const YAML::Mark& at, std::string_view source,
-                   const std::string& key, Parameters& p) {
+// friction.pairs: a list of {link, object, mu}.
+void read_mu_pairs(const Reader& r, const YAML::Node& node, const std::string& path,
+                   Parameters& p) {
   p.mu_by_link_object.clear();
   if (node.IsNull()) return;
-  if (!node.IsSequence()) fail(source, at, key, "must be a sequence of {link, object, mu}");
-  static const KeySet kPairKeys{"link", "object", "mu"};
+  r.require_sequence(node, path);
   for (std::size_t i = 0; i < node.size(); ++i) {
     const YAML::Node item = node[i];
-    const std::string item_key = key + "[" + std::to_string(i) + "]";
-    std::optional<std::string> link;
-    std::optional<std::string> object;
-    std::optional<double> mu;
-    for_each_entry(
-        item, item.Mark(), source, item_key, &kPairKeys,
-        [&](const std::string& field_key, const YAML::Node& field, const YAML::Mark& mark) {
-          if (field_key == item_key + ".link") {
-            link = read_name(field, mark, source, field_key);
-          } else if (field_key == item_key + ".object") {
-            object = read_name(field, mark, source, field_key);
-          } else {
-            mu = read_number(field, mark, Range::kNonNegative, source, field_key);
+    const std::string item_path = yaml::index_path(path, i);
+    r.check_keys(item, item_path, {"link", "object", "mu"});
+    const std::string link = r.text(r.require(item, item_path, "link"), item_path + ".link");
+    const std::string object = r.text(r.require(item, item_path, "object"), item_path + ".object");
+    const double mu =
+        r.number(r.require(item, item_path, "mu"), item_path + ".mu", Range::kNonNegative);
+    if (!p.mu_by_link_object.emplace(std::make_pair(link, object), mu).second) {
+      r.fail(item, item_path, "duplicate pair " + link + "/" + object);
+    }
+  }
+}
+
+// A cone wider than the cap would make a capped contact (reported outside
+// the cone) geometrically inside it.
+void check_mu(const Reader& r, const Parameters& p, double mu, const std::string& path) {
+  r.check_range(mu, Range::kNonNegative, path);
+  const double max_mu = std::tan(p.max_friction_angle_rad);
+  if (!(mu < max_mu)) {
+    r.fail(path, "mu " + format_number(mu) +
+                     " is not below tan(max_friction_angle_deg) = " + format_number(max_mu));
+  }
+}
+
+// friction.links or friction.objects: a map of names (of a `what`) to mu.
+yaml::Field<Parameters> mu_table_field(std::string key, MuTable Parameters::*member,
+                                       std::string what) {
+  return {key,
+          [=](const Reader& r, const YAML::Node& v, const std::string& path, Parameters& p) {
+            read_mu_table(r, v, path, p.*member);
+          },
+          [=](const Reader& r, const Parameters& p) {
+            for (const auto& [name, mu] : p.*member) {
+              if (name.empty()) r.fail(key, "empty " + what + " name");
+              check_mu(r, p, mu, key + "." + name);
+            }
+          }};
+}
+
+// The file's keys, in the order they are checked.
+const yaml::ParameterFile<Parameters, ParameterError>& file() {
+  using P = Parameters;
+  using F = yaml::Field<P>;
+  static const std::vector<F> kFields{
+      yaml::number_field("nominal_step_s", &P::nominal_step_s, Range::kPositive),
+      yaml::number_field("mass_kg", &P::mass_kg, Range::kNonNegative),
+      yaml::number_field("damping_n_s_per_m", &P::damping_n_s_per_m, Range::kNonNegative),
+      yaml::number_field("stiffness_n_per_m", &P::stiffness_n_per_m, Range::kPositive),
+      yaml::number_field("fingertip_radius_m", &P::fingertip_radius_m, Range::kPositive),
+      F{"mode",
+        [](const Reader& r, const YAML::Node& v, const std::string& path, P& p) {
+          const std::string text = r.scalar(v, path);
+          const auto mode = kModeNames.parse(text);
+          if (!mode) {
+            r.fail(v, path, "must be one of " + kModeNames.joined() + ", got '" + text + "'");
           }
-        });
-    if (!link || !object || !mu) {
-      fail(source, item.Mark(), item_key, "needs all of link, object and mu");
-    }
-    if (!p.mu_by_link_object.emplace(std::make_pair(*link, *object), *mu).second) {
-      fail(source, item.Mark(), item_key, "duplicate pair " + *link + "/" + *object);
-    }
-  }
-}
-
-void read_friction(const YAML::Node& node, const YAML::Mark& at, std::string_view source,
-                   Parameters& p) {
-  static const KeySet kKnown{"mu", "links", "objects", "pairs"};
-  if (node.IsNull()) return;  // an empty section: no overrides
-  for_each_entry(node, at, source, "friction", &kKnown,
-                 [&](const std::string& key, const YAML::Node& value, const YAML::Mark& mark) {
-                   if (key == "friction.mu") {
-                     p.mu = read_number(value, mark, Range::kNonNegative, source, key);
-                   } else if (key == "friction.links") {
-                     read_mu_table(value, mark, source, key, p.mu_by_link);
-                   } else if (key == "friction.objects") {
-                     read_mu_table(value, mark, source, key, p.mu_by_object);
-                   } else {
-                     read_mu_pairs(value, mark, source, key, p);
-                   }
-                 });
-}
-
-void read_top_level(const std::string& key, const YAML::Node& value, const YAML::Mark& mark,
-                    std::string_view source, Parameters& p) {
-  if (key == "nominal_step_s") {
-    p.nominal_step_s = read_number(value, mark, Range::kPositive, source, key);
-  } else if (key == "mass_kg") {
-    p.mass_kg = read_number(value, mark, Range::kNonNegative, source, key);
-  } else if (key == "damping_n_s_per_m") {
-    p.damping_n_s_per_m = read_number(value, mark, Range::kNonNegative, source, key);
-  } else if (key == "stiffness_n_per_m") {
-    p.stiffness_n_per_m = read_number(value, mark, Range::kPositive, source, key);
-  } else if (key == "fingertip_radius_m") {
-    p.fingertip_radius_m = read_number(value, mark, Range::kPositive, source, key);
-  } else if (key == "mode") {
-    const std::string text = scalar_text(value, mark, source, key);
-    const auto mode = deformation_mode_from_string(text);
-    if (!mode) {
-      fail(source, mark, key, "must be one of paper, paper_radial, exact, got '" + text + "'");
-    }
-    p.mode = *mode;
-  } else if (key == "paper_axis") {
-    p.paper_axis_object = read_axis(value, mark, source, key);
-  } else if (key == "max_step_s") {
-    p.max_step_s = read_number(value, mark, Range::kPositive, source, key);
-  } else if (key == "max_friction_angle_deg") {
-    const double degrees = read_number(value, mark, Range::kPositive, source, key);
-    if (!(degrees < 90.0)) fail(source, mark, key, "must be < 90, got " + format_number(degrees));
-    p.max_friction_angle_rad = degrees * kPi / 180.0;
-  } else {
-    read_friction(value, mark, source, p);
-  }
-}
-
-Parameters parse_node(const YAML::Node& root, std::string_view source) {
-  Parameters p;
-  if (!root.IsNull()) {
-    static const KeySet kKnown{
-        "nominal_step_s",         "mass_kg", "damping_n_s_per_m", "stiffness_n_per_m",
-        "fingertip_radius_m",     "mode",    "paper_axis",        "max_step_s",
-        "max_friction_angle_deg", "friction"};
-    for_each_entry(root, root.Mark(), source, "", &kKnown,
-                   [&](const std::string& key, const YAML::Node& value, const YAML::Mark& mark) {
-                     read_top_level(key, value, mark, source, p);
-                   });
-  }
-  validate_parameters(p, source);
-  return p;
+          p.mode = *mode;
+        },
+        [](const Reader& r, const P& p) {
+          if (!kModeNames.parse(kModeNames(p.mode))) {
+            r.fail("mode", "unknown deformation mode " + std::to_string(static_cast<int>(p.mode)));
+          }
+        }},
+      F{"paper_axis",
+        [](const Reader& r, const YAML::Node& v, const std::string& path, P& p) {
+          p.paper_axis_object = read_axis(r, v, path);
+        },
+        [](const Reader& r, const P& p) {
+          if (!p.paper_axis_object.allFinite() ||
+              std::abs(p.paper_axis_object.norm() - 1.0) > 1e-9) {
+            r.fail("paper_axis", "must be a unit vector");
+          }
+        }},
+      F{"max_step_s",
+        [](const Reader& r, const YAML::Node& v, const std::string& path, P& p) {
+          p.max_step_s = r.number(v, path, Range::kPositive);
+        },
+        [](const Reader& r, const P& p) {
+          r.check_range(p.max_step_s, Range::kPositive, "max_step_s");
+          if (!(p.max_step_s > p.nominal_step_s)) {
+            r.fail("max_step_s", "must exceed nominal_step_s (" + format_number(p.nominal_step_s) +
+                                     " s), got " + format_number(p.max_step_s));
+          }
+        }},
+      F{"max_friction_angle_deg",
+        [](const Reader& r, const YAML::Node& v, const std::string& path, P& p) {
+          const double degrees = r.number(v, path, Range::kPositive);
+          if (!(degrees < 90.0)) r.fail(v, path, "must be < 90, got " + format_number(degrees));
+          p.max_friction_angle_rad = degrees * kPi / 180.0;
+        },
+        [](const Reader& r, const P& p) {
+          const double max_angle = p.max_friction_angle_rad;
+          if (!std::isfinite(max_angle) || !(max_angle > 0.0) || !(max_angle < kPi / 2.0)) {
+            r.fail("max_friction_angle_deg",
+                   "must lie in (0, 90) degrees, got " + format_number(max_angle * 180.0 / kPi));
+          }
+        }},
+      F{"friction.mu",
+        [](const Reader& r, const YAML::Node& v, const std::string& path, P& p) {
+          p.mu = r.number(v, path, Range::kNonNegative);
+        },
+        [](const Reader& r, const P& p) { check_mu(r, p, p.mu, "friction.mu"); }},
+      mu_table_field("friction.links", &P::mu_by_link, "link"),
+      mu_table_field("friction.objects", &P::mu_by_object, "object"),
+      F{"friction.pairs",
+        [](const Reader& r, const YAML::Node& v, const std::string& path, P& p) {
+          read_mu_pairs(r, v, path, p);
+        },
+        [](const Reader& r, const P& p) {
+          for (const auto& [names, mu] : p.mu_by_link_object) {
+            if (names.first.empty() || names.second.empty()) {
+              r.fail("friction.pairs", "empty link or object name");
+            }
+            check_mu(r, p, mu, "friction.pairs " + names.first + "/" + names.second);
+          }
+        }},
+  };
+  static const yaml::ParameterFile<Parameters, ParameterError> kFile{kFields};
+  return kFile;
 }
 
 }  // namespace
 
-std::string_view to_string(DeformationMode mode) {
-  const auto i = static_cast<std::size_t>(mode);
-  return i < kModeNames.size() ? kModeNames[i] : std::string_view{"unknown"};
-}
+std::string_view to_string(DeformationMode mode) { return kModeNames(mode); }
 
 std::optional<DeformationMode> deformation_mode_from_string(std::string_view text) {
-  for (std::size_t i = 0; i < kModeNames.size(); ++i) {
-    if (kModeNames[i] == text) return static_cast<DeformationMode>(i);
-  }
-  return std::nullopt;
+  return kModeNames.parse(text);
 }
 
 double friction_coefficient(const Parameters& parameters, std::string_view link,
@@ -186,83 +202,14 @@ double friction_coefficient(const Parameters& parameters, std::string_view link,
   return parameters.mu;
 }
 
-namespace {
-void check_parameters(const Parameters& p, std::string_view source) {
-  check_range(p.nominal_step_s, Range::kPositive, source, "nominal_step_s");
-  check_range(p.mass_kg, Range::kNonNegative, source, "mass_kg");
-  check_range(p.damping_n_s_per_m, Range::kNonNegative, source, "damping_n_s_per_m");
-  check_range(p.stiffness_n_per_m, Range::kPositive, source, "stiffness_n_per_m");
-  check_range(p.fingertip_radius_m, Range::kPositive, source, "fingertip_radius_m");
-  if (!deformation_mode_from_string(to_string(p.mode))) {
-    fail(source, "mode", "unknown deformation mode " + std::to_string(static_cast<int>(p.mode)));
-  }
-  if (!p.paper_axis_object.allFinite() || std::abs(p.paper_axis_object.norm() - 1.0) > 1e-9) {
-    fail(source, "paper_axis", "must be a unit vector");
-  }
-  check_range(p.max_step_s, Range::kPositive, source, "max_step_s");
-  if (!(p.max_step_s > p.nominal_step_s)) {
-    fail(source, "max_step_s",
-         "must exceed nominal_step_s (" + format_number(p.nominal_step_s) + " s), got " +
-             format_number(p.max_step_s));
-  }
-  const double max_angle = p.max_friction_angle_rad;
-  if (!std::isfinite(max_angle) || !(max_angle > 0.0) || !(max_angle < kPi / 2.0)) {
-    fail(source, "max_friction_angle_deg",
-         "must lie in (0, 90) degrees, got " + format_number(max_angle * 180.0 / kPi));
-  }
-  // A cone wider than the cap would make a capped contact (reported outside
-  // the cone) geometrically inside it.
-  const double max_mu = std::tan(max_angle);
-  const auto check_mu = [&](double mu, const std::string& key) {
-    check_range(mu, Range::kNonNegative, source, key);
-    if (!(mu < max_mu)) {
-      fail(source, key,
-           "mu " + format_number(mu) +
-               " is not below tan(max_friction_angle_deg) = " + format_number(max_mu));
-    }
-  };
-  check_mu(p.mu, "friction.mu");
-  for (const auto& [name, mu] : p.mu_by_link) {
-    if (name.empty()) fail(source, "friction.links", "empty link name");
-    check_mu(mu, "friction.links." + name);
-  }
-  for (const auto& [name, mu] : p.mu_by_object) {
-    if (name.empty()) fail(source, "friction.objects", "empty object name");
-    check_mu(mu, "friction.objects." + name);
-  }
-  for (const auto& [names, mu] : p.mu_by_link_object) {
-    if (names.first.empty() || names.second.empty()) {
-      fail(source, "friction.pairs", "empty link or object name");
-    }
-    check_mu(mu, "friction.pairs " + names.first + "/" + names.second);
-  }
-}
-}  // namespace
-
 void validate_parameters(const Parameters& p, std::string_view source) {
-  try {
-    check_parameters(p, source);
-  } catch (const config::KeyError& e) {
-    throw ParameterError(e.what());
-  }
+  file().validate(p, source);
 }
 
-Parameters parse_parameters(std::string_view yaml_text, std::string_view source_name) {
-  try {
-    return parse_node(config::parse_document(yaml_text, source_name), source_name);
-  } catch (const config::KeyError& e) {
-    throw ParameterError(e.what());
-  }
+Parameters parse_parameters(std::string_view text, std::string_view source) {
+  return file().parse(text, source);
 }
 
-Parameters load_parameters(const std::string& path) {
-  std::string text;
-  try {
-    text = config::read_file(path, "force parameter file");
-  } catch (const config::KeyError& e) {
-    throw ParameterError(e.what());
-  }
-  return parse_parameters(text, path);
-}
+Parameters load_parameters(const std::string& path) { return file().load(path); }
 
 }  // namespace vdr::force

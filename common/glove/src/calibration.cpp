@@ -2,7 +2,7 @@
 
 #include <vdr/glove/error.hpp>
 
-#include "yaml_util.hpp"
+#include "glove_yaml.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -48,12 +48,11 @@ Calibration::Calibration(std::vector<ChannelCalibration> channels, std::string s
 }
 
 Calibration Calibration::from_yaml_file(const std::string& path) {
-  return from_yaml_string(detail::read_text_file(path), path);
+  return from_yaml_string(yaml::read_file(path, detail::kRaise), path);
 }
 
 Calibration Calibration::from_yaml_string(const std::string& yaml, const std::string& source_name) {
-  const detail::YamlReader r(source_name);
-  const YAML::Node root = detail::load_yaml(yaml, source_name);
+  const auto [r, root] = yaml::parse_document(yaml, source_name, detail::kRaise);
   r.check_keys(root, "", {"device", "channels"});
   std::string device;
   if (root["device"]) device = r.text(root["device"], "device");
@@ -65,7 +64,7 @@ Calibration Calibration::from_yaml_string(const std::string& yaml, const std::st
   std::unordered_set<std::string> names;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const YAML::Node item = list[i];
-    const std::string path = detail::index_path("channels", i);
+    const std::string path = yaml::index_path("channels", i);
     r.check_keys(item, path, {"name", "gain", "offset", "raw_min", "raw_max"});
     ChannelCalibration c;
     c.name = r.text(r.require(item, path, "name"), path + ".name");

@@ -2,7 +2,7 @@
 
 #include <vdr/glove/error.hpp>
 
-#include "yaml_util.hpp"
+#include "glove_yaml.hpp"
 
 #include <cmath>
 #include <unordered_map>
@@ -53,12 +53,11 @@ Mapping::Mapping(std::vector<ChannelMapping> channels, std::vector<DefaultJoint>
 }
 
 Mapping Mapping::from_yaml_file(const std::string& path) {
-  return from_yaml_string(detail::read_text_file(path), path);
+  return from_yaml_string(yaml::read_file(path, detail::kRaise), path);
 }
 
 Mapping Mapping::from_yaml_string(const std::string& yaml, const std::string& source_name) {
-  const detail::YamlReader r(source_name);
-  const YAML::Node root = detail::load_yaml(yaml, source_name);
+  const auto [r, root] = yaml::parse_document(yaml, source_name, detail::kRaise);
   r.check_keys(root, "", {"channels", "defaults_rad"});
   const YAML::Node channels_node = r.require(root, "", "channels");
   r.check_unique_keys(channels_node, "channels");
@@ -70,13 +69,13 @@ Mapping Mapping::from_yaml_string(const std::string& yaml, const std::string& so
   for (const auto& entry : channels_node) {
     ChannelMapping c;
     c.channel = entry.first.Scalar();
-    const std::string path = detail::join_path("channels", c.channel);
+    const std::string path = yaml::join_path("channels", c.channel);
     const YAML::Node list = entry.second;
     r.require_sequence(list, path);
     if (list.size() == 0) r.fail(list, path, "drives no joint");
     for (std::size_t i = 0; i < list.size(); ++i) {
       const YAML::Node item = list[i];
-      const std::string ipath = detail::index_path(path, i);
+      const std::string ipath = yaml::index_path(path, i);
       r.check_keys(item, ipath, {"joint", "scale", "offset_rad"});
       MappingTarget t;
       t.joint = r.text(r.require(item, ipath, "joint"), ipath + ".joint");
@@ -96,7 +95,7 @@ Mapping Mapping::from_yaml_string(const std::string& yaml, const std::string& so
     r.check_unique_keys(d, "defaults_rad");
     for (const auto& entry : d) {
       const std::string joint = entry.first.Scalar();
-      const std::string path = detail::join_path("defaults_rad", joint);
+      const std::string path = yaml::join_path("defaults_rad", joint);
       const double position = r.number(entry.second, path);
       const auto driven = driver_of.find(joint);
       if (driven != driver_of.end()) {

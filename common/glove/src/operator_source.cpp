@@ -1,10 +1,10 @@
 #include <vdr/glove/operator_source.hpp>
 
+#include <vdr/core/enum_names.hpp>
 #include <vdr/glove/error.hpp>
 
 #include "pose.hpp"
 #include "scenario_yaml.hpp"
-#include "yaml_util.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -29,14 +29,14 @@ std::string format(double value) {
   return out.str();
 }
 
-double positive(const detail::YamlReader& r, const YAML::Node& node, const std::string& path,
+double positive(const yaml::Reader& r, const YAML::Node& node, const std::string& path,
                 const char* what) {
   const double v = r.number(node, path);
   if (!(v > 0.0)) r.fail(node, path, std::string(what) + " " + format(v) + " must be > 0");
   return v;
 }
 
-WristMotion read_motion(const detail::YamlReader& r, const YAML::Node& root, const char* key,
+WristMotion read_motion(const yaml::Reader& r, const YAML::Node& root, const char* key,
                         bool with_offset) {
   WristMotion m;
   const YAML::Node node = r.require(root, "", key);
@@ -54,57 +54,29 @@ WristMotion read_motion(const detail::YamlReader& r, const YAML::Node& root, con
 }  // namespace
 
 std::string_view to_string(OperatorPhase phase) {
-  switch (phase) {
-    case OperatorPhase::kReach:
-      return "reach";
-    case OperatorPhase::kClose:
-      return "close";
-    case OperatorPhase::kHold:
-      return "hold";
-    case OperatorPhase::kLift:
-      return "lift";
-    case OperatorPhase::kCarry:
-      return "carry";
-    case OperatorPhase::kPlace:
-      return "place";
-    case OperatorPhase::kRelease:
-      return "release";
-    case OperatorPhase::kRetreat:
-      return "retreat";
-    case OperatorPhase::kGiveUpOpen:
-      return "give_up_open";
-    case OperatorPhase::kGiveUpRetreat:
-      return "give_up_retreat";
-    case OperatorPhase::kAwaitFeedback:
-      return "await_feedback";
-    case OperatorPhase::kDone:
-      return "done";
-  }
-  return "?";
+  static constexpr auto kNames = core::enum_names<OperatorPhase>(
+      "reach", "close", "hold", "lift", "carry", "place", "release", "retreat", "give_up_open",
+      "give_up_retreat", "await_feedback", "done");
+  static_assert(kNames.size() == static_cast<std::size_t>(OperatorPhase::kDone) + 1);
+  return kNames(phase);
 }
 
 std::string_view to_string(OperatorOutcome outcome) {
-  switch (outcome) {
-    case OperatorOutcome::kRunning:
-      return "running";
-    case OperatorOutcome::kCompleted:
-      return "completed";
-    case OperatorOutcome::kGaveUp:
-      return "gave_up";
-  }
-  return "?";
+  static constexpr auto kNames =
+      core::enum_names<OperatorOutcome>("running", "completed", "gave_up");
+  static_assert(kNames.size() == static_cast<std::size_t>(OperatorOutcome::kGaveUp) + 1);
+  return kNames(outcome);
 }
 
 // --- Configuration ----------------------------------------------------------
 
 OperatorConfig OperatorConfig::from_yaml_file(const std::string& path) {
-  return from_yaml_string(detail::read_text_file(path), path);
+  return from_yaml_string(yaml::read_file(path, detail::kRaise), path);
 }
 
 OperatorConfig OperatorConfig::from_yaml_string(const std::string& yaml,
                                                 const std::string& source_name) {
-  const detail::YamlReader r(source_name);
-  const YAML::Node root = detail::load_yaml(yaml, source_name);
+  const auto [r, root] = yaml::parse_document(yaml, source_name, detail::kRaise);
   r.check_keys(root, "",
                {"profile", "hand", "initial", "reach", "reaction_time_s", "perception", "close",
                 "hold", "lift", "carry", "place", "release", "retreat", "finish"});
@@ -113,10 +85,7 @@ OperatorConfig OperatorConfig::from_yaml_string(const std::string& yaml,
 
   c.profile = detail::read_profile(r, root, c.profile);
   // Hand poses, as in a scenario file.
-  detail::HandPoses poses = detail::read_hand_poses(r, root);
-  c.joints = std::move(poses.joints);
-  c.open_rad = std::move(poses.open_rad);
-  c.closed_rad = std::move(poses.closed_rad);
+  detail::read_hand_poses(r, root, c.joints, c.open_rad, c.closed_rad);
 
   c.initial_closure = detail::read_initial(r, root, c.initial_position_m, c.initial_orientation);
 
@@ -129,7 +98,7 @@ OperatorConfig OperatorConfig::from_yaml_string(const std::string& yaml,
   double closure = c.initial_closure;
   for (std::size_t i = 0; i < reach.size(); ++i) {
     const YAML::Node item = reach[i];
-    const std::string path = detail::index_path("reach", i);
+    const std::string path = yaml::index_path("reach", i);
     r.check_keys(item, path, {"segment", "duration_s", "wrist", "closure"});
     ReachStep step;
     const YAML::Node name_node = r.require(item, path, "segment");
@@ -171,7 +140,7 @@ OperatorConfig OperatorConfig::from_yaml_string(const std::string& yaml,
   if (tips.size() == 0) r.fail(tips, "perception.fingertip_links", "at least one link is required");
   std::set<std::string> seen;
   for (std::size_t i = 0; i < tips.size(); ++i) {
-    const std::string path = detail::index_path("perception.fingertip_links", i);
+    const std::string path = yaml::index_path("perception.fingertip_links", i);
     const std::string link = r.text(tips[i], path);
     if (!seen.insert(link).second) r.fail(tips[i], path, "link '" + link + "' listed twice");
     c.fingertip_links.push_back(link);

@@ -1,37 +1,18 @@
 #include <vdr/glove/reject.hpp>
 
+#include <vdr/core/enum_names.hpp>
+
 #include <numeric>
 
 namespace vdr::glove {
 
 std::string_view to_string(RejectReason reason) {
-  switch (reason) {
-    case RejectReason::kTooShort:
-      return "too_short";
-    case RejectReason::kBadMagic:
-      return "bad_magic";
-    case RejectReason::kBadVersion:
-      return "bad_version";
-    case RejectReason::kBadFlags:
-      return "bad_flags";
-    case RejectReason::kLengthMismatch:
-      return "length_mismatch";
-    case RejectReason::kWrongChannelCount:
-      return "wrong_channel_count";
-    case RejectReason::kMalformed:
-      return "malformed";
-    case RejectReason::kNotANumber:
-      return "not_a_number";
-    case RejectReason::kInfinite:
-      return "infinite";
-    case RejectReason::kOutOfRange:
-      return "out_of_range";
-    case RejectReason::kNonUnitQuaternion:
-      return "non_unit_quaternion";
-    case RejectReason::kStale:
-      return "stale";
-  }
-  return "unknown";
+  static constexpr auto kNames = core::enum_names<RejectReason>(
+      "too_short", "bad_magic", "bad_version", "bad_flags", "length_mismatch",
+      "wrong_channel_count", "malformed", "not_a_number", "infinite", "out_of_range",
+      "non_unit_quaternion", "stale");
+  static_assert(kNames.size() == kNumRejectReasons);
+  return kNames(reason);
 }
 
 std::uint64_t RejectCounts::total() const {

@@ -2,8 +2,8 @@
 
 #include <vdr/glove/error.hpp>
 
+#include "glove_yaml.hpp"
 #include "pose.hpp"
-#include "yaml_util.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -68,7 +68,8 @@ ReplaySource::ReplaySource(GloveModel model, ReplayOptions options, std::string 
 
 ReplaySource ReplaySource::from_csv_file(const std::string& path, GloveModel model,
                                          ReplayOptions options) {
-  return from_csv_string(detail::read_text_file(path), path, std::move(model), std::move(options));
+  return from_csv_string(yaml::read_file(path, detail::kRaise), path, std::move(model),
+                         std::move(options));
 }
 
 ReplaySource ReplaySource::from_csv_string(const std::string& csv, const std::string& source_name,

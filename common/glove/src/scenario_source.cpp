@@ -4,7 +4,6 @@
 
 #include "pose.hpp"
 #include "scenario_yaml.hpp"
-#include "yaml_util.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -18,34 +17,19 @@ constexpr const char* kSegmentNames = "move, approach, grasp, translate, place, 
 
 }  // namespace
 
-double profile_value(Profile profile, double tau) {
-  const double t = std::clamp(tau, 0.0, 1.0);
-  switch (profile) {
-    case Profile::kMinimumJerk:
-      return t * t * t * (10.0 + t * (-15.0 + 6.0 * t));
-    case Profile::kSmoothstep:
-      return t * t * (3.0 - 2.0 * t);
-  }
-  return t;
-}
-
 ScenarioSource ScenarioSource::from_yaml_file(const std::string& path) {
-  return from_yaml_string(detail::read_text_file(path), path);
+  return from_yaml_string(yaml::read_file(path, detail::kRaise), path);
 }
 
 ScenarioSource ScenarioSource::from_yaml_string(const std::string& yaml,
                                                 const std::string& source_name) {
-  const detail::YamlReader r(source_name);
-  const YAML::Node root = detail::load_yaml(yaml, source_name);
+  const auto [r, root] = yaml::parse_document(yaml, source_name, detail::kRaise);
   r.check_keys(root, "", {"profile", "hand", "initial", "segments"});
 
   ScenarioSource dut;
   dut.source_ = source_name;
   dut.profile_ = detail::read_profile(r, root, dut.profile_);
-  detail::HandPoses poses = detail::read_hand_poses(r, root);
-  dut.joints_ = std::move(poses.joints);
-  dut.open_rad_ = std::move(poses.open_rad);
-  dut.closed_rad_ = std::move(poses.closed_rad);
+  detail::read_hand_poses(r, root, dut.joints_, dut.open_rad_, dut.closed_rad_);
 
   // Initial state.
   dut.initial_.closure =
@@ -61,7 +45,7 @@ ScenarioSource ScenarioSource::from_yaml_string(const std::string& yaml,
   dut.segments_.reserve(list.size());
   for (std::size_t i = 0; i < list.size(); ++i) {
     const YAML::Node item = list[i];
-    const std::string path = detail::index_path("segments", i);
+    const std::string path = yaml::index_path("segments", i);
     r.check_keys(item, path,
                  {"segment", "duration_s", "wrist", "closure", "closure_by_joint_prefix"});
     ScenarioSegment seg;
@@ -98,7 +82,7 @@ ScenarioSource ScenarioSource::from_yaml_string(const std::string& yaml,
       r.check_unique_keys(by_prefix, ppath);
       for (const auto& entry : by_prefix) {
         const std::string prefix = entry.first.Scalar();
-        const double c = detail::read_closure(r, entry.second, detail::join_path(ppath, prefix));
+        const double c = detail::read_closure(r, entry.second, yaml::join_path(ppath, prefix));
         bool matched = false;
         for (std::size_t j = 0; j < dut.joints_.size(); ++j) {
           if (dut.joints_[j].compare(0, prefix.size(), prefix) != 0) continue;
@@ -165,8 +149,7 @@ std::string ScenarioSource::describe() const {
   for (std::size_t i = 0; i < segments_.size(); ++i) {
     out << (i == 0 ? "" : " ") << core::to_string(segments_[i].segment);
   }
-  out << "), " << duration_s_ << " s, " << joints_.size() << " joints, "
-      << (profile_ == Profile::kMinimumJerk ? "minimum_jerk" : "smoothstep");
+  out << "), " << duration_s_ << " s, " << joints_.size() << " joints, " << kProfileNames(profile_);
   return out.str();
 }
 

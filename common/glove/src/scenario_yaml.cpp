@@ -7,16 +7,18 @@
 
 namespace vdr::glove::detail {
 
-Profile read_profile(const YamlReader& r, const YAML::Node& root, Profile fallback) {
+Profile read_profile(const yaml::Reader& r, const YAML::Node& root, Profile fallback) {
   const YAML::Node p = root["profile"];
   if (!p) return fallback;
   const std::string name = r.text(p, "profile");
-  if (name == "minimum_jerk") return Profile::kMinimumJerk;
-  if (name == "smoothstep") return Profile::kSmoothstep;
-  r.fail(p, "profile", "unknown profile '" + name + "' (expected minimum_jerk or smoothstep)");
+  if (const auto profile = kProfileNames.parse(name)) return *profile;
+  r.fail(p, "profile",
+         "unknown profile '" + name + "' (expected " + kProfileNames.joined(" or ") + ")");
 }
 
-HandPoses read_hand_poses(const YamlReader& r, const YAML::Node& root) {
+void read_hand_poses(const yaml::Reader& r, const YAML::Node& root,
+                     std::vector<std::string>& joints, std::vector<double>& open_rad,
+                     std::vector<double>& closed_rad) {
   const YAML::Node hand = r.require(root, "", "hand");
   r.check_keys(hand, "hand", {"open", "closed"});
   const YAML::Node open = r.require(hand, "hand", "open");
@@ -24,34 +26,34 @@ HandPoses read_hand_poses(const YamlReader& r, const YAML::Node& root) {
   r.check_unique_keys(open, "hand.open");
   r.check_unique_keys(closed, "hand.closed");
   if (open.size() == 0) r.fail(open, "hand.open", "at least one joint is required");
-  HandPoses poses;
+  joints.clear();
+  open_rad.clear();
   std::unordered_map<std::string, std::size_t> joint_index;
   for (const auto& entry : open) {
     const std::string joint = entry.first.Scalar();
-    joint_index.emplace(joint, poses.joints.size());
-    poses.joints.push_back(joint);
-    poses.open_rad.push_back(r.number(entry.second, "hand.open." + joint));
+    joint_index.emplace(joint, joints.size());
+    joints.push_back(joint);
+    open_rad.push_back(r.number(entry.second, "hand.open." + joint));
   }
-  poses.closed_rad.assign(poses.joints.size(), 0.0);
+  closed_rad.assign(joints.size(), 0.0);
   for (const auto& entry : closed) {
     const std::string joint = entry.first.Scalar();
     const auto it = joint_index.find(joint);
     if (it == joint_index.end()) {
       r.fail(entry.first, "hand.closed." + joint, "joint is not in hand.open");
     }
-    poses.closed_rad[it->second] = r.number(entry.second, "hand.closed." + joint);
+    closed_rad[it->second] = r.number(entry.second, "hand.closed." + joint);
   }
   if (closed.size() != open.size()) {
-    for (const auto& joint : poses.joints) {
+    for (const auto& joint : joints) {
       if (!closed[joint]) {
         r.fail(closed, "hand.closed", "joint '" + joint + "' of hand.open is missing");
       }
     }
   }
-  return poses;
 }
 
-void read_wrist(const YamlReader& r, const YAML::Node& node, const std::string& path,
+void read_wrist(const yaml::Reader& r, const YAML::Node& node, const std::string& path,
                 bool require_all, Eigen::Vector3d& position_m, Eigen::Quaterniond& orientation) {
   r.check_keys(node, path, {"position_m", "rpy_rad"});
   if (require_all) {
@@ -66,7 +68,7 @@ void read_wrist(const YamlReader& r, const YAML::Node& node, const std::string& 
   }
 }
 
-double read_closure(const YamlReader& r, const YAML::Node& node, const std::string& path) {
+double read_closure(const yaml::Reader& r, const YAML::Node& node, const std::string& path) {
   const double c = r.number(node, path);
   if (c < 0.0 || c > 1.0) {
     std::ostringstream problem;
@@ -76,7 +78,7 @@ double read_closure(const YamlReader& r, const YAML::Node& node, const std::stri
   return c;
 }
 
-double read_initial(const YamlReader& r, const YAML::Node& root, Eigen::Vector3d& position_m,
+double read_initial(const yaml::Reader& r, const YAML::Node& root, Eigen::Vector3d& position_m,
                     Eigen::Quaterniond& orientation) {
   const YAML::Node initial = r.require(root, "", "initial");
   r.check_keys(initial, "initial", {"wrist", "closure"});

@@ -2,9 +2,9 @@
 // What scenario files and operator files share: the motion profile, the
 // open and closed hand poses, and wrist targets. Private to vdr_glove.
 
-#include <vdr/glove/scenario_source.hpp>
+#include <vdr/glove/profile.hpp>
 
-#include "yaml_util.hpp"
+#include "glove_yaml.hpp"
 
 #include <Eigen/Geometry>
 
@@ -14,26 +14,24 @@
 namespace vdr::glove::detail {
 
 // root["profile"]: minimum_jerk or smoothstep; `fallback` when absent.
-Profile read_profile(const YamlReader& r, const YAML::Node& root, Profile fallback);
+Profile read_profile(const yaml::Reader& r, const YAML::Node& root, Profile fallback);
 
-// root["hand"]: {open: {joint: rad, ...}, closed: {...}} with the same joints.
-struct HandPoses {
-  std::vector<std::string> joints;  // in the order of hand.open
-  std::vector<double> open_rad;
-  std::vector<double> closed_rad;
-};
-HandPoses read_hand_poses(const YamlReader& r, const YAML::Node& root);
+// root["hand"]: {open: {joint: rad, ...}, closed: {...}} with the same joints,
+// into `joints` (in the order of hand.open) and the open and closed position of each.
+void read_hand_poses(const yaml::Reader& r, const YAML::Node& root,
+                     std::vector<std::string>& joints, std::vector<double>& open_rad,
+                     std::vector<double>& closed_rad);
 
 // A closure, 0 (open) .. 1 (closed).
-double read_closure(const YamlReader& r, const YAML::Node& node, const std::string& path);
+double read_closure(const yaml::Reader& r, const YAML::Node& node, const std::string& path);
 
 // root["initial"]: {wrist: {position_m, rpy_rad}, closure}; returns the closure.
-double read_initial(const YamlReader& r, const YAML::Node& root, Eigen::Vector3d& position_m,
+double read_initial(const yaml::Reader& r, const YAML::Node& root, Eigen::Vector3d& position_m,
                     Eigen::Quaterniond& orientation);
 
 // A wrist target {position_m, rpy_rad} into position/orientation; keys absent
 // keep the values passed in. `require_all`: both keys must be present.
-void read_wrist(const YamlReader& r, const YAML::Node& node, const std::string& path,
+void read_wrist(const yaml::Reader& r, const YAML::Node& node, const std::string& path,
                 bool require_all, Eigen::Vector3d& position_m, Eigen::Quaterniond& orientation);
 
 }  // namespace vdr::glove::detail

@@ -55,20 +55,6 @@ void check_contact(std::size_t index, const ContactInput& c) {
 
 }  // namespace
 
-std::string_view to_string(EventKind kind) {
-  switch (kind) {
-    case EventKind::kSegmentChanged:
-      return "segment_changed";
-    case EventKind::kAttached:
-      return "attached";
-    case EventKind::kDetached:
-      return "detached";
-    case EventKind::kObjectResting:
-      return "object_resting";
-  }
-  return "unknown";
-}
-
 GraspController::GraspController(const Parameters& parameters, ObjectModel model,
                                  const Eigen::Isometry3d& T_world_object)
     : parameters_(parameters),

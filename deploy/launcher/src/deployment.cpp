@@ -9,9 +9,8 @@
 #include <set>
 #include <sstream>
 
-#include <yaml-cpp/yaml.h>
-
 #include <vdr/launcher/expand.hpp>
+#include <vdr/yaml/yaml.hpp>
 
 namespace vdr::launcher {
 namespace {
@@ -60,68 +59,53 @@ bool is_env_name(const std::string& name) {
   });
 }
 
-// What a node is, for "expected X, got Y" messages.
-std::string describe(const YAML::Node& node) {
-  switch (node.Type()) {
-    case YAML::NodeType::Null:
-      return "nothing (null)";
-    case YAML::NodeType::Scalar:
-      return "'" + node.Scalar() + "'";
-    case YAML::NodeType::Sequence:
-      return "a sequence";
-    case YAML::NodeType::Map:
-      return "a mapping";
-    case YAML::NodeType::Undefined:
-      break;
-  }
-  return "nothing";
-}
+constexpr yaml::Raise kRaise = &yaml::raise<DeploymentError>;
+
+using yaml::describe;
 
 // Walks the YAML tree; every message carries "<file>:<line>:<column>: <key path>".
 class Parser {
  public:
-  explicit Parser(std::string file) : file_(std::move(file)) {}
+  explicit Parser(std::string file) : r_(std::move(file), kRaise, "deployment") {}
 
   DeploymentSpec parse(std::string_view yaml_text) {
-    YAML::Node root;
-    try {
-      root = YAML::Load(std::string(yaml_text));
-    } catch (const YAML::ParserException& e) {
-      throw DeploymentError(file_ + ":" + std::to_string(e.mark.line + 1) + ":" +
-                            std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
-    }
+    const YAML::Node root = yaml::parse(std::string(yaml_text), r_.source(), kRaise);
     if (!root.IsMap()) {
-      throw DeploymentError(file_ + ": the deployment must be a YAML mapping with keys " +
-                            join(kDeploymentKeys) + ", got " + describe(root));
+      r_.fail(root, "",
+              "expected a map with keys " + join(kDeploymentKeys) + ", got " + describe(root));
     }
     DeploymentSpec spec;
-    spec.file = file_;
-    check_keys(root, "", "deployment", kDeploymentKeys);
+    spec.file = r_.source();
+    r_.check_keys(root, "", kDeploymentKeys);
 
-    const YAML::Node name = require(root, "", "deployment", "name");
-    spec.name = scalar(name, "name");
+    const YAML::Node name = r_.require(root, "", "name");
+    spec.name = r_.scalar(name, "name");
     if (!is_file_name_safe(spec.name)) {
-      fail(name, "name",
-           "'" + spec.name + "' is not a valid deployment name (letters, digits, '_', '-', '.')");
+      r_.fail(
+          name, "name",
+          "'" + spec.name + "' is not a valid deployment name (letters, digits, '_', '-', '.')");
     }
     if (const YAML::Node domain = root["domain"]; domain) spec.domain = domain_id(domain, "domain");
     if (const YAML::Node link = root["link"]; link) {
       spec.link = text(link, "link");
-      if (spec.link->text.empty()) fail(link, "link", "expected a link preset or custom:... text");
+      if (spec.link->text.empty())
+        r_.fail(link, "link", "expected a link preset or custom:... text");
     }
     if (const YAML::Node env = root["env"]; env) spec.env = environment(env, "env");
 
-    const YAML::Node services = require(root, "", "deployment", "services");
+    const YAML::Node services = r_.require(root, "", "services");
     if (!services.IsSequence() || services.size() == 0) {
-      fail(services, "services",
-           "expected a non-empty sequence of services, got " + describe(services));
+      r_.fail(services, "services",
+              "expected a non-empty list of services, got " +
+                  (services.IsSequence() ? "an empty list" : describe(services)));
     }
     std::set<std::string> names;
     for (std::size_t i = 0; i < services.size(); ++i) {
-      ServiceSpec service = parse_service(services[i], "services[" + std::to_string(i) + "]");
+      const std::string path = yaml::index_path("services", i);
+      ServiceSpec service = parse_service(services[i], path);
       if (!names.insert(service.name).second) {
-        fail(services[i]["name"], "services[" + std::to_string(i) + "].name",
-             "duplicate service name '" + service.name + "'");
+        r_.fail(services[i]["name"], path + ".name",
+                "duplicate service name '" + service.name + "'");
       }
       spec.services.push_back(std::move(service));
     }
@@ -130,75 +114,20 @@ class Parser {
 
  private:
   std::string where(const YAML::Node& node, const std::string& path) const {
-    YAML::Mark mark = node.Mark();
-    // An empty value ("key:") is marked where the next token starts; its key is where to look.
-    if (node.IsNull()) {
-      for (const auto& [value, key_mark] : key_marks_) {
-        if (value.is(node)) mark = key_mark;
-      }
-    }
-    std::string out = file_;
-    if (mark.line >= 0)
-      out += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
-    return out + ": " + path;
-  }
-
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& path,
-                         const std::string& what) const {
-    throw DeploymentError(where(node, path) + ": " + what);
-  }
-
-  // Checks that `map`'s keys are scalars, known and unique; `path` names the mapping.
-  template <std::size_t N>
-  std::set<std::string> check_keys(const YAML::Node& map, const std::string& path,
-                                   const std::string& label,
-                                   const std::array<std::string_view, N>& known) const {
-    std::set<std::string> seen;
-    for (auto it = map.begin(); it != map.end(); ++it) {
-      const YAML::Node key = it->first;
-      key_marks_.emplace_back(it->second, key.Mark());
-      const std::string shown = path.empty() ? label : path;
-      if (!key.IsScalar()) fail(key, shown, "keys must be plain words, got " + describe(key));
-      const std::string& word = key.Scalar();
-      if (!contains(known, word)) {
-        fail(key, shown, "unknown key '" + word + "' (known keys: " + join(known) + ")");
-      }
-      if (!seen.insert(word).second) fail(key, shown, "duplicate key '" + word + "'");
-    }
-    return seen;
-  }
-
-  YAML::Node require(const YAML::Node& map, const std::string& path, const std::string& label,
-                     const std::string& key) const {
-    const YAML::Node value = map[key];
-    if (!value) fail(map, path.empty() ? label : path, "missing required key '" + key + "'");
-    return value;
-  }
-
-  std::string scalar(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsScalar()) fail(node, path, "expected a string, got " + describe(node));
-    return node.Scalar();
+    return r_.where(node) + ": " + path;
   }
 
   SourceText text(const YAML::Node& node, const std::string& path) const {
-    return SourceText{scalar(node, path), where(node, path)};
-  }
-
-  bool boolean(const YAML::Node& node, const std::string& path) const {
-    bool value = false;
-    if (!node.IsScalar() || !YAML::convert<bool>::decode(node, value)) {
-      fail(node, path, "expected true or false, got " + describe(node));
-    }
-    return value;
+    return SourceText{r_.scalar(node, path), where(node, path)};
   }
 
   int domain_id(const YAML::Node& node, const std::string& path) const {
     int value = -1;
     if (!node.IsScalar() || !YAML::convert<int>::decode(node, value) || value < 0 ||
         value > kMaxDomainId) {
-      fail(node, path,
-           "expected a DDS domain id, an integer in 0.." + std::to_string(kMaxDomainId) + ", got " +
-               describe(node));
+      r_.fail(node, path,
+              "expected a DDS domain id, an integer in 0.." + std::to_string(kMaxDomainId) +
+                  ", got " + describe(node));
     }
     return value;
   }
@@ -207,60 +136,67 @@ class Parser {
     double value = -1.0;
     if (!node.IsScalar() || !YAML::convert<double>::decode(node, value) || !std::isfinite(value) ||
         value < 0.0) {
-      fail(node, path, "expected a finite number of seconds >= 0, got " + describe(node));
+      r_.fail(node, path, "expected a finite number of seconds >= 0, got " + describe(node));
     }
     return value;
   }
 
   std::vector<std::pair<std::string, SourceText>> environment(const YAML::Node& node,
                                                               const std::string& path) const {
-    if (!node.IsMap())
-      fail(node, path, "expected a mapping of variable names to values, got " + describe(node));
+    if (!node.IsMap()) {
+      r_.fail(node, path, "expected a map of variable names to values, got " + describe(node));
+    }
+    r_.remember_keys(node);
     std::vector<std::pair<std::string, SourceText>> out;
     std::set<std::string> seen;
     for (auto it = node.begin(); it != node.end(); ++it) {
       const YAML::Node key = it->first;
-      key_marks_.emplace_back(it->second, key.Mark());
       if (!key.IsScalar() || !is_env_name(key.Scalar())) {
-        fail(key, path,
-             "invalid environment variable name " + describe(key) +
-                 " (letters, digits and '_', not starting with a digit)");
+        r_.fail(key, path,
+                "invalid environment variable name " + describe(key) +
+                    " (letters, digits and '_', not starting with a digit)");
       }
       const std::string& name = key.Scalar();
       if (contains(kReservedEnv, name)) {
-        fail(key, path, "'" + name + "' is set by the launcher and cannot be set in the file");
+        r_.fail(key, path, "'" + name + "' is set by the launcher and cannot be set in the file");
       }
-      if (!seen.insert(name).second) fail(key, path, "duplicate key '" + name + "'");
+      if (!seen.insert(name).second) r_.fail(key, path, "duplicate key '" + name + "'");
       out.emplace_back(name, text(it->second, path + "." + name));
     }
     return out;
   }
 
   ServiceSpec parse_service(const YAML::Node& node, const std::string& index_path) const {
-    if (!node.IsMap()) fail(node, index_path, "expected a service mapping, got " + describe(node));
+    if (!node.IsMap()) {
+      r_.fail(node, index_path, "expected a service map, got " + describe(node));
+    }
     ServiceSpec service;
-    const YAML::Node name = require(node, index_path, index_path, "name");
-    service.name = scalar(name, index_path + ".name");
+    const YAML::Node name = r_.require(node, index_path, "name");
+    service.name = r_.scalar(name, index_path + ".name");
     if (!is_file_name_safe(service.name)) {
-      fail(name, index_path + ".name",
-           "'" + service.name + "' is not a valid service name (letters, digits, '_', '-', '.')");
+      r_.fail(
+          name, index_path + ".name",
+          "'" + service.name + "' is not a valid service name (letters, digits, '_', '-', '.')");
     }
     if (service.name == kReservedServiceName) {
-      fail(name, index_path + ".name", "'supervisor' is reserved for the launcher's own log");
+      r_.fail(name, index_path + ".name", "'supervisor' is reserved for the launcher's own log");
     }
     // From here on the path names the service, which is easier to find in a long file.
     const std::string path = index_path + " (" + service.name + ")";
     service.location = where(node, path);
-    check_keys(node, path, path, kServiceKeys);
+    r_.check_keys(node, path, kServiceKeys);
 
-    service.program = text(require(node, path, path, "program"), path + ".program");
-    if (service.program.text.empty()) fail(node["program"], path + ".program", "must not be empty");
+    service.program = text(r_.require(node, path, "program"), path + ".program");
+    if (service.program.text.empty()) {
+      r_.fail(node["program"], path + ".program", "must not be empty");
+    }
 
     if (const YAML::Node args = node["args"]; args) {
-      if (!args.IsSequence())
-        fail(args, path + ".args", "expected a sequence of strings, got " + describe(args));
+      if (!args.IsSequence()) {
+        r_.fail(args, path + ".args", "expected a list of strings, got " + describe(args));
+      }
       for (std::size_t i = 0; i < args.size(); ++i) {
-        service.args.push_back(text(args[i], path + ".args[" + std::to_string(i) + "]"));
+        service.args.push_back(text(args[i], yaml::index_path(path + ".args", i)));
       }
     }
     if (const YAML::Node env = node["env"]; env) service.env = environment(env, path + ".env");
@@ -268,15 +204,16 @@ class Parser {
       const auto parsed =
           segment.IsScalar() ? link_segment_from_string(segment.Scalar()) : std::nullopt;
       if (!parsed)
-        fail(segment, path + ".segment", "expected ground or space, got " + describe(segment));
+        r_.fail(segment, path + ".segment", "expected ground or space, got " + describe(segment));
       service.segment = parsed;
     }
-    if (const YAML::Node v = node["critical"]; v) service.critical = boolean(v, path + ".critical");
+    if (const YAML::Node v = node["critical"]; v)
+      service.critical = r_.boolean(v, path + ".critical");
     if (const YAML::Node v = node["exit_ends_deployment"]; v) {
-      service.exit_ends_deployment = boolean(v, path + ".exit_ends_deployment");
+      service.exit_ends_deployment = r_.boolean(v, path + ".exit_ends_deployment");
     }
     if (const YAML::Node v = node["pass_domain"]; v)
-      service.pass_domain = boolean(v, path + ".pass_domain");
+      service.pass_domain = r_.boolean(v, path + ".pass_domain");
     if (const YAML::Node v = node["start_after_s"]; v)
       service.start_after_s = seconds(v, path + ".start_after_s");
 
@@ -292,9 +229,7 @@ class Parser {
     return service;
   }
 
-  std::string file_;
-  // Value nodes of the mappings seen so far with the marks of their keys (for null values).
-  mutable std::vector<std::pair<YAML::Node, YAML::Mark>> key_marks_;
+  yaml::Reader r_;
 };
 
 bool is_executable_file(const fs::path& path) {
@@ -333,12 +268,7 @@ DeploymentSpec parse_deployment(std::string_view yaml_text, const std::string& f
 }
 
 DeploymentSpec parse_deployment_file(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw DeploymentError(file.string() + ": cannot open the deployment file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw DeploymentError(file.string() + ": cannot read the deployment file");
-  return parse_deployment(text.str(), file.string());
+  return parse_deployment(yaml::read_file(file.string(), kRaise), file.string());
 }
 
 std::optional<fs::path> resolve_program(const std::string& program, const fs::path& bin_dir,

@@ -133,8 +133,8 @@ TEST(ForceParameters, RefusesNonsenseWithFileLineAndKey) {
   expect_refused("damping_n_s_per_m: -1\n", {"damping_n_s_per_m", ">= 0"});
   expect_refused("fingertip_radius_m: .inf\n", {"fingertip_radius_m", "finite"});
   expect_refused("mass_kg: heavy\n", {"test.yaml:1", "mass_kg", "number", "heavy"});
-  expect_refused("mass_kg:\n", {"test.yaml:1", "mass_kg", "no value"});
-  expect_refused("mass_kg: [1, 2]\n", {"mass_kg", "scalar"});
+  expect_refused("mass_kg:\n", {"test.yaml:1:1: mass_kg: expected a number, got nothing"});
+  expect_refused("mass_kg: [1, 2]\n", {"test.yaml:1:10: mass_kg: expected a number, got a list"});
   expect_refused("mode: hertz\n", {"test.yaml:1", "mode", "hertz", "paper_radial"});
   expect_refused("paper_axis: q\n", {"paper_axis", "'q'"});
   expect_refused("stifness_n_per_m: 1\n",
@@ -142,7 +142,7 @@ TEST(ForceParameters, RefusesNonsenseWithFileLineAndKey) {
   expect_refused("mass_kg: 0.1\nmass_kg: 0.2\n", {"test.yaml:2", "mass_kg", "duplicate"});
   expect_refused("max_step_s: 0.005\n", {"test.yaml", "max_step_s", "nominal_step_s", "0.005"});
   expect_refused("max_friction_angle_deg: 90\n", {"test.yaml:1", "max_friction_angle_deg", "< 90"});
-  expect_refused("- 1\n- 2\n", {"test.yaml", "mapping"});
+  expect_refused("- 1\n- 2\n", {"test.yaml:1:1: document: expected a map, got a list"});
   expect_refused("mass_kg: [1, 2\n", {"test.yaml", "malformed YAML"});
 }
 
@@ -153,18 +153,22 @@ TEST(ForceParameters, RefusesBadFriction) {
                  {"test.yaml:3", "friction.links.thumb_tip", ">= 0"});
   expect_refused("friction:\n  objects: {cylinder: slippery}\n",
                  {"friction.objects.cylinder", "number"});
-  expect_refused("friction:\n  muu: 0.5\n", {"test.yaml:2", "friction.muu", "unknown key"});
+  expect_refused(
+      "friction:\n  muu: 0.5\n",
+      {"test.yaml:2:3: friction: unknown key 'muu' (expected one of: mu, links, objects, pairs)"});
   expect_refused("friction:\n  pairs:\n    - {link: thumb_tip, object: cylinder}\n",
                  {"test.yaml:3", "friction.pairs[0]", "mu"});
   expect_refused("friction:\n  pairs:\n    - {link: a, object: b, mu: 0.1, extra: 1}\n",
-                 {"friction.pairs[0].extra", "unknown key"});
+                 {"friction.pairs[0]: unknown key 'extra'"});
   expect_refused(
       "friction:\n  pairs:\n    - {link: a, object: b, mu: 0.1}\n    - {link: a, object: b, mu: "
       "0.2}\n",
       {"test.yaml:4", "friction.pairs[1]", "duplicate"});
-  expect_refused("friction:\n  pairs: {link: a}\n", {"friction.pairs", "sequence"});
-  expect_refused("friction: 0.5\n", {"test.yaml:1", "friction", "mapping"});
-  expect_refused("friction:\n  links: 4\n", {"test.yaml:2", "friction.links", "mapping"});
+  expect_refused("friction:\n  pairs: {link: a}\n",
+                 {"test.yaml:2:10: friction.pairs: expected a list, got a map"});
+  expect_refused("friction: 0.5\n", {"test.yaml:1:11: friction: expected a map, got '0.5'"});
+  expect_refused("friction:\n  links: 4\n",
+                 {"test.yaml:2:10: friction.links: expected a map, got '4'"});
   // tan(85 deg) = 11.43: a cone this wide would contain capped contacts.
   expect_refused("friction:\n  mu: 20\n", {"friction.mu", "tan(max_friction_angle_deg)"});
   expect_refused("max_friction_angle_deg: 20\n", {"friction.mu", "tan(max_friction_angle_deg)"});

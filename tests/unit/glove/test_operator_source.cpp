@@ -147,7 +147,7 @@ TEST(GloveOperatorConfig, RefusesNonsenseNamingFileLineAndKey) {
   EXPECT_EQ(error(with("hold: {timeout_s: 2.0}", "hold: {timeout: 2.0}")).substr(0, 60),
             "op.yaml:15:8: hold: unknown key 'timeout' (expected one of: ");
   EXPECT_EQ(error(with("target_force_n: 10.0", "target_force_n: nan")),
-            "op.yaml:14:42: close.target_force_n: must be finite, got 'nan'");
+            "op.yaml:14:42: close.target_force_n: must be finite, got nan");
   EXPECT_EQ(error(with("lift: {offset_m: [0.0, 0.0, 0.05], duration_s: 1.0}\n", "")),
             "op.yaml:1:1: document: missing key 'lift'");
   EXPECT_EQ(error(with("closed: {a: 1.0, b: 0.5}", "closed: {a: 1.0}")),

@@ -95,12 +95,15 @@ fall: {gravity_mps2: 1.62, inherit_release_velocity: true}
 
 TEST(GraspParameters, RefusesUnknownAndDuplicateKeysWithFileLineAndKey) {
   const std::string unknown = error_of("plane:\n  tolerence_m: 0.01\n");
-  EXPECT_NE(unknown.find("grasp.yaml:2: key 'plane.tolerence_m': unknown key"), std::string::npos)
+  EXPECT_NE(unknown.find("grasp.yaml:2:3: plane: unknown key 'tolerence_m' (expected one of: "
+                         "tolerance_m, min_spread_deg)"),
+            std::string::npos)
       << unknown;
   const std::string top = error_of("hold_s: 0.1\n");
-  EXPECT_NE(top.find("grasp.yaml:1: key 'hold_s': unknown key"), std::string::npos) << top;
+  EXPECT_NE(top.find("grasp.yaml:1:1: document: unknown key 'hold_s'"), std::string::npos) << top;
   const std::string duplicate = error_of("timing:\n  hold_s: 0.1\n  hold_s: 0.2\n");
-  EXPECT_NE(duplicate.find("key 'timing.hold_s': duplicate key"), std::string::npos) << duplicate;
+  EXPECT_NE(duplicate.find("grasp.yaml:3:3: timing: duplicate key 'hold_s'"), std::string::npos)
+      << duplicate;
 }
 
 TEST(GraspParameters, RefusesBadValuesNamingTheKey) {
@@ -108,30 +111,31 @@ TEST(GraspParameters, RefusesBadValuesNamingTheKey) {
     const char* yaml;
     const char* expected;
   } cases[] = {
-      {"timing: {hold_s: -1}", "key 'timing.hold_s': must be >= 0, got -1"},
-      {"min_contacts: 1", "key 'min_contacts': must lie in [2, 64]"},
-      {"min_contacts: 2.5", "key 'min_contacts': must be an integer, got '2.5'"},
-      {"default_mu: abc", "key 'default_mu': must be a number, got 'abc'"},
-      {"plane: {tolerance_m: 0}", "key 'plane.tolerance_m': must be > 0, got 0"},
-      {"plane: {min_spread_deg: 400}", "key 'plane.min_spread_deg': must lie in [0, 360)"},
-      {"balance: {gate: vector}", "key 'balance.gate': must be literal or capacity, got 'vector'"},
-      {"balance: {external_force_n: [0, 0, 0]}",
-       "key 'balance.external_force_n': must be non-zero"},
-      {"balance: {external_force_n: [1, 2]}", "key 'balance.external_force_n': must be null or a"},
+      {"timing: {hold_s: -1}", "grasp.yaml:1:18: timing.hold_s: must be >= 0, got -1"},
+      {"min_contacts: 1", "min_contacts: must lie in [2, 64]"},
+      {"min_contacts: 2.5", "grasp.yaml:1:15: min_contacts: expected an integer, got '2.5'"},
+      {"default_mu: abc", "grasp.yaml:1:13: default_mu: expected a number, got 'abc'"},
+      {"plane: {tolerance_m: 0}", "plane.tolerance_m: must be > 0, got 0"},
+      {"plane: {min_spread_deg: 400}", "plane.min_spread_deg: must lie in [0, 360)"},
+      {"balance: {gate: vector}", "balance.gate: must be literal or capacity, got 'vector'"},
+      {"balance: {external_force_n: [0, 0, 0]}", "balance.external_force_n: must be non-zero"},
+      {"balance: {external_force_n: [1, 2]}",
+       "balance.external_force_n: expected a list of 3 numbers, got 2 entries"},
       {"balance: {external_force_n: [1, x, 2]}",
-       "key 'balance.external_force_n[1]': must be a number"},
-      {"wrench: {cone_edges: 2}", "key 'wrench.cone_edges': must lie in [3, 64], got 2"},
+       "grasp.yaml:1:33: balance.external_force_n[1]: expected a number, got 'x'"},
+      {"wrench: {cone_edges: 2}", "wrench.cone_edges: must lie in [3, 64], got 2"},
       {"wrench: {gate_force_closure: maybe}",
-       "key 'wrench.gate_force_closure': must be true or false"},
-      {"hysteresis: {plane_m: 0.01}", "key 'hysteresis.plane_m': must be below plane.tolerance_m"},
-      {"hysteresis: {friction: .nan}", "key 'hysteresis.friction': must be a finite number"},
+       "wrench.gate_force_closure: expected true or false, got 'maybe'"},
+      {"hysteresis: {plane_m: 0.01}", "hysteresis.plane_m: must be below plane.tolerance_m"},
+      {"hysteresis: {friction: .nan}",
+       "grasp.yaml:1:24: hysteresis.friction: must be finite, got nan"},
       {"balance: {gate: literal, literal_tolerance_n: 0.04}",
-       "key 'hysteresis.balance_n': must be below balance.literal_tolerance_n"},
-      {"segments: {place_exit_margin_m: 0}", "key 'segments.place_exit_margin_m': must be > 0"},
-      {"fall: {gravity_mps2: -9.81}", "key 'fall.gravity_mps2': must be > 0, got -9.81"},
-      {"palm_link: ''", "key 'palm_link': must not be empty"},
-      {"timing: 5", "key 'timing': must be a mapping"},
-      {"timing: {hold_s: }", "key 'timing.hold_s': has no value"},
+       "hysteresis.balance_n: must be below balance.literal_tolerance_n"},
+      {"segments: {place_exit_margin_m: 0}", "segments.place_exit_margin_m: must be > 0"},
+      {"fall: {gravity_mps2: -9.81}", "fall.gravity_mps2: must be > 0, got -9.81"},
+      {"palm_link: ''", "palm_link: must not be empty"},
+      {"timing: 5", "grasp.yaml:1:9: timing: expected a map, got '5'"},
+      {"timing: {hold_s: }", "timing.hold_s: expected a number, got nothing"},
   };
   for (const auto& c : cases) {
     const std::string message = error_of(c.yaml);
@@ -148,7 +152,8 @@ TEST(GraspParameters, RefusesMalformedAndMissingFiles) {
     load_parameters("/nonexistent/grasp.yaml");
     FAIL() << "loaded a missing file";
   } catch (const ParameterError& error) {
-    EXPECT_NE(std::string{error.what()}.find("/nonexistent/grasp.yaml: cannot open"),
+    EXPECT_NE(std::string{error.what()}.find(
+                  "/nonexistent/grasp.yaml: cannot read: No such file or directory"),
               std::string::npos)
         << error.what();
   }
@@ -161,7 +166,8 @@ TEST(GraspParameters, ValidateNamesTheKeyOfAProgrammaticValue) {
     validate_parameters(p, "service options");
     FAIL() << "accepted NaN";
   } catch (const ParameterError& error) {
-    EXPECT_NE(std::string{error.what()}.find("service options: key 'timing.release_s'"),
+    EXPECT_NE(std::string{error.what()}.find(
+                  "service options: timing.release_s: must be finite, got nan"),
               std::string::npos)
         << error.what();
   }

@@ -95,27 +95,28 @@ TEST(LauncherParseDeployment, DomainDefaultsToZero) {
 TEST(LauncherParseDeployment, RejectsYamlSyntaxErrors) {
   const std::string message = parse_error("name: [unclosed\nservices: []\n");
   EXPECT_THAT(message, HasSubstr("test.yaml:"));
-  EXPECT_THAT(message, HasSubstr("YAML syntax error"));
+  EXPECT_THAT(message, HasSubstr("test.yaml:2:9: malformed YAML: end of sequence flow not found"));
 }
 
 TEST(LauncherParseDeployment, RejectsNonMappingDocuments) {
   EXPECT_EQ(parse_error("- a\n- b\n"),
-            "test.yaml: the deployment must be a YAML mapping with keys name, domain, link, env, "
-            "services, got a sequence");
-  EXPECT_THAT(parse_error(""), HasSubstr("test.yaml: the deployment must be a YAML mapping"));
+            "test.yaml:1:1: deployment: expected a map with keys name, domain, link, env, "
+            "services, got a list");
+  EXPECT_THAT(parse_error(""),
+              HasSubstr("test.yaml: deployment: expected a map with keys name, domain"));
 }
 
 TEST(LauncherParseDeployment, RejectsUnknownTopLevelKeys) {
-  EXPECT_EQ(parse_error("name: demo\nservics: []\n"),
-            "test.yaml:2:1: deployment: unknown key 'servics' (known keys: name, domain, link, "
-            "env, services)");
+  EXPECT_EQ(
+      parse_error("name: demo\nservics: []\n"),
+      "test.yaml:2:1: deployment: unknown key 'servics' (expected one of: name, domain, link, "
+      "env, services)");
 }
 
 TEST(LauncherParseDeployment, RejectsMissingNameAndServices) {
   EXPECT_EQ(parse_error("domain: 1\nservices: [{name: a, program: x}]\n"),
-            "test.yaml:1:1: deployment: missing required key 'name'");
-  EXPECT_EQ(parse_error("name: demo\n"),
-            "test.yaml:1:1: deployment: missing required key 'services'");
+            "test.yaml:1:1: deployment: missing key 'name'");
+  EXPECT_EQ(parse_error("name: demo\n"), "test.yaml:1:1: deployment: missing key 'services'");
 }
 
 TEST(LauncherParseDeployment, RejectsBadDeploymentNames) {
@@ -123,7 +124,7 @@ TEST(LauncherParseDeployment, RejectsBadDeploymentNames) {
             "test.yaml:1:7: name: 'my demo' is not a valid deployment name (letters, digits, '_', "
             "'-', '.')");
   EXPECT_EQ(parse_error("name: [a]\nservices: [{name: a, program: x}]\n"),
-            "test.yaml:1:7: name: expected a string, got a sequence");
+            "test.yaml:1:7: name: expected a string, got a list");
 }
 
 TEST(LauncherParseDeployment, RejectsBadDomains) {
@@ -141,18 +142,19 @@ TEST(LauncherParseDeployment, RejectsBadDomains) {
 
 TEST(LauncherParseDeployment, RejectsBadServiceLists) {
   EXPECT_EQ(parse_error("name: d\nservices: []\n"),
-            "test.yaml:2:11: services: expected a non-empty sequence of services, got a sequence");
+            "test.yaml:2:11: services: expected a non-empty list of services, got an empty list");
   EXPECT_EQ(parse_error("name: d\nservices: {a: 1}\n"),
-            "test.yaml:2:11: services: expected a non-empty sequence of services, got a mapping");
+            "test.yaml:2:11: services: expected a non-empty list of services, got a map");
   EXPECT_EQ(parse_error("name: d\nservices: [foo]\n"),
-            "test.yaml:2:12: services[0]: expected a service mapping, got 'foo'");
+            "test.yaml:2:12: services[0]: expected a service map, got 'foo'");
 }
 
 TEST(LauncherParseDeployment, RejectsUnknownServiceKeysNamingTheService) {
-  EXPECT_EQ(parse_error(one_service("    argz: []\n")),
-            "test.yaml:5:5: services[0] (a): unknown key 'argz' (known keys: name, program, args, "
-            "env, segment, "
-            "critical, start_after_s, exit_ends_deployment, pass_domain)");
+  EXPECT_EQ(
+      parse_error(one_service("    argz: []\n")),
+      "test.yaml:5:5: services[0] (a): unknown key 'argz' (expected one of: name, program, args, "
+      "env, segment, "
+      "critical, start_after_s, exit_ends_deployment, pass_domain)");
 }
 
 TEST(LauncherParseDeployment, RejectsDuplicateKeys) {
@@ -162,16 +164,16 @@ TEST(LauncherParseDeployment, RejectsDuplicateKeys) {
 
 TEST(LauncherParseDeployment, RejectsMissingOrEmptyProgram) {
   EXPECT_EQ(parse_error("name: d\nservices:\n  - name: a\n    args: []\n"),
-            "test.yaml:3:5: services[0] (a): missing required key 'program'");
+            "test.yaml:3:5: services[0] (a): missing key 'program'");
   EXPECT_EQ(parse_error("name: d\nservices:\n  - name: a\n    program: ''\n"),
             "test.yaml:4:14: services[0] (a).program: must not be empty");
   EXPECT_EQ(parse_error("name: d\nservices:\n  - name: a\n    program:\n"),
-            "test.yaml:4:5: services[0] (a).program: expected a string, got nothing (null)");
+            "test.yaml:4:5: services[0] (a).program: expected a string, got nothing");
 }
 
 TEST(LauncherParseDeployment, RejectsMissingAndDuplicateServiceNames) {
   EXPECT_EQ(parse_error("name: d\nservices:\n  - program: x\n"),
-            "test.yaml:3:5: services[0]: missing required key 'name'");
+            "test.yaml:3:5: services[0]: missing key 'name'");
   EXPECT_EQ(
       parse_error("name: d\nservices:\n  - {name: a, program: x}\n  - {name: a, program: y}\n"),
       "test.yaml:4:12: services[1].name: duplicate service name 'a'");
@@ -185,9 +187,9 @@ TEST(LauncherParseDeployment, RejectsMissingAndDuplicateServiceNames) {
 
 TEST(LauncherParseDeployment, RejectsBadArgs) {
   EXPECT_EQ(parse_error(one_service("    args: --model\n")),
-            "test.yaml:5:11: services[0] (a).args: expected a sequence of strings, got '--model'");
+            "test.yaml:5:11: services[0] (a).args: expected a list of strings, got '--model'");
   EXPECT_EQ(parse_error(one_service("    args: [--model, {x: 1}]\n")),
-            "test.yaml:5:21: services[0] (a).args[1]: expected a string, got a mapping");
+            "test.yaml:5:21: services[0] (a).args[1]: expected a string, got a map");
   EXPECT_EQ(parse_error(one_service("    args: [--rate, 1, --domain, 3]\n")),
             "test.yaml:5:23: services[0] (a).args[2]: the launcher passes --domain itself (set "
             "pass_domain: false "
@@ -201,7 +203,7 @@ TEST(LauncherParseDeployment, RejectsBadTypesOfFlagsAndDelays) {
             "test.yaml:5:15: services[0] (a).critical: expected true or false, got 'maybe'");
   EXPECT_EQ(parse_error(one_service("    exit_ends_deployment: [true]\n")),
             "test.yaml:5:27: services[0] (a).exit_ends_deployment: expected true or false, got a "
-            "sequence");
+            "list");
   EXPECT_EQ(parse_error(one_service("    pass_domain: 2\n")),
             "test.yaml:5:18: services[0] (a).pass_domain: expected true or false, got '2'");
   EXPECT_EQ(parse_error(one_service("    start_after_s: -1\n")),
@@ -218,8 +220,8 @@ TEST(LauncherParseDeployment, RejectsBadSegments) {
 
 TEST(LauncherParseDeployment, RejectsBadEnvironments) {
   EXPECT_EQ(parse_error(one_service("    env: [A]\n")),
-            "test.yaml:5:10: services[0] (a).env: expected a mapping of variable names to values, "
-            "got a sequence");
+            "test.yaml:5:10: services[0] (a).env: expected a map of variable names to values, "
+            "got a list");
   EXPECT_EQ(parse_error(one_service("    env: {1ABC: x}\n")),
             "test.yaml:5:11: services[0] (a).env: invalid environment variable name '1ABC' "
             "(letters, digits and "
@@ -231,7 +233,7 @@ TEST(LauncherParseDeployment, RejectsBadEnvironments) {
       parse_error("name: d\nenv: {VDR_MODELS: /m}\nservices: [{name: a, program: x}]\n"),
       "test.yaml:2:7: env: 'VDR_MODELS' is set by the launcher and cannot be set in the file");
   EXPECT_EQ(parse_error(one_service("    env: {A: [1, 2]}\n")),
-            "test.yaml:5:14: services[0] (a).env.A: expected a string, got a sequence");
+            "test.yaml:5:14: services[0] (a).env.A: expected a string, got a list");
 }
 
 TEST(LauncherParseDeploymentFile, NamesAMissingFile) {
@@ -240,7 +242,7 @@ TEST(LauncherParseDeploymentFile, NamesAMissingFile) {
     FAIL() << "no error";
   } catch (const DeploymentError& e) {
     EXPECT_STREQ(e.what(),
-                 "/nonexistent/launcher/deployment.yaml: cannot open the deployment file");
+                 "/nonexistent/launcher/deployment.yaml: cannot read: No such file or directory");
   }
 }
 

@@ -46,7 +46,7 @@ TEST(Scene, RpyIsRollPitchYaw) {
 }
 
 TEST(Scene, BadInputIsNamed) {
-  expect_error("objects: []\n", "'hand' is required");
+  expect_error("objects: []\n", "vdr_scene_test.yaml:1:1: document: missing key 'hand'");
   expect_error("hand: vdr_hand.urdf\nextra: 1\n", "unknown key 'extra'");
   expect_error("hand: nothere.urdf\n", "no such file");
   expect_error(
@@ -55,9 +55,10 @@ TEST(Scene, BadInputIsNamed) {
       "name 'a' used twice");
   expect_error(
       "hand: vdr_hand.urdf\nobjects:\n  - {name: a, model: cylinder.urdf, position_m: [1, 2]}\n",
-      "'position_m' must be [x, y, z]");
+      "vdr_scene_test.yaml:3:49: objects[0] (a).position_m: expected a list of 3 numbers, got 2 "
+      "entries");
   expect_error("hand: vdr_hand.urdf\nobjects:\n  - {name: a, model: cylinder.urdf, mass_kg: -1}\n",
-               "'mass_kg' must be > 0");
+               "vdr_scene_test.yaml:3:46: objects[0] (a).mass_kg: must be > 0, got -1");
   expect_error("hand: vdr_hand.urdf\nobjects:\n  - {name: a, model: cylinder.urdf, colour: red}\n",
                "unknown key 'colour'");
   expect_error("hand: [unclosed\n", "vdr_scene_test.yaml:");

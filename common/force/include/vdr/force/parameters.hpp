@@ -16,8 +16,8 @@ namespace vdr::force {
 
 // Raised for a parameter file that cannot be read or parsed, an unknown key,
 // a value of the wrong type or out of range. what() names the source (file
-// name), the line when known, the key and the problem, e.g.
-// "force.yaml:4: key 'stiffness_n_per_m': must be > 0, got -5".
+// name), the line and column when known, the key path and the problem, e.g.
+// "force.yaml:4:20: stiffness_n_per_m: must be > 0, got -5".
 class ParameterError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

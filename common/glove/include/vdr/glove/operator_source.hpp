@@ -9,7 +9,7 @@
 // participant receives. docs/operator_model.md describes the model.
 
 #include <vdr/core/segment.hpp>
-#include <vdr/glove/scenario_source.hpp>
+#include <vdr/glove/profile.hpp>
 #include <vdr/glove/source.hpp>
 
 #include <Eigen/Geometry>

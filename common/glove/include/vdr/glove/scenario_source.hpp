@@ -4,6 +4,7 @@
 // hand closure towards a target.
 
 #include <vdr/core/segment.hpp>
+#include <vdr/glove/profile.hpp>
 #include <vdr/glove/source.hpp>
 
 #include <Eigen/Geometry>
@@ -13,15 +14,6 @@
 #include <vector>
 
 namespace vdr::glove {
-
-// Time-scaling s(tau) of a segment, tau in [0, 1] -> s in [0, 1].
-enum class Profile {
-  kMinimumJerk,  // 10 tau^3 - 15 tau^4 + 6 tau^5: zero velocity and acceleration at both ends
-  kSmoothstep,   // 3 tau^2 - 2 tau^3: zero velocity at both ends
-};
-
-// s(tau); tau is clamped into [0, 1], s(0) == 0 and s(1) == 1 exactly.
-double profile_value(Profile profile, double tau);
 
 // The state at the end of a segment (and of the initial state).
 struct ScenarioState {

@@ -20,15 +20,8 @@
 
 namespace vdr::grasp {
 
-enum class EventKind {
-  kSegmentChanged,  // a segment change without a change of the object's parent
-  kAttached,        // grasp -> translate: the object is now a child of the palm
-  kDetached,        // translate/place -> release: the object is back under the world
-  kObjectResting,   // the object came to rest on the support (segment unchanged)
-};
-
-// "segment_changed", "attached", "detached", "object_resting".
-std::string_view to_string(EventKind kind);
+// The kinds of event and their names are vdr_core's, shared with the services and tools.
+using core::EventKind;
 
 struct GraspEvent {
   double time_s{0.0};  // the cycle's time (a landing carries its exact time in `reason`)

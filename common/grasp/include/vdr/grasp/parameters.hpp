@@ -14,8 +14,8 @@ namespace vdr::grasp {
 
 // Raised for a parameter file that cannot be read or parsed, an unknown or
 // duplicate key, a value of the wrong type or out of range. what() names the
-// source (file name), the line when known, the key and the problem, e.g.
-// "grasp.yaml:12: key 'timing.hold_s': must be >= 0, got -1".
+// source (file name), the line and column when known, the key path and the
+// problem, e.g. "grasp.yaml:12:11: timing.hold_s: must be >= 0, got -1".
 class ParameterError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

@@ -11,8 +11,9 @@
 
 namespace vdr::scene {
 
-// A scene file that cannot be read or is inconsistent; what() names the
-// file, the key and the problem.
+// A scene file that cannot be read or is inconsistent; what() reads
+// "<file>:<line>:<col>: <key path>: <problem>", e.g.
+// "scene.yaml:3:49: objects[0] (cylinder).position_m: expected a list of 3 numbers, got 2 entries".
 class SceneError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
