@@ -6,7 +6,7 @@ add_library(vdr_experiment_lib STATIC
   src/plot.cpp
   src/sweep.cpp)
 target_include_directories(vdr_experiment_lib PUBLIC include)
-target_link_libraries(vdr_experiment_lib PUBLIC Eigen3::Eigen)
+target_link_libraries(vdr_experiment_lib PUBLIC vdr_core Eigen3::Eigen)
 
 add_executable(vdr_experiment src/main.cpp src/recorder.cpp)
 set_target_properties(vdr_experiment PROPERTIES OUTPUT_NAME vdr-experiment)

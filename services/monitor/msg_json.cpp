@@ -1,5 +1,7 @@
 #include "msg_json.hpp"
 
+#include <vdr/core/segment.hpp>
+
 #include <cmath>
 #include <sstream>
 
@@ -33,41 +35,13 @@ json j(const msg::Header& h) {
 
 json j(const msg::Condition& c) { return {{"satisfied", c.satisfied()}, {"margin", c.margin()}}; }
 
-const char* event_kind_name(msg::GraspEventKind k) {
-  switch (k) {
-    case msg::EVENT_SEGMENT_CHANGED:
-      return "EVENT_SEGMENT_CHANGED";
-    case msg::EVENT_ATTACHED:
-      return "EVENT_ATTACHED";
-    case msg::EVENT_DETACHED:
-      return "EVENT_DETACHED";
-    case msg::EVENT_OBJECT_RESTING:
-      return "EVENT_OBJECT_RESTING";
-  }
-  return "EVENT_UNKNOWN";
+std::string event_kind_name(msg::GraspEventKind k) {
+  return core::idl_name(static_cast<core::EventKind>(k));
 }
 
 }  // namespace
 
-const char* segment_name(msg::Segment s) {
-  switch (s) {
-    case msg::SEGMENT_IDLE:
-      return "SEGMENT_IDLE";
-    case msg::SEGMENT_MOVE:
-      return "SEGMENT_MOVE";
-    case msg::SEGMENT_APPROACH:
-      return "SEGMENT_APPROACH";
-    case msg::SEGMENT_GRASP:
-      return "SEGMENT_GRASP";
-    case msg::SEGMENT_TRANSLATE:
-      return "SEGMENT_TRANSLATE";
-    case msg::SEGMENT_PLACE:
-      return "SEGMENT_PLACE";
-    case msg::SEGMENT_RELEASE:
-      return "SEGMENT_RELEASE";
-  }
-  return "SEGMENT_UNKNOWN";
-}
+std::string segment_name(msg::Segment s) { return core::idl_name(static_cast<core::Segment>(s)); }
 
 json to_json(const msg::HandCommand& m) {
   json joints = json::array();

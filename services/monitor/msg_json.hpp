@@ -21,7 +21,7 @@ nlohmann::ordered_json to_json(const msg::GraspStatus& m);
 nlohmann::ordered_json to_json(const msg::GraspEvent& m);
 nlohmann::ordered_json to_json(const msg::ObjectState& m);
 
-const char* segment_name(msg::Segment s);
+std::string segment_name(msg::Segment s);
 
 // Block-style YAML of a JSON value (mappings, sequences, scalars), the
 // format of `ros2 topic echo`.

@@ -218,6 +218,15 @@ std::string resolve_mesh(const std::string& uri, const std::string& base_dir,
   return path.string();
 }
 
+// Each component > 0; "box size" names them "box size x", "box size y", "box size z".
+Eigen::Vector3d positive_vector(const urdf::Vector3& v, const std::string& what, const char* unit,
+                                const std::string& where) {
+  require_positive(v.x, what + " x", unit, where);
+  require_positive(v.y, what + " y", unit, where);
+  require_positive(v.z, what + " z", unit, where);
+  return Eigen::Vector3d(v.x, v.y, v.z);
+}
+
 Geometry convert_geometry(const urdf::Geometry* geometry, const std::string& base_dir,
                           const std::string& where) {
   if (geometry == nullptr) {
@@ -235,10 +244,7 @@ Geometry convert_geometry(const urdf::Geometry* geometry, const std::string& bas
     case urdf::Geometry::BOX: {
       const auto& box = static_cast<const urdf::Box&>(*geometry);
       out.kind = Geometry::Kind::kBox;
-      out.box_size_m = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
-      require_positive(box.dim.x, "box size x", " m", where);
-      require_positive(box.dim.y, "box size y", " m", where);
-      require_positive(box.dim.z, "box size z", " m", where);
+      out.box_size_m = positive_vector(box.dim, "box size", " m", where);
       break;
     }
     case urdf::Geometry::CYLINDER: {
@@ -253,10 +259,7 @@ Geometry convert_geometry(const urdf::Geometry* geometry, const std::string& bas
     case urdf::Geometry::MESH: {
       const auto& mesh = static_cast<const urdf::Mesh&>(*geometry);
       out.kind = Geometry::Kind::kMesh;
-      out.mesh_scale = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
-      require_positive(mesh.scale.x, "mesh scale x", "", where);
-      require_positive(mesh.scale.y, "mesh scale y", "", where);
-      require_positive(mesh.scale.z, "mesh scale z", "", where);
+      out.mesh_scale = positive_vector(mesh.scale, "mesh scale", "", where);
       out.mesh_path = resolve_mesh(mesh.filename, base_dir, where);
       break;
     }

@@ -1,5 +1,7 @@
 #include <vdr/viz/conversions.hpp>
 
+#include <vdr/core/segment.hpp>
+
 #include <array>
 
 namespace vdr::viz {
@@ -28,17 +30,15 @@ json pose_to_json(const Eigen::Isometry3d& T) {
 }
 
 std::string segment_name(msg::Segment segment) {
-  constexpr std::array<const char*, 7> kNames{"idle",      "move",  "approach", "grasp",
-                                              "translate", "place", "release"};
   const auto i = static_cast<std::uint32_t>(segment);
-  return i < kNames.size() ? kNames[i] : "invalid(" + std::to_string(i) + ")";
+  if (i >= core::kSegmentNames.size()) return "invalid(" + std::to_string(i) + ")";
+  return std::string(core::kSegmentNames(static_cast<core::Segment>(i)));
 }
 
 std::string event_kind_name(msg::GraspEventKind kind) {
-  constexpr std::array<const char*, 4> kNames{"segment_changed", "attached", "detached",
-                                              "object_resting"};
   const auto i = static_cast<std::uint32_t>(kind);
-  return i < kNames.size() ? kNames[i] : "invalid(" + std::to_string(i) + ")";
+  if (i >= core::kEventKindNames.size()) return "invalid(" + std::to_string(i) + ")";
+  return std::string(core::kEventKindNames(static_cast<core::EventKind>(i)));
 }
 
 json frame_transform(std::uint64_t stamp_ns, const std::string& parent_frame,

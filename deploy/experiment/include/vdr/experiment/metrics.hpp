@@ -4,6 +4,8 @@
 // a stable grasp, success, spurious grasp transitions. docs/experiments.md
 // defines each.
 
+#include <vdr/core/segment.hpp>
+
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -34,7 +36,7 @@ struct ContactRecord {
   double max_depth_m() const;  // deepest of them, m; 0 when none
 };
 
-enum class EventKind { kSegmentChanged, kAttached, kDetached, kObjectResting };
+using core::EventKind;
 
 struct EventRecord {
   std::uint64_t sequence{0};
