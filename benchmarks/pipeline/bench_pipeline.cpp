@@ -23,17 +23,17 @@
 #include <vdr/dds/shutdown.hpp>
 #include <vdr/dds/topics.hpp>
 #include <vdr/kinematics/forward_kinematics.hpp>
+#include <vdr/launcher/process.hpp>
 #include <vdr/model/model.hpp>
 #include <vdr/service/common.hpp>
+#include <vdr/stats/stats.hpp>
 
 #include <vdr_idl/grasp.h>
 #include <vdr_idl/hand.h>
 
 #include "kinematics/conversions.hpp"
 
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -77,68 +77,14 @@ struct Options {
 
 // ------------------------------------------------------------ processes
 
-class Child {
- public:
-  Child(const std::vector<std::string>& argv, const std::string& log_path) : log_(log_path) {
-    pid_ = fork();
-    if (pid_ < 0) throw std::runtime_error("fork failed");
-    if (pid_ == 0) {
-      const int fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int null = open("/dev/null", O_RDONLY);
-      if (fd >= 0) {
-        dup2(fd, 1);
-        dup2(fd, 2);
-      }
-      if (null >= 0) dup2(null, 0);
-      std::vector<char*> args;
-      for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-      args.push_back(nullptr);
-      execv(args[0], args.data());
-      std::fprintf(stderr, "cannot run %s: %s\n", args[0], std::strerror(errno));
-      _exit(127);
-    }
-  }
-  ~Child() {
-    if (!status_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
+using vdr::launcher::ChildProcess;
 
-  pid_t pid() const { return pid_; }
-  bool running() {
-    if (status_) return false;
-    int st = 0;
-    if (waitpid(pid_, &st, WNOHANG) == pid_) status_ = st;
-    return !status_;
-  }
-  std::optional<int> wait(std::chrono::milliseconds timeout) {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (running()) {
-      if (std::chrono::steady_clock::now() > end) return std::nullopt;
-      std::this_thread::sleep_for(5ms);
-    }
-    return WIFEXITED(*status_) ? WEXITSTATUS(*status_) : -WTERMSIG(*status_);
-  }
-  void stop() {
-    if (!running()) return;
-    kill(pid_, SIGTERM);
-    if (!wait(8s)) kill(pid_, SIGKILL), wait(2s);
-  }
-  std::string log() const {
-    std::ifstream f(log_);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-  }
-
- private:
-  pid_t pid_{-1};
-  std::optional<int> status_;
-  std::string log_;
-};
+// A program of the run, with this process's environment; argv[0] is its path.
+std::unique_ptr<ChildProcess> start(const std::vector<std::string>& argv, const std::string& log) {
+  return std::make_unique<ChildProcess>(vdr::launcher::SpawnRequest{
+      argv[0], argv, vdr::launcher::environment_entries(vdr::launcher::current_environment()),
+      log});
+}
 
 // Peak resident set (VmHWM) in MB, and user + system CPU seconds, from /proc.
 struct Usage {
@@ -169,11 +115,7 @@ Usage usage_of(pid_t pid) {
 // ------------------------------------------------------------ statistics
 
 double percentile(std::vector<double>& v, double p) {
-  if (v.empty()) return std::nan("");
-  const auto k = static_cast<std::size_t>(std::min<double>(
-      static_cast<double>(v.size() - 1), std::ceil(p * static_cast<double>(v.size())) - 1));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
+  return vdr::stats::percentile_in_place(v, p).value_or(std::nan(""));
 }
 
 // Samples as one reader saw them: sequence numbers and latencies in ms.
@@ -202,15 +144,9 @@ Figures summarise(Stream& s, std::uint64_t published) {
   std::lock_guard<std::mutex> lock(s.mutex);
   Figures f;
   f.received = s.sequences.size();
-  std::uint64_t previous = 0;
-  std::vector<std::uint64_t> sorted = s.sequences;
-  for (const auto seq : s.sequences) {
-    if (seq < previous) ++f.reordered;
-    previous = std::max(previous, seq);
-  }
-  std::sort(sorted.begin(), sorted.end());
-  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
-  f.lost = published > sorted.size() ? published - sorted.size() : 0;
+  const vdr::stats::SequenceReport sequences = vdr::stats::check_sequences(s.sequences);
+  f.reordered = sequences.counts.late;
+  f.lost = published > sequences.distinct ? published - sequences.distinct : 0;
   if (f.received > 1 && s.last_ns > s.first_ns) {
     f.rate_hz =
         static_cast<double>(f.received - 1) / (static_cast<double>(s.last_ns - s.first_ns) * 1e-9);
@@ -299,9 +235,10 @@ RunResult run_raw(const Options& o, const std::string& qos_name, double rate,
   const auto n = static_cast<std::uint64_t>(std::llround(rate * o.duration_s));
   const std::string log =
       o.work_dir + "/raw-" + qos_name + "-" + std::to_string(int(rate)) + ".log";
-  Child sink({(bin_dir() / "bench_pipeline").string(), "--role", "raw-sink", "--classes", qos_name,
-              "--domain", std::to_string(o.domain), "--expect", std::to_string(n)},
-             log);
+  const auto sink =
+      start({(bin_dir() / "bench_pipeline").string(), "--role", "raw-sink", "--classes", qos_name,
+             "--domain", std::to_string(o.domain), "--expect", std::to_string(n)},
+            log);
   vdr::dds::Participant p(config(o, "bench-raw-source"));
   vdr::dds::Writer<vdr::msg::HandState> writer(p, "bench/HandState", qos);
   if (!writer.wait_for_readers(1, 20s)) {
@@ -321,11 +258,11 @@ RunResult run_raw(const Options& o, const std::string& qos_name, double rate,
   }
   writer.wait_for_acknowledgments(5s);
   std::this_thread::sleep_for(300ms);
-  const Usage u = usage_of(sink.pid());
+  const Usage u = usage_of(sink->pid());
   r.hwm_mb["raw reader"] = u.hwm_mb;
-  kill(sink.pid(), SIGTERM);
-  sink.wait(10s);
-  const std::string text = sink.log();
+  sink->signal(SIGTERM);
+  sink->wait_for(10s);
+  const std::string text = sink->log();
   const auto brace = text.rfind('{');
   if (brace == std::string::npos) {
     r.note = "no figures from the raw reader: " + text.substr(0, 200);
@@ -370,7 +307,7 @@ RunResult run_pipeline(const Options& o, const std::string& mode, const std::str
   const std::string tag = mode + "-" + qos_name + "-" + std::to_string(int(rate));
   const std::vector<std::string> stages{"grasp", "force", "collision", "kinematics"};
   const std::string domain = std::to_string(o.domain);
-  std::vector<std::unique_ptr<Child>> children;
+  std::vector<std::unique_ptr<ChildProcess>> children;
   std::vector<std::string> names;
   if (mode == "composed") {
     std::vector<std::string> argv{(bin_dir() / "vdr-compose").string()};
@@ -381,7 +318,7 @@ RunResult run_pipeline(const Options& o, const std::string& mode, const std::str
       argv.push_back("--domain");
       argv.push_back(domain);
     }
-    children.push_back(std::make_unique<Child>(argv, o.work_dir + "/" + tag + "-stages.log"));
+    children.push_back(start(argv, o.work_dir + "/" + tag + "-stages.log"));
     names.push_back("stages (composed)");
   } else {
     for (const auto& s : stages) {
@@ -389,7 +326,7 @@ RunResult run_pipeline(const Options& o, const std::string& mode, const std::str
       for (auto& a : stage_args(s, qos_name)) argv.push_back(a);
       argv.push_back("--domain");
       argv.push_back(domain);
-      children.push_back(std::make_unique<Child>(argv, o.work_dir + "/" + tag + "-" + s + ".log"));
+      children.push_back(start(argv, o.work_dir + "/" + tag + "-" + s + ".log"));
       names.push_back(s);
     }
   }
@@ -428,17 +365,18 @@ RunResult run_pipeline(const Options& o, const std::string& mode, const std::str
   scale << o.duration_s / kScenarioSeconds;
   std::ostringstream rate_text;
   rate_text << rate;
-  Child glove({(bin_dir() / "vdr-glove").string(), "--source", "scenario", "--scenario",
-               VDR_SOURCE_DIR "/deploy/glove/scenario_cylinder.yaml", "--rate", rate_text.str(),
-               "--time-scale", scale.str(), "--qos", qos_name, "--wait-readers", "2",
-               "--wait-timeout", "30", "--report-period", "0", "--domain", domain},
-              o.work_dir + "/" + tag + "-glove.log");
+  const auto glove =
+      start({(bin_dir() / "vdr-glove").string(), "--source", "scenario", "--scenario",
+             VDR_SOURCE_DIR "/deploy/glove/scenario_cylinder.yaml", "--rate", rate_text.str(),
+             "--time-scale", scale.str(), "--qos", qos_name, "--wait-readers", "2",
+             "--wait-timeout", "30", "--report-period", "0", "--domain", domain},
+            o.work_dir + "/" + tag + "-glove.log");
 
   const auto glove_end =
-      glove.wait(std::chrono::milliseconds(static_cast<long>((o.duration_s + 60.0) * 1000.0)));
+      glove->wait_for(std::chrono::milliseconds(static_cast<long>((o.duration_s + 60.0) * 1000.0)));
   const std::regex summary("summary: published=([0-9]+) skipped_ticks=([0-9]+)");
   std::smatch m;
-  const std::string glove_log = glove.log();
+  const std::string glove_log = glove->log();
   if (!glove_end || !std::regex_search(glove_log, m, summary)) {
     r.note = "the glove did not finish: " + glove_log.substr(0, 300);
     return r;
@@ -469,7 +407,7 @@ RunResult run_pipeline(const Options& o, const std::string& mode, const std::str
     r.hwm_mb[names[i]] = u.hwm_mb;
     cpu_s += u.cpu_s;
   }
-  for (auto& c : children) c->stop();
+  for (auto& c : children) c->stop(8s);
   r.figures = summarise(s, r.published);
   r.cpu_ms_per_sample = cpu_s * 1e3 / static_cast<double>(std::max<std::uint64_t>(1, r.published));
   if (skipped > 0) r.note = std::to_string(skipped) + " glove ticks skipped (late)";

@@ -1,12 +1,14 @@
 # The space-link experiment (docs/experiments.md). vdr_experiment_lib: the figures of a run, the
-# sweep's plan, summary, CSV files and plots, without DDS (unit-tested in tests/unit/experiment);
+# sweep's plan, summary, CSV files and plots, the topologies and each run's vdr-launch command,
+# without DDS or processes (unit-tested in tests/unit/experiment);
 # vdr-experiment: the program that runs the deployments with vdr-launch and records them.
 add_library(vdr_experiment_lib STATIC
   src/metrics.cpp
-  src/plot.cpp
-  src/sweep.cpp)
+  src/sweep.cpp
+  src/topology.cpp)
 target_include_directories(vdr_experiment_lib PUBLIC include)
-target_link_libraries(vdr_experiment_lib PUBLIC Eigen3::Eigen)
+target_link_libraries(vdr_experiment_lib PUBLIC vdr_stats vdr_launcher vdr_glove Eigen3::Eigen
+                      PRIVATE vdr_plot)
 
 add_executable(vdr_experiment src/main.cpp src/recorder.cpp)
 set_target_properties(vdr_experiment PROPERTIES OUTPUT_NAME vdr-experiment)

@@ -1,3 +1,3 @@
-add_executable(svc_monitor main.cpp verbs.cpp msg_json.cpp)
+add_executable(svc_monitor main.cpp verbs.cpp yaml.cpp)
 set_target_properties(svc_monitor PROPERTIES OUTPUT_NAME vdr-monitor)
-target_link_libraries(svc_monitor PRIVATE vdr_service nlohmann_json::nlohmann_json)
+target_link_libraries(svc_monitor PRIVATE vdr_service vdr_stats vdr_msg_json nlohmann_json::nlohmann_json)

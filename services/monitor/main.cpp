@@ -9,7 +9,9 @@
 
 #include <vdr/dds/shutdown.hpp>
 #include <vdr/dds/topics.hpp>
+#include <vdr/msg_json/msg_json.hpp>
 #include <vdr/service/common.hpp>
+#include <vdr/stats/stats.hpp>
 
 #include <vdr_idl/contact.h>
 #include <vdr_idl/force.h>
@@ -31,25 +33,19 @@
 
 namespace {
 constexpr const char* kProgram = "vdr-monitor";
-constexpr std::array<const char*, 7> kSegmentNames{"idle",      "move",  "approach", "grasp",
-                                                   "translate", "place", "release"};
 
 // Statistics of one topic. Guarded by Monitor::mutex_.
 struct TopicStats {
   std::uint64_t samples{0};
   std::uint64_t samples_at_last_report{0};
-  std::uint64_t gaps{0};                               // missing sequence numbers, per source
-  std::uint64_t reordered{0};                          // a sequence number below the previous one
-  std::map<std::string, std::uint64_t> last_sequence;  // per source_id
-  std::vector<double> e2e_ms;                          // glove sample -> reception here
-  std::vector<double> hop_ms;                          // previous stage -> this stage's publish
+  std::map<std::string, vdr::stats::SequenceTracker> sequences;  // per source_id
+  std::vector<double> e2e_ms;                                    // glove sample -> reception here
+  std::vector<double> hop_ms;  // previous stage -> this stage's publish
 };
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5);
-  return v[std::min(i, v.size() - 1)];
+// 0 before any sample, for the table and the JSON.
+double percentile(const std::vector<double>& v, double p) {
+  return vdr::stats::percentile(v, p).value_or(0.0);
 }
 
 std::uint64_t previous_stage(const vdr::msg::StageStamps& s, int stage) {
@@ -68,18 +64,7 @@ class Monitor {
     std::lock_guard<std::mutex> lock(mutex_);
     auto& t = topics_[topic];
     ++t.samples;
-    auto [it, fresh] = t.last_sequence.try_emplace(source_id, h.sequence_number());
-    // Events carry the sequence number of the sample that caused them: they
-    // are sparse by nature, so only their order is checked.
-    const bool sparse = topic == vdr::dds::topics::kGraspEvent;
-    if (!fresh && sparse) {
-      if (h.sequence_number() < it->second) ++t.reordered;
-      it->second = std::max(it->second, h.sequence_number());
-    } else if (!fresh) {
-      if (h.sequence_number() > it->second + 1) t.gaps += h.sequence_number() - it->second - 1;
-      if (h.sequence_number() <= it->second) ++t.reordered;
-      it->second = std::max(it->second, h.sequence_number());
-    }
+    t.sequences[source_id].add(h.sequence_number());
     if (h.source_stamp_ns() != 0 && t.e2e_ms.size() < kMaxLatencySamples) {
       t.e2e_ms.push_back(static_cast<double>(info.reception_stamp_ns -
                                              static_cast<std::int64_t>(h.source_stamp_ns())) *
@@ -129,9 +114,10 @@ class Monitor {
       if (topics_.empty()) line << "no samples yet";
       return line.str();
     }
-    const auto seg = static_cast<std::size_t>(segment_);
     line << "segment " << std::setw(9) << std::left
-         << (seg < kSegmentNames.size() ? kSegmentNames[seg] : "-") << std::right;
+         << vdr::msg_json::segment_name(static_cast<vdr::msg::Segment>(segment_),
+                                        vdr::msg_json::EnumStyle::kShortName)
+         << std::right;
     for (const char* topic : {vdr::dds::topics::kHandCommand, vdr::dds::topics::kHandState}) {
       line << " | " << std::string(topic).substr(4) << " " << std::setw(4) << rate(topics_[topic])
            << " Hz";
@@ -163,9 +149,19 @@ class Monitor {
     nlohmann::json j = nlohmann::json::object();
     for (const auto& [topic, t] : topics_) {
       if (t.samples == 0) continue;
+      // Events carry the sequence number of the sample that caused them:
+      // they are sparse by nature, so only their order is checked. Elsewhere
+      // a repeated number is out of order too.
+      const bool sparse = topic == vdr::dds::topics::kGraspEvent;
+      std::uint64_t gaps = 0, reordered = 0;
+      for (const auto& [source, tracker] : t.sequences) {
+        const auto& c = tracker.counts();
+        gaps += sparse ? 0 : c.gaps;
+        reordered += c.late + (sparse ? 0 : c.repeated);
+      }
       j[topic] = {{"samples", t.samples},
-                  {"sequence_gaps", t.gaps},
-                  {"reordered", t.reordered},
+                  {"sequence_gaps", gaps},
+                  {"reordered", reordered},
                   {"e2e_latency_ms",
                    {{"p50", percentile(t.e2e_ms, 0.5)},
                     {"p99", percentile(t.e2e_ms, 0.99)},
@@ -287,7 +283,7 @@ void run_stats(const vdr::dds::ParticipantConfig& config, const StatsOptions& op
                        s.header().stages().grasp_ns(), 4, i);
         std::ostringstream g;
         g << std::fixed << std::setprecision(2) << "grasp "
-          << kSegmentNames[static_cast<std::size_t>(s.segment()) % 7]
+          << msg_json::segment_name(s.segment(), msg_json::EnumStyle::kShortName)
           << (s.attached() ? " attached to " + s.parent_frame().to_string() : "") << " (a) "
           << (s.coplanar_axis().satisfied() ? "ok " : "no ") << s.coplanar_axis().margin()
           << " (b) " << (s.force_balance().satisfied() ? "ok " : "no ")

@@ -1,10 +1,12 @@
 #include "verbs.hpp"
 
-#include "msg_json.hpp"
+#include "yaml.hpp"
 
 #include <vdr/dds/discovery.hpp>
 #include <vdr/dds/shutdown.hpp>
 #include <vdr/dds/topics.hpp>
+#include <vdr/msg_json/msg_json.hpp>
+#include <vdr/stats/stats.hpp>
 
 #include <algorithm>
 #include <array>
@@ -321,7 +323,7 @@ int run_echo(const dds::ParticipantConfig& config, const std::string& topic,
       if constexpr (std::is_same_v<T, msg::ObjectState>) {
         if (!options.object_id.empty() && s.object_id().to_string() != options.object_id) return;
       }
-      const json j = to_json(s);
+      const json j = msg_json::to_json(s);
       std::lock_guard<std::mutex> lock(mutex);
       if (limit > 0 && printed >= limit) return;
       if (options.yaml) {
@@ -357,28 +359,14 @@ struct Observation {
   std::vector<std::pair<std::string, std::int64_t>> hops;  // consecutive stage stamps
 };
 
-struct Summary {
-  double mean{0}, min{0}, max{0}, std_dev{0};
-  std::size_t n{0};
-};
-
-Summary summarize(const std::vector<double>& v) {
-  Summary s;
-  s.n = v.size();
-  if (v.empty()) return s;
-  s.min = *std::min_element(v.begin(), v.end());
-  s.max = *std::max_element(v.begin(), v.end());
-  double sum = 0;
-  for (double x : v) sum += x;
-  s.mean = sum / static_cast<double>(v.size());
-  double sq = 0;
-  for (double x : v) sq += (x - s.mean) * (x - s.mean);
-  s.std_dev = std::sqrt(sq / static_cast<double>(v.size()));
-  return s;
+// An empty window reads as zeros, as before any sample.
+vdr::stats::Summary summarize(const std::vector<double>& v) {
+  if (v.empty()) return {};
+  return vdr::stats::summarize(v);
 }
 
-json summary_json(const Summary& s) {
-  return {{"mean", s.mean}, {"min", s.min}, {"max", s.max}, {"std_dev", s.std_dev}, {"n", s.n}};
+json summary_json(const vdr::stats::Summary& s) {
+  return {{"mean", s.mean}, {"min", s.min}, {"max", s.max}, {"std_dev", s.std_dev}, {"n", s.count}};
 }
 
 // A report of the window, or nullopt while it holds too few samples.
@@ -394,7 +382,7 @@ std::optional<json> report(const std::string& verb, const std::string& topic,
       for (std::size_t i = 1; i < w.size(); ++i) {
         periods.push_back(static_cast<double>(w[i].arrival_ns - w[i - 1].arrival_ns) * 1e-9);
       }
-      const Summary p = summarize(periods);
+      const vdr::stats::Summary p = summarize(periods);
       j["rate_hz"] = 1.0 / p.mean;
       j["period_s"] = summary_json(p);
     } else {

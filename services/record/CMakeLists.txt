@@ -12,7 +12,7 @@ configure_file(src/idl_texts.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/idl_texts.cpp @O
 
 add_library(vdr_recording STATIC src/recording.cpp ${CMAKE_CURRENT_BINARY_DIR}/idl_texts.cpp)
 target_include_directories(vdr_recording PUBLIC include)
-target_link_libraries(vdr_recording PUBLIC vdr_dds vdr_mcap)
+target_link_libraries(vdr_recording PUBLIC vdr_dds vdr_mcap vdr_service)
 
 add_executable(svc_record record_main.cpp)
 set_target_properties(svc_record PROPERTIES OUTPUT_NAME vdr-record)

@@ -106,9 +106,7 @@ int main(int argc, char** argv) {
   double progress_s = 1.0;
   std::string compression = "zstd";
   std::size_t chunk_size = 1 << 20;
-  std::optional<int> domain;
-  std::string qos_file;
-  std::string stream_qos = "stream";
+  service::DdsOptions dds_options;
   app.add_option("-o,--out", out_path, "MCAP file to write (created or truncated)")->required();
   app.add_option("--topics", topics_list,
                  "Comma-separated topics to record, e.g. vdr/HandState,GraspEvent (default: all "
@@ -116,16 +114,10 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration_s, "Stop after this many seconds (0: until a signal)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  app.add_option("--domain", domain, "DDS domain id, 0..232 (default: $VDR_DOMAIN, else 0)")
-      ->check(CLI::Range(0, 232));
-  app.add_option("--qos-file", qos_file,
-                 "Fast DDS XML profiles (default: $VDR_QOS_FILE, $FASTRTPS_DEFAULT_PROFILES_FILE, "
-                 "else deploy/qos/vdr_profiles.xml)");
-  app.add_option("--qos", stream_qos,
-                 "QoS class of the stream topics' writers to record: stream or lockstep (the "
-                 "services' --qos); events and object state always use their own classes")
-      ->check(CLI::IsMember({"stream", "lockstep"}))
-      ->capture_default_str();
+  record::add_dds_options(
+      app, dds_options,
+      "QoS class of the stream topics' writers to record: stream or lockstep (the "
+      "services' --qos); events and object state always use their own classes");
   app.add_option("--compression", compression, "Chunk compression")
       ->check(CLI::IsMember({"zstd", "none"}))
       ->capture_default_str();
@@ -144,7 +136,7 @@ int main(int argc, char** argv) {
     std::cerr << kProgram << ": --topics: " << e.what() << "\n";
     return 2;
   }
-  const dds::QosClass stream_class = *dds::qos_class_from_string(stream_qos);
+  const dds::QosClass stream_class = dds_options.stream_class();
 
   dds::install_shutdown_handlers();
   Recorder recorder;
@@ -158,8 +150,8 @@ int main(int argc, char** argv) {
     recorder.writer = &writer;
 
     dds::ParticipantConfig config;
-    config.domain_id = domain;
-    config.profiles_file = qos_file;
+    config.domain_id = dds_options.domain_id;
+    config.profiles_file = dds_options.profiles_file;
     config.name = std::string(kProgram);
     dds::Participant participant(config);
 

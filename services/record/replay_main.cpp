@@ -52,9 +52,7 @@ int main(int argc, char** argv) {
   double wait_timeout_s = 30.0;
   double progress_s = 1.0;
   bool list = false;
-  std::optional<int> domain;
-  std::string qos_file;
-  std::string stream_qos = "stream";
+  service::DdsOptions dds_options;
   app.add_option("file", file, "MCAP file written by vdr-record")->required();
   app.add_option("--rate", rate,
                  "Pace relative to the recording: 2 = twice as fast, 0.5 = half; 0 = as fast as "
@@ -63,16 +61,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--topics", topics_list,
                  "Comma-separated topics to publish (default: every topic of the recording)");
-  app.add_option("--domain", domain, "DDS domain id, 0..232 (default: $VDR_DOMAIN, else 0)")
-      ->check(CLI::Range(0, 232));
-  app.add_option("--qos-file", qos_file,
-                 "Fast DDS XML profiles (default: $VDR_QOS_FILE, $FASTRTPS_DEFAULT_PROFILES_FILE, "
-                 "else deploy/qos/vdr_profiles.xml)");
-  app.add_option("--qos", stream_qos,
-                 "QoS class of the stream topics' writers: stream or lockstep (as the services' "
-                 "--qos); events and object state always use their own classes")
-      ->check(CLI::IsMember({"stream", "lockstep"}))
-      ->capture_default_str();
+  record::add_dds_options(
+      app, dds_options,
+      "QoS class of the stream topics' writers: stream or lockstep (as the services' "
+      "--qos); events and object state always use their own classes");
   app.add_option("--wait-readers", wait_readers,
                  "Before publishing, wait until every writer has matched this many readers")
       ->check(CLI::Range(0, 1000))
@@ -85,7 +77,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--list", list, "Print the recording's topics and counts, publish nothing");
   if (const int code = service::parse_command_line(app, argc, argv); code >= 0) return code;
-  const dds::QosClass stream_class = *dds::qos_class_from_string(stream_qos);
+  const dds::QosClass stream_class = dds_options.stream_class();
 
   dds::install_shutdown_handlers();
   try {
@@ -177,8 +169,8 @@ int main(int argc, char** argv) {
     }
 
     dds::ParticipantConfig config;
-    config.domain_id = domain;
-    config.profiles_file = qos_file;
+    config.domain_id = dds_options.domain_id;
+    config.profiles_file = dds_options.profiles_file;
     config.name = std::string(kProgram);
     participant = std::make_unique<dds::Participant>(config);
     for (auto& [id, t] : tracks) {

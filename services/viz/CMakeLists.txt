@@ -15,7 +15,7 @@ add_library(vdr_viz STATIC
 target_include_directories(vdr_viz PUBLIC include)
 target_link_libraries(vdr_viz
   PUBLIC vdr_idl vdr_dds vdr_model vdr_scene nlohmann_json::nlohmann_json Eigen3::Eigen
-  PRIVATE Boost::headers Threads::Threads)
+  PRIVATE vdr_msg_json vdr_stats Boost::headers Threads::Threads)
 
 add_executable(svc_viz main.cpp)
 set_target_properties(svc_viz PROPERTIES OUTPUT_NAME vdr-viz)

@@ -44,6 +44,22 @@ Channel parse_channel(Decoder& d) {
   return c;
 }
 
+// A Schema or Channel record into the tables; false for any other record.
+bool add_definition(std::uint8_t op, Decoder& r, std::map<std::uint16_t, Schema>& schemas,
+                    std::map<std::uint16_t, Channel>& channels) {
+  if (op == detail::kSchema) {
+    Schema s = parse_schema(r);
+    schemas[s.id] = s;
+    return true;
+  }
+  if (op == detail::kChannel) {
+    Channel c = parse_channel(r);
+    channels[c.id] = c;
+    return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 Reader::Reader(const std::string& path) : path_(path) {
@@ -114,13 +130,8 @@ Reader::Reader(const std::string& path) : path_(path) {
     const auto op = d.uint<std::uint8_t>();
     const auto len = d.uint<std::uint64_t>();
     Decoder r(d.take(len), static_cast<std::size_t>(len), at(path, offset));
-    if (op == detail::kSchema) {
-      Schema s = parse_schema(r);
-      schemas_[s.id] = s;
-    } else if (op == detail::kChannel) {
-      Channel c = parse_channel(r);
-      channels_[c.id] = c;
-    } else if (op == detail::kStatistics) {
+    if (add_definition(op, r, schemas_, channels_)) continue;
+    if (op == detail::kStatistics) {
       Statistics s;
       s.message_count = r.uint<std::uint64_t>();
       s.schema_count = r.uint<std::uint16_t>();
@@ -156,13 +167,8 @@ void Reader::messages(const std::function<bool(const MessageView&)>& on_message)
 
   // Records of one chunk's uncompressed data, or of the data section.
   auto handle = [&](std::uint8_t op, Decoder& r, std::uint64_t where) -> bool {
-    if (op == detail::kSchema) {
-      Schema s = parse_schema(r);
-      schemas_[s.id] = s;
-    } else if (op == detail::kChannel) {
-      Channel c = parse_channel(r);
-      channels_[c.id] = c;
-    } else if (op == detail::kMessage) {
+    if (add_definition(op, r, schemas_, channels_)) return true;
+    if (op == detail::kMessage) {
       MessageView m;
       m.channel_id = r.uint<std::uint16_t>();
       m.sequence = r.uint<std::uint32_t>();

@@ -10,17 +10,14 @@
 #include <vdr/dds/shutdown.hpp>
 #include <vdr/experiment/metrics.hpp>
 #include <vdr/experiment/sweep.hpp>
-#include <vdr/glove/error.hpp>
-#include <vdr/glove/operator_source.hpp>
+#include <vdr/experiment/topology.hpp>
 #include <vdr/launcher/deployment.hpp>
+#include <vdr/launcher/process.hpp>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -33,8 +30,6 @@
 #include <optional>
 #include <sstream>
 #include <thread>
-
-extern char** environ;
 
 namespace {
 
@@ -58,32 +53,6 @@ struct Options {
   double timeout_s{240.0};
 };
 
-// What a topology's deployment says about the experiment.
-struct Topology {
-  std::string name;              // as given on the command line
-  fs::path file;                 // the deployment
-  std::string recorder_segment;  // the grasp service's
-  fs::path operator_file;        // the glove's --operator
-  glove::OperatorConfig op;
-  experiment::RunTask task;
-};
-
-fs::path self_executable() {
-  std::error_code ec;
-  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? fs::path(kProgram) : p;
-}
-
-std::map<std::string, std::string> environment_map() {
-  std::map<std::string, std::string> env;
-  for (char** e = environ; *e != nullptr; ++e) {
-    const std::string entry(*e);
-    const auto eq = entry.find('=');
-    if (eq != std::string::npos) env[entry.substr(0, eq)] = entry.substr(eq + 1);
-  }
-  return env;
-}
-
 std::string read_text(const fs::path& path) {
   std::ifstream in(path);
   std::ostringstream s;
@@ -91,132 +60,9 @@ std::string read_text(const fs::path& path) {
   return s.str();
 }
 
-// Resolves a topology (a name in <deploy>/deployments/ or a .yaml path) and
-// checks that it is an operator experiment: a vdr-glove with --source
-// operator --operator FILE, and a vdr-grasp with a segment.
-Topology load_topology(const std::string& name, const Options& o, const fs::path& bin_dir) {
-  Topology t;
-  t.name = name;
-  const bool is_path = name.find('/') != std::string::npos ||
-                       (name.size() > 5 && name.compare(name.size() - 5, 5, ".yaml") == 0);
-  t.file = is_path ? fs::absolute(name) : fs::path(o.deploy_dir) / "deployments" / (name + ".yaml");
-  if (!fs::is_regular_file(t.file)) {
-    throw experiment::OptionError("--topologies: no deployment '" + name + "' (" + t.file.string() +
-                                  " does not exist)");
-  }
-  const launcher::DeploymentSpec spec = launcher::parse_deployment_file(t.file);
-  launcher::LaunchSettings settings;
-  settings.bin_dir = bin_dir;
-  settings.deploy_dir = fs::absolute(o.deploy_dir);
-  settings.models_dir =
-      o.models_dir.empty() ? settings.deploy_dir / "models" : fs::absolute(o.models_dir);
-  settings.run_dir = fs::absolute(o.out) / "runs" / "check";
-  settings.environment = environment_map();
-  // A marker in place of the run's link: every service must get it unchanged.
-  const std::string link_marker = "custom:delay=0.123456789";
-  settings.environment["VDR_LINK"] = link_marker;
-  const launcher::DeploymentPlan plan = launcher::plan_deployment(spec, settings);
-  const launcher::ServicePlan* glove = nullptr;
-  const launcher::ServicePlan* grasp = nullptr;
-  for (const auto& s : plan.services) {
-    const std::string program = s.executable.filename().string();
-    if (program == "vdr-glove") glove = &s;
-    if (program == "vdr-grasp") grasp = &s;
-  }
-  const std::string where = t.file.string() + ": ";
-  for (const auto& s : plan.services) {
-    if (std::find(s.environment.begin(), s.environment.end(), "VDR_LINK=" + link_marker) ==
-        s.environment.end()) {
-      throw experiment::OptionError(where + "service " + s.name +
-                                    " gets its VDR_LINK from the deployment; the experiment sets "
-                                    "the link of each run (remove the deployment's link)");
-    }
-  }
-  if (!glove || !grasp) throw experiment::OptionError(where + "needs a vdr-glove and a vdr-grasp");
-  if (!glove->exit_ends_deployment) {
-    throw experiment::OptionError(where + "service " + glove->name +
-                                  " must end the deployment (exit_ends_deployment: true)");
-  }
-  if (!grasp->segment) {
-    throw experiment::OptionError(where + "service " + grasp->name + " has no segment");
-  }
-  t.recorder_segment = std::string(launcher::to_string(*grasp->segment));
-  for (std::size_t i = 0; i + 1 < glove->argv.size(); ++i) {
-    if (glove->argv[i] == "--operator") t.operator_file = glove->argv[i + 1];
-  }
-  const bool operator_source =
-      std::find(glove->argv.begin(), glove->argv.end(), "operator") != glove->argv.end();
-  if (t.operator_file.empty() || !operator_source) {
-    throw experiment::OptionError(where + "service " + glove->name +
-                                  " is not the operator model (--source operator --operator FILE)");
-  }
-  t.op = glove::OperatorConfig::from_yaml_file(t.operator_file.string());
-  t.task.target_force_n = t.op.target_force_n;
-  t.task.commanded_displacement_m = t.op.carry.offset_m;
-  return t;
-}
-
-// A child process (vdr-launch) with its output in a file.
-class Child {
- public:
-  Child(const std::vector<std::string>& argv, const std::vector<std::string>& env,
-        const fs::path& log) {
-    std::vector<char*> args, envp;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    for (const auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
-    envp.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-    const int rc = posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), envp.data());
-    posix_spawn_file_actions_destroy(&actions);
-    if (rc != 0) {
-      throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));
-    }
-  }
-  ~Child() {
-    if (!status_) {
-      kill(pid_, SIGKILL);
-      wait_until(Clock::now() + std::chrono::seconds(5));
-    }
-  }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-
-  bool running() {
-    poll();
-    return !status_;
-  }
-  // The exit status once it has ended (-1: killed by a signal).
-  std::optional<int> wait_until(Clock::time_point deadline) {
-    while (!poll() && Clock::now() < deadline) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    return status_;
-  }
-  void signal(int sig) {
-    if (!status_) kill(pid_, sig);
-  }
-
- private:
-  bool poll() {
-    if (status_) return true;
-    int status = 0;
-    const pid_t r = waitpid(pid_, &status, WNOHANG);
-    if (r == pid_) status_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return status_.has_value();
-  }
-  pid_t pid_{-1};
-  std::optional<int> status_;
-};
-
 // The HandCommand latency in the space segment: the recorder's own when it
 // is there, else the robot monitor's (robot.json in the run directory).
-double uplink_latency_s(experiment::Recorder& recorder, const Topology& t,
+double uplink_latency_s(experiment::Recorder& recorder, const experiment::Topology& t,
                         const fs::path& run_dir) {
   if (t.recorder_segment == "space") return recorder.median_command_latency_s();
   const fs::path json = run_dir / "robot.json";
@@ -229,8 +75,12 @@ double uplink_latency_s(experiment::Recorder& recorder, const Topology& t,
   }
 }
 
-experiment::RunResult run_one(const experiment::PlannedRun& run, const Topology& t,
-                              const Options& o, const fs::path& launch, const fs::path& bin_dir) {
+experiment::Folders folders_of(const Options& o, const fs::path& bin_dir) {
+  return {o.deploy_dir, o.models_dir, bin_dir, o.out};
+}
+
+experiment::RunResult run_one(const experiment::PlannedRun& run, const experiment::Topology& t,
+                              const Options& o, const fs::path& bin_dir) {
   experiment::RunResult result;
   result.run = run;
   result.operator_outcome = "unknown";
@@ -248,33 +98,17 @@ experiment::RunResult run_one(const experiment::PlannedRun& run, const Topology&
   rc.fingertip_links = t.op.fingertip_links;
   experiment::Recorder recorder(rc);
 
-  std::vector<std::string> env;
-  for (const auto& [k, v] : environment_map()) {
-    if (k != "VDR_LINK" && k != "VDR_SEGMENT") env.push_back(k + "=" + v);
-  }
-  env.push_back("VDR_LINK=" + link);
-  std::ostringstream timeout;
-  timeout << o.timeout_s;
-  std::vector<std::string> argv{launch.string(),
-                                "run",
-                                t.file.string(),
-                                "--domain",
-                                std::to_string(run.domain),
-                                "--run-dir",
-                                run_dir.string(),
-                                "--bin-dir",
-                                bin_dir.string(),
-                                "--deploy-dir",
-                                fs::absolute(o.deploy_dir).string(),
-                                "--timeout",
-                                timeout.str(),
-                                "--quiet"};
-  if (!o.models_dir.empty()) {
-    argv.push_back("--models-dir");
-    argv.push_back(fs::absolute(o.models_dir).string());
-  }
   const auto started = Clock::now();
-  Child launcher(argv, env, run_dir / "launcher.log");
+  launcher::ChildProcess launcher(experiment::launch_request(
+      run, t, folders_of(o, bin_dir), o.timeout_s, launcher::current_environment()));
+  // vdr-launch's exit status once it has ended by `deadline`.
+  const auto wait_until = [&](Clock::time_point deadline) -> std::optional<int> {
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    const auto status = launcher.wait_for(std::max(left, std::chrono::milliseconds(0)));
+    if (!status) return std::nullopt;
+    return launcher::exit_code(*status);
+  };
   // The launcher's --timeout ends the deployment; this deadline is the
   // backstop should the launcher itself hang.
   const auto deadline = started + std::chrono::duration_cast<Clock::duration>(
@@ -290,16 +124,16 @@ experiment::RunResult run_one(const experiment::PlannedRun& run, const Topology&
   }
   std::optional<int> status;
   while (!status && Clock::now() < deadline) {
-    status = launcher.wait_until(std::min(deadline, Clock::now() + std::chrono::milliseconds(200)));
+    status = wait_until(std::min(deadline, Clock::now() + std::chrono::milliseconds(200)));
     if (!status && dds::shutdown_requested()) {
       launcher.signal(SIGTERM);
-      status = launcher.wait_until(Clock::now() + std::chrono::seconds(20));
+      status = wait_until(Clock::now() + std::chrono::seconds(20));
       break;
     }
   }
   if (!status) {
     launcher.signal(SIGTERM);
-    status = launcher.wait_until(Clock::now() + std::chrono::seconds(20));
+    status = wait_until(Clock::now() + std::chrono::seconds(20));
     result.note += std::string(result.note.empty() ? "" : "; ") + "vdr-launch did not end";
   }
   result.wall_s = std::chrono::duration<double>(Clock::now() - started).count();
@@ -383,17 +217,20 @@ int main(int argc, char** argv) {
 
   dds::install_shutdown_handlers();
   std::vector<experiment::PlannedRun> runs;
-  std::map<std::string, Topology> topologies;
-  fs::path bin_dir, launch;
+  std::map<std::string, experiment::Topology> topologies;
+  fs::path bin_dir;
   try {
     const auto delays = experiment::parse_delays(o.delays, "--delays");
     const auto names = experiment::parse_names(o.topologies, "--topologies");
-    bin_dir = o.bin_dir.empty() ? self_executable().parent_path() : fs::absolute(o.bin_dir);
-    launch = bin_dir / "vdr-launch";
-    if (access(launch.c_str(), X_OK) != 0) {
+    bin_dir =
+        o.bin_dir.empty() ? launcher::self_executable().parent_path() : fs::absolute(o.bin_dir);
+    if (access((bin_dir / "vdr-launch").c_str(), X_OK) != 0) {
       throw experiment::OptionError("--bin-dir: no executable vdr-launch in " + bin_dir.string());
     }
-    for (const auto& n : names) topologies.emplace(n, load_topology(n, o, bin_dir));
+    for (const auto& n : names) {
+      topologies.emplace(
+          n, experiment::load_topology(n, folders_of(o, bin_dir), launcher::current_environment()));
+    }
     runs = experiment::plan_runs(names, delays, o.repeats, o.jitter_s, o.loss, o.domain_base);
     for (const auto& r : runs) dds::parse_link_config(experiment::link_string(r));
     fs::create_directories(o.out);
@@ -411,7 +248,7 @@ int main(int argc, char** argv) {
     if (dds::shutdown_requested()) break;
     experiment::RunResult r;
     try {
-      r = run_one(run, topologies.at(run.topology), o, launch, bin_dir);
+      r = run_one(run, topologies.at(run.topology), o, bin_dir);
     } catch (const std::exception& e) {
       r.run = run;
       r.operator_outcome = "unknown";

@@ -1,6 +1,7 @@
 #include "recorder.hpp"
 
 #include <vdr/dds/topics.hpp>
+#include <vdr/stats/stats.hpp>
 
 #include <vdr_idl/contact.h>
 #include <vdr_idl/force.h>
@@ -178,11 +179,7 @@ std::size_t Recorder::statuses() const {
 
 double Recorder::median_command_latency_s() {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (command_latency_s_.empty()) return std::numeric_limits<double>::quiet_NaN();
-  auto mid =
-      command_latency_s_.begin() + static_cast<std::ptrdiff_t>(command_latency_s_.size() / 2);
-  std::nth_element(command_latency_s_.begin(), mid, command_latency_s_.end());
-  return *mid;
+  return stats::median(command_latency_s_).value_or(std::numeric_limits<double>::quiet_NaN());
 }
 
 }  // namespace vdr::experiment

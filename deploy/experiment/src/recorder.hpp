@@ -4,7 +4,7 @@
 // undelayed, and the reduction of each sample to the plain records of
 // metrics.hpp. Private to vdr-experiment.
 
-#include <vdr/dds/dds.hpp>
+#include <vdr/dds/dds.hpp>  // also declares the vdr::msg types
 #include <vdr/experiment/metrics.hpp>
 
 #include <chrono>
@@ -13,15 +13,6 @@
 #include <mutex>
 #include <string>
 #include <vector>
-
-namespace vdr::msg {
-class HandCommand;
-class ContactSet;
-class ContactForces;
-class GraspStatus;
-class GraspEvent;
-class ObjectState;
-}  // namespace vdr::msg
 
 namespace vdr::experiment {
 

@@ -1,6 +1,6 @@
 #include <vdr/experiment/sweep.hpp>
 
-#include <vdr/experiment/plot.hpp>
+#include <vdr/plot/plot.hpp>
 
 #include <algorithm>
 #include <charconv>
@@ -215,22 +215,6 @@ const std::vector<MetricSpec>& metric_specs() {
   return specs;
 }
 
-Stats stats_of(const std::vector<double>& values) {
-  Stats s;
-  s.mean = s.min = s.max = kNaN;
-  double sum = 0.0;
-  for (const double v : values) {
-    if (std::isnan(v)) continue;
-    if (s.count == 0) s.min = s.max = v;
-    s.min = std::min(s.min, v);
-    s.max = std::max(s.max, v);
-    sum += v;
-    ++s.count;
-  }
-  if (s.count > 0) s.mean = sum / s.count;
-  return s;
-}
-
 std::vector<SummaryRow> summarize(const std::vector<RunResult>& results) {
   std::vector<std::string> topologies;
   std::vector<double> delays;
@@ -259,7 +243,7 @@ std::vector<SummaryRow> summarize(const std::vector<RunResult>& results) {
         }
       }
       if (row.runs == 0) continue;
-      for (const auto& v : values) row.metrics.push_back(stats_of(v));
+      for (const auto& v : values) row.metrics.push_back(stats::summarize(v));
       rows.push_back(row);
     }
   }
@@ -370,14 +354,16 @@ std::vector<std::filesystem::path> write_plots(const std::filesystem::path& dir,
   // Series per topology; `value` picks (mean, min, max) from a row.
   const auto chart_of = [&](const std::string& title, const std::string& y_label,
                             const std::function<Stats(const SummaryRow&)>& value) {
-    Chart chart;
-    chart.title = title;
-    chart.x_label = "one-way delay (s)";
-    chart.y_label = y_label;
+    plot::Panel panel;
+    panel.x_label = "one-way delay (s)";
+    panel.y_label = y_label;
+    panel.zero_in_view = true;
     for (std::size_t k = 0; k < topologies.size(); ++k) {
-      ChartSeries s;
+      plot::Series s;
       s.label = topologies[k];
       s.color = kColors[k % (sizeof(kColors) / sizeof(kColors[0]))];
+      s.markers = true;
+      s.width_px = 2.0;
       std::vector<const SummaryRow*> mine;
       for (const auto& row : rows) {
         if (row.topology == topologies[k]) mine.push_back(&row);
@@ -387,26 +373,30 @@ std::vector<std::filesystem::path> write_plots(const std::filesystem::path& dir,
       for (const SummaryRow* row : mine) {
         const Stats st = value(*row);
         s.x.push_back(row->delay_s);
-        s.mean.push_back(st.mean);
-        s.min.push_back(st.min);
-        s.max.push_back(st.max);
+        s.y.push_back(st.mean);
+        s.y_low.push_back(st.min);
+        s.y_high.push_back(st.max);
       }
-      chart.series.push_back(std::move(s));
+      panel.series.push_back(std::move(s));
     }
-    return chart;
+    plot::Figure figure;
+    figure.title = title;
+    figure.panel_height_px = 390.0;
+    figure.panels.push_back(std::move(panel));
+    return figure;
   };
   std::vector<std::filesystem::path> files;
-  const auto write = [&](const std::string& stem, const Chart& chart) {
+  const auto write = [&](const std::string& stem, const plot::Figure& figure) {
     const std::filesystem::path path = dir / (stem + ".svg");
     std::ofstream out = open_for_writing(path);
-    out << render_chart_svg(chart);
+    out << plot::render_svg(figure);
     finish_writing(out, path);
     files.push_back(path);
   };
   write("success_rate",
         chart_of("Grasp success rate", "successful runs / runs", [](const SummaryRow& row) {
           const double rate = static_cast<double>(row.successes) / row.runs;
-          return Stats{row.runs, rate, rate, rate};
+          return Stats{static_cast<std::size_t>(row.runs), rate, rate, rate, 0.0};
         }));
   for (std::size_t k = 0; k < metric_specs().size(); ++k) {
     const MetricSpec& spec = metric_specs()[k];

@@ -25,8 +25,6 @@
 #include <vdr/launcher/state.hpp>
 #include <vdr/launcher/supervisor.hpp>
 
-extern char** environ;
-
 namespace vdr::launcher {
 namespace {
 
@@ -118,17 +116,6 @@ void ensure_standard_fds() {
       if (::open("/dev/null", O_RDWR) < 0) return;
     }
   }
-}
-
-std::map<std::string, std::string> current_environment() {
-  std::map<std::string, std::string> out;
-  for (char** entry = environ; entry != nullptr && *entry != nullptr; ++entry) {
-    const std::string text(*entry);
-    const std::size_t equals = text.find('=');
-    if (equals == std::string::npos || equals == 0) continue;
-    out.emplace(text.substr(0, equals), text.substr(equals + 1));
-  }
-  return out;
 }
 
 fs::path absolute_path(const std::string& path) { return fs::absolute(path).lexically_normal(); }

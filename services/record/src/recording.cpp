@@ -99,4 +99,10 @@ std::string human_bytes(double bytes) {
   return buffer;
 }
 
+void add_dds_options(CLI::App& app, service::DdsOptions& options, const std::string& qos_help) {
+  service::add_dds_options(app, options, "");
+  app.remove_option(app.get_option("--source-id"));
+  app.get_option("--qos")->description(qos_help);
+}
+
 }  // namespace vdr::record

@@ -1,23 +1,33 @@
 #include <vdr/viz/conversions.hpp>
 
-#include <array>
+#include <vdr/msg_json/msg_json.hpp>
+
+#include <initializer_list>
 
 namespace vdr::viz {
 
 using nlohmann::json;
 
+namespace {
+
+const msg_json::Options kOptions{msg_json::EnumStyle::kShortName, msg_json::U64Style::kNumber};
+
+// The members `keys` of a sample's JSON.
+json pick(const msg_json::Json& from, std::initializer_list<const char*> keys) {
+  json out = json::object();
+  for (const char* key : keys) out[key] = json(from.at(key));
+  return out;
+}
+
+}  // namespace
+
 json to_time_json(std::uint64_t stamp_ns) {
   return {{"sec", stamp_ns / 1'000'000'000ULL}, {"nsec", stamp_ns % 1'000'000'000ULL}};
 }
 
-json to_json(const msg::Vector3& v) { return {{"x", v.x()}, {"y", v.y()}, {"z", v.z()}}; }
-
-json to_json(const msg::Quaternion& q) {
-  return {{"x", q.x()}, {"y", q.y()}, {"z", q.z()}, {"w", q.w()}};
-}
-
 json to_json(const msg::Pose& pose) {
-  return {{"position", to_json(pose.position_m())}, {"orientation", to_json(pose.orientation())}};
+  return {{"position", json(msg_json::to_json(pose.position_m()))},
+          {"orientation", json(msg_json::to_json(pose.orientation()))}};
 }
 
 json pose_to_json(const Eigen::Isometry3d& T) {
@@ -27,27 +37,13 @@ json pose_to_json(const Eigen::Isometry3d& T) {
           {"orientation", {{"x", q.x()}, {"y", q.y()}, {"z", q.z()}, {"w", q.w()}}}};
 }
 
-std::string segment_name(msg::Segment segment) {
-  constexpr std::array<const char*, 7> kNames{"idle",      "move",  "approach", "grasp",
-                                              "translate", "place", "release"};
-  const auto i = static_cast<std::uint32_t>(segment);
-  return i < kNames.size() ? kNames[i] : "invalid(" + std::to_string(i) + ")";
-}
-
-std::string event_kind_name(msg::GraspEventKind kind) {
-  constexpr std::array<const char*, 4> kNames{"segment_changed", "attached", "detached",
-                                              "object_resting"};
-  const auto i = static_cast<std::uint32_t>(kind);
-  return i < kNames.size() ? kNames[i] : "invalid(" + std::to_string(i) + ")";
-}
-
 json frame_transform(std::uint64_t stamp_ns, const std::string& parent_frame,
                      const std::string& child_frame, const msg::Pose& T_parent_child) {
   return {{"timestamp", to_time_json(stamp_ns)},
           {"parent_frame_id", parent_frame},
           {"child_frame_id", child_frame},
-          {"translation", to_json(T_parent_child.position_m())},
-          {"rotation", to_json(T_parent_child.orientation())}};
+          {"translation", json(msg_json::to_json(T_parent_child.position_m()))},
+          {"rotation", json(msg_json::to_json(T_parent_child.orientation()))}};
 }
 
 json frame_transform(std::uint64_t stamp_ns, const std::string& parent_frame,
@@ -76,81 +72,56 @@ json object_transform(const msg::ObjectState& s) {
 
 json hand_state_json(const msg::HandState& s) {
   json joints = json::array();
-  for (const auto& j : s.joints()) {
-    joints.push_back({{"joint", j.joint().to_string()},
-                      {"position_rad", j.position_rad()},
-                      {"clamped", j.clamped()}});
-  }
+  for (const auto& j : s.joints()) joints.push_back(json(msg_json::to_json(j)));
   return {{"sequence", s.header().sequence_number()},
-          {"joints", joints},
+          {"joints", std::move(joints)},
           {"clamped_count", s.clamped_count()}};
 }
 
 json contact_set_json(const msg::ContactSet& s) {
   json contacts = json::array();
   for (const auto& c : s.contacts()) {
-    contacts.push_back({{"link", c.link().to_string()},
-                        {"object", c.object().to_string()},
-                        {"depth_m", c.depth_m()},
-                        {"point_world_m", to_json(c.point_world_m())}});
+    contacts.push_back(pick(msg_json::to_json(c), {"link", "object", "depth_m", "point_world_m"}));
   }
   json links = json::array();
   for (const auto& l : s.links_in_contact()) links.push_back(l.to_string());
   return {{"sequence", s.header().sequence_number()},
-          {"contacts", contacts},
-          {"links_in_contact", links}};
+          {"contacts", std::move(contacts)},
+          {"links_in_contact", std::move(links)}};
 }
 
 json contact_forces_json(const msg::ContactForces& s) {
   json forces = json::array();
   for (const auto& f : s.forces()) {
-    forces.push_back({{"link", f.link().to_string()},
-                      {"object", f.object().to_string()},
-                      {"normal_force_n", f.normal_force_n()},
-                      {"total_force_n", f.total_force_n()},
-                      {"theta_rad", f.theta_rad()},
-                      {"x_m", f.x_m()},
-                      {"xdot_mps", f.xdot_mps()},
-                      {"mu", f.mu()},
-                      {"cone_satisfied", f.cone_satisfied()}});
+    forces.push_back(
+        pick(msg_json::to_json(f), {"link", "object", "normal_force_n", "total_force_n",
+                                    "theta_rad", "x_m", "xdot_mps", "mu", "cone_satisfied"}));
   }
   return {{"sequence", s.header().sequence_number()}, {"forces", forces}};
 }
 
 json grasp_status_json(const msg::GraspStatus& s) {
-  auto condition = [](const msg::Condition& c) {
-    return json{{"satisfied", c.satisfied()}, {"margin", c.margin()}};
-  };
-  return {{"sequence", s.header().sequence_number()},
-          {"segment", segment_name(s.segment())},
-          {"coplanar_axis", condition(s.coplanar_axis())},
-          {"force_balance", condition(s.force_balance())},
-          {"friction_cone", condition(s.friction_cone())},
-          {"force_closure", s.force_closure()},
-          {"epsilon_quality", s.epsilon_quality()},
-          {"stable", s.stable()},
-          {"attached", s.attached()},
-          {"object", s.object().to_string()},
-          {"parent_frame", s.parent_frame().to_string()},
-          {"contact_count", s.contact_count()}};
+  json out =
+      pick(msg_json::to_json(s, kOptions),
+           {"segment", "coplanar_axis", "force_balance", "friction_cone", "force_closure",
+            "epsilon_quality", "stable", "attached", "object", "parent_frame", "contact_count"});
+  out["sequence"] = s.header().sequence_number();
+  return out;
 }
 
 json grasp_event_json(const msg::GraspEvent& s) {
-  return {{"sequence", s.header().sequence_number()},
-          {"kind", event_kind_name(s.kind())},
-          {"from_segment", segment_name(s.from_segment())},
-          {"to_segment", segment_name(s.to_segment())},
-          {"object", s.object().to_string()},
-          {"reason", s.reason().to_string()}};
+  json out = pick(msg_json::to_json(s, kOptions),
+                  {"kind", "from_segment", "to_segment", "object", "reason"});
+  out["sequence"] = s.header().sequence_number();
+  return out;
 }
 
 json object_state_json(const msg::ObjectState& s) {
-  return {{"object_id", s.object_id().to_string()},
-          {"parent_frame", s.parent_frame().to_string()},
-          {"attached", s.attached()},
-          {"resting", s.resting()},
-          {"T_world_object", to_json(s.T_world_object())},
-          {"T_parent_object", to_json(s.T_parent_object())}};
+  json out =
+      pick(msg_json::to_json(s, kOptions), {"object_id", "parent_frame", "attached", "resting"});
+  out["T_world_object"] = to_json(s.T_world_object());
+  out["T_parent_object"] = to_json(s.T_parent_object());
+  return out;
 }
 
 std::string dump_payload(const json& payload) {

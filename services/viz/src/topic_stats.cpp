@@ -1,5 +1,7 @@
 #include <vdr/viz/topic_stats.hpp>
 
+#include <vdr/stats/stats.hpp>
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -44,13 +46,11 @@ nlohmann::json TopicStatsTracker::snapshot(std::int64_t now_ns) {
         interval_s > 0 ? static_cast<double>(t.received - t.received_at_snapshot) / interval_s
                        : 0.0;
     t.received_at_snapshot = t.received;
-    double p50 = 0.0;
     const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(t.latencies, kWindow));
-    if (n > 0) {
-      std::array<double, kWindow> sorted = t.latency_ms;
-      std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.begin() + n);
-      p50 = sorted[n / 2];
-    }
+    const double p50 =
+        stats::median(std::vector<double>(t.latency_ms.begin(),
+                                          t.latency_ms.begin() + static_cast<std::ptrdiff_t>(n)))
+            .value_or(0.0);
     list.push_back({{"topic", t.name},
                     {"received", t.received},
                     {"rate_hz", rate_hz},

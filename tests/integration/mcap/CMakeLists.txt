@@ -10,7 +10,7 @@ endif()
 # own process (SetUpTestSuite) on the same domain, so the cases take a lock
 # rather than run side by side under `ctest -j`.
 add_executable(mcap_record_test mcap_record_test.cpp sample_values.cpp)
-target_link_libraries(mcap_record_test PRIVATE vdr_test_support vdr_dds vdr_mcap
+target_link_libraries(mcap_record_test PRIVATE vdr_test_support vdr_dds vdr_mcap vdr_msg_json
                       nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_compile_definitions(mcap_record_test PRIVATE VDR_TEST_DOMAIN=130 VDR_NODE="${VDR_NODE}"
   VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin" VDR_SOURCE_DIR="${VDR_SOURCE_DIR}")

@@ -110,7 +110,7 @@ class McapRecord : public ::testing::Test {
       test::fill(sample, gen);
       ASSERT_TRUE(writer.write(sample))
           << writer.topic() << " #" << expected_[writer.topic()].size();
-      expected_[writer.topic()].push_back(test::to_json(sample));
+      expected_[writer.topic()].push_back(json(msg_json::to_json(sample, test::kMcapJson)));
       published_[writer.topic()].push_back(dds::encode(sample));
     };
     for (int i = 0; i < kSamples; ++i) {

@@ -2,29 +2,7 @@
 
 namespace vdr::test {
 
-using nlohmann::json;
-
 namespace {
-
-json j(const msg::Vector3& v) { return {{"x", v.x()}, {"y", v.y()}, {"z", v.z()}}; }
-json j(const msg::Quaternion& q) {
-  return {{"x", q.x()}, {"y", q.y()}, {"z", q.z()}, {"w", q.w()}};
-}
-json j(const msg::Pose& p) {
-  return {{"position_m", j(p.position_m())}, {"orientation", j(p.orientation())}};
-}
-json j(const msg::Header& h) {
-  const auto& s = h.stages();
-  return {{"sequence_number", std::to_string(h.sequence_number())},
-          {"source_stamp_ns", std::to_string(h.source_stamp_ns())},
-          {"stages",
-           {{"glove_ns", std::to_string(s.glove_ns())},
-            {"kinematics_ns", std::to_string(s.kinematics_ns())},
-            {"collision_ns", std::to_string(s.collision_ns())},
-            {"force_ns", std::to_string(s.force_ns())},
-            {"grasp_ns", std::to_string(s.grasp_ns())}}}};
-}
-json j(const msg::Condition& c) { return {{"satisfied", c.satisfied()}, {"margin", c.margin()}}; }
 
 void fill(msg::Vector3& v, ValueGen& g) {
   v.x(g.real());
@@ -73,15 +51,6 @@ void fill(msg::HandCommand& s, ValueGen& g) {
   s.closure(g.real());
 }
 
-json to_json(const msg::HandCommand& s) {
-  json joints = json::array();
-  for (const auto& t : s.joints())
-    joints.push_back({{"joint", t.joint().to_string()}, {"position_rad", t.position_rad()}});
-  return {{"source_id", s.source_id().to_string()},   {"header", j(s.header())},
-          {"T_world_wrist", j(s.T_world_wrist())},    {"joints", joints},
-          {"segment", static_cast<int>(s.segment())}, {"closure", s.closure()}};
-}
-
 void fill(msg::HandState& s, ValueGen& g) {
   s.source_id("kinematics");
   fill(s.header(), g);
@@ -97,22 +66,6 @@ void fill(msg::HandState& s, ValueGen& g) {
     fill(l.T_world_link(), g);
   }
   s.clamped_count(g.u32());
-}
-
-json to_json(const msg::HandState& s) {
-  json joints = json::array(), links = json::array();
-  for (const auto& p : s.joints()) {
-    joints.push_back({{"joint", p.joint().to_string()},
-                      {"position_rad", p.position_rad()},
-                      {"clamped", p.clamped()}});
-  }
-  for (const auto& l : s.links())
-    links.push_back({{"link", l.link().to_string()}, {"T_world_link", j(l.T_world_link())}});
-  return {{"source_id", s.source_id().to_string()},
-          {"header", j(s.header())},
-          {"joints", joints},
-          {"links", links},
-          {"clamped_count", s.clamped_count()}};
 }
 
 void fill(msg::ContactSet& s, ValueGen& g) {
@@ -131,25 +84,6 @@ void fill(msg::ContactSet& s, ValueGen& g) {
   s.links_in_contact().resize(g.pick(4));
   for (auto& n : s.links_in_contact()) n = g.name("red_");
   s.dropped_contacts(static_cast<std::uint32_t>(g.pick(3)));
-}
-
-json to_json(const msg::ContactSet& s) {
-  json contacts = json::array(), links = json::array();
-  for (const auto& c : s.contacts()) {
-    contacts.push_back({{"link", c.link().to_string()},
-                        {"object", c.object().to_string()},
-                        {"point_world_m", j(c.point_world_m())},
-                        {"normal_world", j(c.normal_world())},
-                        {"depth_m", c.depth_m()},
-                        {"T_object_link", j(c.T_object_link())},
-                        {"T_world_object", j(c.T_world_object())}});
-  }
-  for (const auto& n : s.links_in_contact()) links.push_back(n.to_string());
-  return {{"source_id", s.source_id().to_string()},
-          {"header", j(s.header())},
-          {"contacts", contacts},
-          {"links_in_contact", links},
-          {"dropped_contacts", s.dropped_contacts()}};
 }
 
 void fill(msg::ContactForces& s, ValueGen& g) {
@@ -174,27 +108,6 @@ void fill(msg::ContactForces& s, ValueGen& g) {
   }
 }
 
-json to_json(const msg::ContactForces& s) {
-  json forces = json::array();
-  for (const auto& f : s.forces()) {
-    forces.push_back({{"link", f.link().to_string()},
-                      {"object", f.object().to_string()},
-                      {"point_world_m", j(f.point_world_m())},
-                      {"normal_world", j(f.normal_world())},
-                      {"pushing_axis_world", j(f.pushing_axis_world())},
-                      {"x_m", f.x_m()},
-                      {"xdot_mps", f.xdot_mps()},
-                      {"xddot_mps2", f.xddot_mps2()},
-                      {"normal_force_n", f.normal_force_n()},
-                      {"theta_rad", f.theta_rad()},
-                      {"total_force_n", f.total_force_n()},
-                      {"mu", f.mu()},
-                      {"cone_satisfied", f.cone_satisfied()},
-                      {"samples", f.samples()}});
-  }
-  return {{"source_id", s.source_id().to_string()}, {"header", j(s.header())}, {"forces", forces}};
-}
-
 void fill(msg::GraspStatus& s, ValueGen& g) {
   s.source_id("grasp");
   fill(s.header(), g);
@@ -211,22 +124,6 @@ void fill(msg::GraspStatus& s, ValueGen& g) {
   s.contact_count(g.u32());
 }
 
-json to_json(const msg::GraspStatus& s) {
-  return {{"source_id", s.source_id().to_string()},
-          {"header", j(s.header())},
-          {"segment", static_cast<int>(s.segment())},
-          {"coplanar_axis", j(s.coplanar_axis())},
-          {"force_balance", j(s.force_balance())},
-          {"friction_cone", j(s.friction_cone())},
-          {"force_closure", s.force_closure()},
-          {"epsilon_quality", s.epsilon_quality()},
-          {"stable", s.stable()},
-          {"attached", s.attached()},
-          {"object", s.object().to_string()},
-          {"parent_frame", s.parent_frame().to_string()},
-          {"contact_count", s.contact_count()}};
-}
-
 void fill(msg::GraspEvent& s, ValueGen& g) {
   s.source_id("grasp");
   fill(s.header(), g);
@@ -236,16 +133,6 @@ void fill(msg::GraspEvent& s, ValueGen& g) {
   s.object(g.name("object_"));
   s.reason(g.name("because the conditions (a), (b) and (c) held for 0.2 s: ") +
            std::string(60, 'x'));
-}
-
-json to_json(const msg::GraspEvent& s) {
-  return {{"source_id", s.source_id().to_string()},
-          {"header", j(s.header())},
-          {"kind", static_cast<int>(s.kind())},
-          {"from_segment", static_cast<int>(s.from_segment())},
-          {"to_segment", static_cast<int>(s.to_segment())},
-          {"object", s.object().to_string()},
-          {"reason", s.reason().to_string()}};
 }
 
 void fill(msg::ObjectState& s, ValueGen& g) {
@@ -258,18 +145,6 @@ void fill(msg::ObjectState& s, ValueGen& g) {
   fill(s.linear_velocity_mps(), g);
   s.attached(g.flag());
   s.resting(g.flag());
-}
-
-json to_json(const msg::ObjectState& s) {
-  return {{"object_id", s.object_id().to_string()},
-          {"source_id", s.source_id().to_string()},
-          {"header", j(s.header())},
-          {"parent_frame", s.parent_frame().to_string()},
-          {"T_parent_object", j(s.T_parent_object())},
-          {"T_world_object", j(s.T_world_object())},
-          {"linear_velocity_mps", j(s.linear_velocity_mps())},
-          {"attached", s.attached()},
-          {"resting", s.resting()}};
 }
 
 }  // namespace vdr::test

@@ -1,16 +1,10 @@
 #pragma once
-// Samples of every topic type with a distinct value in every field, and
-// their JSON as @foxglove/omgidl-serialization decodes them: IDL field
-// names, enums as numbers, 64-bit integers as decimal text (BigInt there),
-// sequences as arrays.
+// Samples of every topic type with a distinct value in every field. Their
+// JSON as @foxglove/omgidl-serialization decodes them is vdr::msg_json's
+// with kMcapJson: enums as numbers, 64-bit integers as decimal text (BigInt
+// there).
 
-#include <vdr_idl/contact.h>
-#include <vdr_idl/force.h>
-#include <vdr_idl/glove.h>
-#include <vdr_idl/grasp.h>
-#include <vdr_idl/hand.h>
-
-#include <nlohmann/json.hpp>
+#include <vdr/msg_json/msg_json.hpp>
 
 #include <cstdint>
 #include <string>
@@ -44,12 +38,7 @@ void fill(msg::GraspStatus& s, ValueGen& g);
 void fill(msg::GraspEvent& s, ValueGen& g);
 void fill(msg::ObjectState& s, ValueGen& g);
 
-nlohmann::json to_json(const msg::HandCommand& s);
-nlohmann::json to_json(const msg::HandState& s);
-nlohmann::json to_json(const msg::ContactSet& s);
-nlohmann::json to_json(const msg::ContactForces& s);
-nlohmann::json to_json(const msg::GraspStatus& s);
-nlohmann::json to_json(const msg::GraspEvent& s);
-nlohmann::json to_json(const msg::ObjectState& s);
+inline constexpr msg_json::Options kMcapJson{msg_json::EnumStyle::kNumber,
+                                             msg_json::U64Style::kText};
 
 }  // namespace vdr::test

@@ -26,8 +26,8 @@ add_dependencies(viz_foxglove_test ${viz_pipeline_programs})
 # 70 s under the sanitizers, so its own timeout rather than
 # vdr_add_unit_test's 120 s.
 add_executable(viz_backpressure_test viz_backpressure_test.cpp)
-target_link_libraries(viz_backpressure_test PRIVATE vdr_viz_test_pipeline
-                      nlohmann_json::nlohmann_json Boost::headers Threads::Threads GTest::gtest_main)
+target_link_libraries(viz_backpressure_test PRIVATE vdr_viz_test_pipeline vdr_viz_test_client
+                      nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(viz_backpressure_test PRIVATE VDR_TEST_DOMAIN=192)
 gtest_discover_tests(viz_backpressure_test DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS integration TIMEOUT 240)

@@ -10,12 +10,9 @@
 // The pipeline's HandState latency is printed for both runs, never asserted.
 
 #include "viz_pipeline.hpp"
+#include "ws_test_client.hpp"
 
 #include <gtest/gtest.h>
-#include <boost/asio.hpp>
-#include <boost/beast/core.hpp>
-#include <boost/beast/http.hpp>
-#include <boost/beast/websocket.hpp>
 #include <nlohmann/json.hpp>
 
 #include <sys/socket.h>
@@ -25,16 +22,12 @@
 #include <iomanip>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 #include <thread>
 
 namespace vdr {
 namespace {
 
-namespace beast = boost::beast;
-namespace http = beast::http;
-namespace websocket = beast::websocket;
-namespace net = boost::asio;
-using tcp = net::ip::tcp;
 using nlohmann::json;
 using namespace std::chrono_literals;
 
@@ -45,23 +38,13 @@ constexpr std::size_t kQueueLimit = 4;
 // (all when empty) with subscription id = channel id. Blocking.
 class Client {
  public:
-  Client(std::uint16_t port, const std::vector<std::string>& topics, int receive_buffer_bytes = 0) {
-    tcp::socket& s = ws_.next_layer();
-    s.open(tcp::v4());
-    if (receive_buffer_bytes > 0) {
-      s.set_option(net::socket_base::receive_buffer_size(receive_buffer_bytes));
-    }
-    s.connect({net::ip::make_address("127.0.0.1"), port});
-    remote_name_ = "127.0.0.1:" + std::to_string(s.local_endpoint().port());
-    ws_.set_option(websocket::stream_base::decorator([](websocket::request_type& req) {
-      req.set(http::field::sec_websocket_protocol, "foxglove.websocket.v1");
-    }));
-    ws_.handshake("127.0.0.1:" + std::to_string(port), "/");
-    beast::flat_buffer buffer;
-    ws_.read(buffer);  // serverInfo
-    buffer.consume(buffer.size());
-    ws_.read(buffer);  // advertise
-    const json advertise = json::parse(beast::buffers_to_string(buffer.data()));
+  Client(std::uint16_t port, const std::vector<std::string>& topics, int receive_buffer_bytes = 0)
+      : ws_(port, "foxglove.websocket.v1", receive_buffer_bytes) {
+    remote_name_ = "127.0.0.1:" + std::to_string(ws_.local_port());
+    const auto info = ws_.read();  // serverInfo
+    const auto advertise_message = ws_.read();
+    if (!info || !advertise_message) throw std::runtime_error("no serverInfo and advertise");
+    const json advertise = json::parse(advertise_message->data);
     json subscriptions = json::array();
     for (const auto& c : advertise["channels"]) {
       const std::string topic = c["topic"];
@@ -70,8 +53,7 @@ class Client {
       channel_by_topic_[topic] = c["id"];
       subscriptions.push_back({{"id", c["id"]}, {"channelId", c["id"]}});
     }
-    ws_.text(true);
-    ws_.write(net::buffer(json{{"op", "subscribe"}, {"subscriptions", subscriptions}}.dump()));
+    ws_.send_text(json{{"op", "subscribe"}, {"subscriptions", subscriptions}}.dump());
   }
 
   // How vdr-viz's /stats names this client.
@@ -80,8 +62,7 @@ class Client {
   std::size_t subscriptions() const { return channel_by_topic_.size(); }
 
  protected:
-  net::io_context ioc_;
-  websocket::stream<tcp::socket> ws_{ioc_};
+  test::WsTestClient ws_;
   std::map<std::string, std::uint32_t> channel_by_topic_;
   std::string remote_name_;
 };
@@ -91,13 +72,10 @@ class ReadingClient : public Client {
  public:
   ReadingClient(std::uint16_t port, const std::vector<std::string>& topics) : Client(port, topics) {
     thread_ = std::thread([this] {
-      beast::flat_buffer buffer;
-      beast::error_code ec;
       for (;;) {
-        ws_.read(buffer, ec);
-        if (ec) break;
-        const std::string data = beast::buffers_to_string(buffer.data());
-        buffer.consume(buffer.size());
+        const auto m = ws_.read(std::chrono::hours(1));
+        if (!m) break;
+        const std::string& data = m->data;
         if (data.size() < 13 || data[0] != 0x01) continue;
         std::uint32_t id = 0;
         std::uint64_t stamp = 0;
@@ -115,7 +93,7 @@ class ReadingClient : public Client {
   // Ends the reads (shutdown(2) is safe while the thread blocks in read).
   void stop() {
     if (!thread_.joinable()) return;
-    ::shutdown(ws_.next_layer().native_handle(), SHUT_RDWR);
+    ::shutdown(ws_.native_handle(), SHUT_RDWR);
     thread_.join();
   }
 
@@ -151,16 +129,7 @@ class ReadingClient : public Client {
 };
 
 json get_stats(std::uint16_t port) {
-  net::io_context ioc;
-  tcp::socket s(ioc);
-  s.connect({net::ip::make_address("127.0.0.1"), port});
-  http::request<http::empty_body> req{http::verb::get, "/stats", 11};
-  req.set(http::field::host, "127.0.0.1");
-  http::write(s, req);
-  beast::flat_buffer buffer;
-  http::response<http::string_body> res;
-  http::read(s, buffer, res);
-  return json::parse(res.body());
+  return json::parse(test::http_request(port, boost::beast::http::verb::get, "/stats").body());
 }
 
 std::optional<json> client_stats(const json& stats, const std::string& remote) {

@@ -2,7 +2,6 @@
 // the glove's summary line, progress lines, the summary, the files, the plots.
 
 #include <vdr/dds/link.hpp>
-#include <vdr/experiment/plot.hpp>
 #include <vdr/experiment/sweep.hpp>
 
 #include <gtest/gtest.h>
@@ -181,17 +180,6 @@ TEST(ExperimentSweep, ProgressLines) {
             "recorded) [no writer of vdr/ContactSet]");
 }
 
-TEST(ExperimentSweep, StatsLeaveOutMissingValues) {
-  const Stats s = stats_of({1.0, kNaN, 3.0, 2.0});
-  EXPECT_EQ(s.count, 3);
-  EXPECT_DOUBLE_EQ(s.mean, 2.0);
-  EXPECT_DOUBLE_EQ(s.min, 1.0);
-  EXPECT_DOUBLE_EQ(s.max, 3.0);
-  const Stats none = stats_of({kNaN});
-  EXPECT_EQ(none.count, 0);
-  EXPECT_TRUE(std::isnan(none.mean));
-}
-
 std::vector<RunResult> four_results() {
   return {result("direct", 0.0, 1, 8.0, true), result("local", 0.0, 1, 9.0, true),
           result("direct", 0.5, 1, 30.0, true), result("direct", 0.5, 2, 40.0, false),
@@ -216,11 +204,11 @@ TEST(ExperimentSweep, SummarisesPerTopologyAndDelay) {
   EXPECT_EQ(rows[1].runs, 2);
   EXPECT_EQ(rows[1].successes, 1);
   const Stats& overshoot = rows[1].metrics[metric_index("force_overshoot_n")];
-  EXPECT_EQ(overshoot.count, 2);
+  EXPECT_EQ(overshoot.count, 2u);
   EXPECT_DOUBLE_EQ(overshoot.mean, 35.0);
   EXPECT_DOUBLE_EQ(overshoot.min, 30.0);
   EXPECT_DOUBLE_EQ(overshoot.max, 40.0);
-  EXPECT_EQ(rows[1].metrics[metric_index("time_to_stable_s")].count, 0);
+  EXPECT_EQ(rows[1].metrics[metric_index("time_to_stable_s")].count, 0u);
   EXPECT_EQ(rows[3].topology, "local");
   EXPECT_DOUBLE_EQ(rows[3].metrics[metric_index("force_overshoot_n")].mean, 8.5);
 }
@@ -267,52 +255,6 @@ TEST(ExperimentSweep, WritesRunsSummaryTraceAndPlots) {
             "2,0.01,1.5,0.5,attached\n");
   EXPECT_THROW(write_runs_csv(dir / "no" / "such" / "runs.csv", results), std::runtime_error);
   fs::remove_all(dir);
-}
-
-TEST(ExperimentPlot, TicksAreNiceAndEncloseTheRange) {
-  EXPECT_EQ(chart_ticks(0.0, 3.5, 7), (std::vector<double>{0, 0.5, 1, 1.5, 2, 2.5, 3, 3.5}));
-  const auto t = chart_ticks(-3.2, 41.0, 6);
-  EXPECT_LE(t.front(), -3.2);
-  EXPECT_GE(t.back(), 41.0);
-  EXPECT_DOUBLE_EQ(t[1] - t[0], 10.0);
-  const auto flat = chart_ticks(2.0, 2.0, 5);
-  EXPECT_LE(flat.front(), 1.5);
-  EXPECT_GE(flat.back(), 2.5);
-}
-
-TEST(ExperimentPlot, MissingPointsBreakTheLineAndBadSeriesAreRefused) {
-  Chart c;
-  c.title = "t & <x>";
-  ChartSeries s;
-  s.label = "direct";
-  s.color = "#d62728";
-  s.x = {0.0, 0.5, 1.0, 1.5};
-  s.mean = {1.0, kNaN, 3.0, 4.0};
-  s.min = {0.5, kNaN, 2.5, 4.0};
-  s.max = {1.5, kNaN, 3.5, 4.0};
-  c.series.push_back(s);
-  const std::string svg = render_chart_svg(c);
-  EXPECT_NE(svg.find("t &amp; &lt;x&gt;"), std::string::npos);
-  // Three markers and the legend's; the line restarts after the gap: one M
-  // for the lone first point, one for the run of the last two.
-  std::size_t circles = 0;
-  for (auto at = svg.find("<circle"); at != std::string::npos; at = svg.find("<circle", at + 1)) {
-    ++circles;
-  }
-  EXPECT_EQ(circles, 3U + 1U);
-  const auto line_at = svg.find("stroke-width=\"2\" fill=\"none\"");
-  ASSERT_NE(line_at, std::string::npos);
-  const std::string line =
-      svg.substr(svg.rfind("<path d=\"", line_at), line_at - svg.rfind("<path d=\"", line_at));
-  EXPECT_EQ(std::count(line.begin(), line.end(), 'M'), 2) << line;
-  EXPECT_EQ(std::count(line.begin(), line.end(), 'L'), 1) << line;
-  // No value at all: axes and a note.
-  Chart empty;
-  empty.series.push_back({"local", "#1f77b4", {0.0}, {kNaN}, {kNaN}, {kNaN}});
-  EXPECT_NE(render_chart_svg(empty).find("no data"), std::string::npos);
-  s.mean.pop_back();
-  c.series = {s};
-  EXPECT_THROW(render_chart_svg(c), std::invalid_argument);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -124,6 +125,60 @@ TEST(LauncherSelfExecutable, IsTheRunningTestBinary) {
   const fs::path dut = self_executable();
   EXPECT_TRUE(dut.is_absolute());
   EXPECT_TRUE(fs::exists(dut));
+}
+
+class LauncherChildProcess : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("vdr-child-test-" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  SpawnRequest sh(const std::string& script) const {
+    return {"/bin/sh", {"/bin/sh", "-c", script}, {"GREETING=hello"}, dir_ / "child.log"};
+  }
+  fs::path dir_;
+};
+
+TEST_F(LauncherChildProcess, RunsWithItsEnvironmentAndLogAndReportsTheExit) {
+  ChildProcess dut(sh("echo \"$GREETING from $$\"; echo oops >&2; exit 3"));
+  const auto status = dut.wait_for(std::chrono::seconds(10));
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(exit_code(*status), 3);
+  EXPECT_FALSE(dut.running());
+  EXPECT_EQ(dut.log(), "hello from " + std::to_string(dut.pid()) + "\noops\n");
+}
+
+TEST_F(LauncherChildProcess, StopsWithSigtermAndThenSigkill) {
+  ChildProcess polite(sh("sleep 30"));
+  EXPECT_TRUE(polite.running());
+  EXPECT_EQ(exit_code(polite.stop(std::chrono::seconds(10))), -SIGTERM);
+  // Ignores SIGTERM: the grace period ends in SIGKILL.
+  ChildProcess stubborn(sh("trap '' TERM; echo ready; while :; do sleep 1; done"));
+  for (int i = 0; i < 500 && stubborn.log().empty(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_EQ(exit_code(stubborn.stop(std::chrono::milliseconds(300))), -SIGKILL);
+}
+
+TEST_F(LauncherChildProcess, AProgramThatCannotRunIsAnError) {
+  try {
+    ChildProcess dut({dir_ / "missing", {"missing"}, {}, dir_ / "child.log"});
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot execute " + (dir_ / "missing").string()),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(ChildProcess({"/bin/sh", {"/bin/sh"}, {}, dir_ / "no" / "dir" / "log"}),
+               std::runtime_error);
+}
+
+TEST(LauncherEnvironment, EntriesAreNameEqualsValue) {
+  EXPECT_EQ(environment_entries({{"A", "1"}, {"B", "x=y"}}),
+            (std::vector<std::string>{"A=1", "B=x=y"}));
+  ::setenv("VDR_CHILD_TEST", "42", 1);
+  EXPECT_EQ(current_environment().at("VDR_CHILD_TEST"), "42");
 }
 
 }  // namespace

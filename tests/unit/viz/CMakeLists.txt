@@ -5,4 +5,9 @@ vdr_add_unit_test(test_viz
           test_static_files.cpp test_exporter.cpp
   LIBS vdr_viz vdr_model vdr_scene)
 
-vdr_add_unit_test(test_viz_server SOURCES test_server.cpp LIBS vdr_viz Boost::headers Threads::Threads)
+# The WebSocket and HTTP client of test_viz_server and viz_backpressure_test.
+add_library(vdr_viz_test_client INTERFACE)
+target_include_directories(vdr_viz_test_client INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vdr_viz_test_client INTERFACE Boost::headers Threads::Threads)
+
+vdr_add_unit_test(test_viz_server SOURCES test_server.cpp LIBS vdr_viz vdr_viz_test_client)

@@ -186,18 +186,6 @@ TEST(VizConversions, GraspStatusAndEventUseNames) {
                                        {"reason", "stable for 0.3 s"}}));
 }
 
-TEST(VizConversions, EveryEnumValueHasItsNameAndOthersAreMarked) {
-  const char* segments[] = {"idle", "move", "approach", "grasp", "translate", "place", "release"};
-  for (std::uint32_t i = 0; i < 7; ++i) {
-    EXPECT_EQ(segment_name(static_cast<msg::Segment>(i)), segments[i]);
-  }
-  EXPECT_EQ(segment_name(static_cast<msg::Segment>(7)), "invalid(7)");
-  EXPECT_EQ(event_kind_name(msg::EVENT_SEGMENT_CHANGED), "segment_changed");
-  EXPECT_EQ(event_kind_name(msg::EVENT_DETACHED), "detached");
-  EXPECT_EQ(event_kind_name(msg::EVENT_OBJECT_RESTING), "object_resting");
-  EXPECT_EQ(event_kind_name(static_cast<msg::GraspEventKind>(40)), "invalid(40)");
-}
-
 TEST(VizConversions, NamesThatAreNotUtf8AndNaNsStillGiveJson) {
   msg::HandState s;
   msg::LinkPose l;

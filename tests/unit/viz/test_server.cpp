@@ -9,11 +9,9 @@
 #include <vdr/viz/server.hpp>
 #include <vdr/viz/static_files.hpp>
 
+#include "ws_test_client.hpp"
+
 #include <gtest/gtest.h>
-#include <boost/asio.hpp>
-#include <boost/beast/core.hpp>
-#include <boost/beast/http.hpp>
-#include <boost/beast/websocket.hpp>
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
@@ -26,62 +24,16 @@
 namespace vdr::viz {
 namespace {
 
-namespace beast = boost::beast;
-namespace http = beast::http;
-namespace websocket = beast::websocket;
-namespace net = boost::asio;
 namespace fs = std::filesystem;
-using tcp = net::ip::tcp;
+namespace http = boost::beast::http;
+namespace websocket = boost::beast::websocket;
 using nlohmann::json;
 using namespace std::chrono_literals;
 
-struct Message {
-  bool text{false};
-  std::string data;
-};
-
-// A blocking client with a deadline on every read.
-class WsClient {
+// With the JSON of the Foxglove protocol's text messages.
+class WsClient : public test::WsTestClient {
  public:
-  // `receive_buffer_bytes` > 0: SO_RCVBUF, set before connecting.
-  WsClient(std::uint16_t port, const std::string& subprotocol, int receive_buffer_bytes = 0) {
-    tcp::socket& s = ws_.next_layer();
-    s.open(tcp::v4());
-    if (receive_buffer_bytes > 0)
-      s.set_option(net::socket_base::receive_buffer_size(receive_buffer_bytes));
-    s.connect({net::ip::make_address("127.0.0.1"), port});
-    ws_.set_option(websocket::stream_base::decorator([subprotocol](websocket::request_type& req) {
-      if (!subprotocol.empty()) req.set(http::field::sec_websocket_protocol, subprotocol);
-    }));
-    websocket::response_type res;
-    ws_.handshake(res, "127.0.0.1:" + std::to_string(port), "/");
-    subprotocol_ = std::string(res[http::field::sec_websocket_protocol]);
-  }
-
-  const std::string& subprotocol() const { return subprotocol_; }
-  std::uint16_t local_port() const { return ws_.next_layer().local_endpoint().port(); }
-
-  std::optional<Message> read(std::chrono::milliseconds timeout = 10s) {
-    bool done = false;
-    beast::error_code ec;
-    ws_.async_read(buffer_, [&](beast::error_code e, std::size_t) {
-      done = true;
-      ec = e;
-    });
-    ioc_.restart();
-    ioc_.run_for(timeout);
-    if (!done) {
-      ws_.next_layer().cancel();
-      ioc_.restart();
-      ioc_.run();
-      return std::nullopt;
-    }
-    last_error_ = ec;
-    if (ec) return std::nullopt;
-    Message m{ws_.got_text(), beast::buffers_to_string(buffer_.data())};
-    buffer_.consume(buffer_.size());
-    return m;
-  }
+  using WsTestClient::WsTestClient;
 
   json read_json() {
     const auto m = read();
@@ -91,41 +43,7 @@ class WsClient {
     }
     return json::parse(m->data);
   }
-
-  void send_text(const std::string& text) {
-    ws_.text(true);
-    ws_.write(net::buffer(text));
-  }
-  void send_binary(const std::string& data) {
-    ws_.binary(true);
-    ws_.write(net::buffer(data));
-  }
-
-  beast::error_code last_error() const { return last_error_; }
-  websocket::close_reason close_reason() const { return ws_.reason(); }
-
- private:
-  net::io_context ioc_;
-  websocket::stream<tcp::socket> ws_{ioc_};
-  beast::flat_buffer buffer_;
-  std::string subprotocol_;
-  beast::error_code last_error_;
 };
-
-http::response<http::string_body> request(std::uint16_t port, http::verb verb,
-                                          const std::string& target) {
-  net::io_context ioc;
-  tcp::socket s(ioc);
-  s.connect({net::ip::make_address("127.0.0.1"), port});
-  http::request<http::empty_body> req{verb, target, 11};
-  req.set(http::field::host, "127.0.0.1");
-  http::write(s, req);
-  beast::flat_buffer buffer;
-  http::response_parser<http::string_body> parser;
-  parser.skip(verb == http::verb::head);
-  http::read(s, buffer, parser);
-  return parser.release();
-}
 
 // Polls `condition` every 10 ms for up to 10 s.
 template <class F>
@@ -181,26 +99,28 @@ class VizServer : public ::testing::Test {
 };
 
 TEST_F(VizServer, HttpServesFilesAndStatsAndRefusesTraversal) {
-  const auto index = request(dut.port(), http::verb::get, "/");
+  const auto index = test::http_request(dut.port(), http::verb::get, "/");
   EXPECT_EQ(index.result(), http::status::ok);
   EXPECT_EQ(index.body(), "<!doctype html><title>vdr</title>");
   EXPECT_EQ(index[http::field::content_type], "text/html; charset=utf-8");
-  const auto js = request(dut.port(), http::verb::get, "/app/main.js");
+  const auto js = test::http_request(dut.port(), http::verb::get, "/app/main.js");
   EXPECT_EQ(js.result(), http::status::ok);
   EXPECT_EQ(js[http::field::content_type], "text/javascript; charset=utf-8");
-  const auto head = request(dut.port(), http::verb::head, "/app/main.js");
+  const auto head = test::http_request(dut.port(), http::verb::head, "/app/main.js");
   EXPECT_EQ(head.result(), http::status::ok);
   EXPECT_EQ(head[http::field::content_length], "10");
   // The target goes out exactly as written here: no client normalises it.
   for (const std::string target : {"/app/../secret.txt", "/app/%2e%2e/secret.txt",
                                    "/app//etc/passwd", "/models/../secret.txt"}) {
-    const auto r = request(dut.port(), http::verb::get, target);
+    const auto r = test::http_request(dut.port(), http::verb::get, target);
     EXPECT_EQ(r.result(), http::status::bad_request) << target;
     EXPECT_EQ(r.body().find("secret"), std::string::npos) << target;
   }
-  EXPECT_EQ(request(dut.port(), http::verb::get, "/secret.txt").result(), http::status::not_found);
-  EXPECT_EQ(request(dut.port(), http::verb::post, "/").result(), http::status::method_not_allowed);
-  const auto stats = request(dut.port(), http::verb::get, "/stats");
+  EXPECT_EQ(test::http_request(dut.port(), http::verb::get, "/secret.txt").result(),
+            http::status::not_found);
+  EXPECT_EQ(test::http_request(dut.port(), http::verb::post, "/").result(),
+            http::status::method_not_allowed);
+  const auto stats = test::http_request(dut.port(), http::verb::get, "/stats");
   EXPECT_EQ(stats.result(), http::status::ok);
   EXPECT_EQ(stats[http::field::content_type], "application/json");
   const json s = json::parse(stats.body());
@@ -235,8 +155,8 @@ TEST_F(VizServer, HandshakeEchoesTheSubprotocolThenServerInfoAndAdvertise) {
 }
 
 TEST_F(VizServer, HandshakeWithoutTheSubprotocolIsRefused) {
-  EXPECT_THROW(WsClient(dut.port(), ""), beast::system_error);
-  EXPECT_THROW(WsClient(dut.port(), "json"), beast::system_error);
+  EXPECT_THROW(WsClient(dut.port(), ""), boost::beast::system_error);
+  EXPECT_THROW(WsClient(dut.port(), "json"), boost::beast::system_error);
 }
 
 TEST_F(VizServer, SubscribedSamplesArriveAsMessageDataFrames) {

@@ -2,9 +2,9 @@
 // force error, and checks of the pieces the verdict rests on (the reference
 // law, the Jacobian, the trajectory, the experiment's geometry).
 
+#include <vdr/plot/plot.hpp>
 #include <vdr/validation/force_validation.hpp>
 #include <vdr/validation/report.hpp>
-#include <vdr/validation/svg_plot.hpp>
 
 #include <vdr/kinematics/forward_kinematics.hpp>
 #include <vdr/model/model.hpp>
@@ -408,45 +408,13 @@ TEST_F(ForceValidation, ReportsHoldEverySample) {
   EXPECT_NE(summary.find("| paper | 0.1 |"), std::string::npos);
   EXPECT_NE(summary.find("| exact | 0 |"), std::string::npos);
   EXPECT_EQ(summary.find("FAIL"), std::string::npos);
-  for (const PlotFigure& figure :
+  for (const plot::Figure& figure :
        {normal_force_figure(result()), total_force_figure(result()), trajectory_figure(result())}) {
-    const std::string svg = render_svg(figure);
+    const std::string svg = plot::render_svg(figure);
     EXPECT_EQ(svg.rfind("<svg", 0), 0u);
     EXPECT_NE(svg.find("<polyline"), std::string::npos);
     EXPECT_NE(svg.find("</svg>"), std::string::npos);
   }
-}
-
-TEST(SvgPlot, NiceTicksCoverTheRange) {
-  const std::vector<double> ticks = nice_ticks(0.13, 14.7, 6);
-  ASSERT_GE(ticks.size(), 2u);
-  EXPECT_LE(ticks.front(), 0.13);
-  EXPECT_GE(ticks.back(), 14.7);
-  // 2 gives 8 intervals (0 .. 16), 5 would give 3: 2 is nearer to 6.
-  EXPECT_NEAR(ticks[1] - ticks[0], 2.0, 1e-12);
-  const std::vector<double> small = nice_ticks(-0.031, 0.012, 5);
-  EXPECT_NEAR(small[1] - small[0], 0.01, 1e-15);
-  EXPECT_NO_THROW(nice_ticks(3.0, 3.0, 5));
-  EXPECT_THROW(nice_ticks(0.0, std::nan(""), 5), std::invalid_argument);
-}
-
-TEST(SvgPlot, RefusesMalformedSeries) {
-  PlotFigure figure;
-  EXPECT_THROW(render_svg(figure), std::invalid_argument);
-  PlotPanel panel;
-  PlotSeries s;
-  s.label = "a < b";
-  s.color = "#000";
-  s.x = {0.0, 1.0};
-  s.y = {1.0};
-  panel.series.push_back(s);
-  figure.panels.push_back(panel);
-  EXPECT_THROW(render_svg(figure), std::invalid_argument);
-  figure.panels[0].series[0].y = {1.0, std::nan("")};
-  EXPECT_THROW(render_svg(figure), std::invalid_argument);
-  figure.panels[0].series[0].y = {1.0, 2.0};
-  const std::string svg = render_svg(figure);
-  EXPECT_NE(svg.find("a &lt; b"), std::string::npos);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 // tested without DDS.
 
 #include <vdr/experiment/metrics.hpp>
+#include <vdr/stats/stats.hpp>
 
 #include <cstdint>
 #include <filesystem>
@@ -106,11 +107,8 @@ struct MetricSpec {
 // The figures of runs.csv and summary.csv, in column order.
 const std::vector<MetricSpec>& metric_specs();
 
-struct Stats {
-  int count{0};                          // runs with a value
-  double mean{0.0}, min{0.0}, max{0.0};  // NaN when count == 0
-};
-Stats stats_of(const std::vector<double>& values);  // NaNs are left out
+// Over the runs with a value (NaNs are left out).
+using Stats = stats::Summary;
 
 struct SummaryRow {
   std::string topology;

@@ -1,11 +1,14 @@
 #pragma once
 // Small POSIX helpers of the launcher: signal names, wait-status text, process identity (pid plus
-// kernel start time, so a reused pid is never mistaken for the process we started), log tails.
+// kernel start time, so a reused pid is never mistaken for the process we started), log tails,
+// and starting a child process, which the supervisor, vdr-experiment and bench_pipeline share.
 
 #include <sys/types.h>
 
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,5 +48,62 @@ std::filesystem::path self_executable();
 
 // Seconds since the Unix epoch, wall clock (for state.json; durations use a steady clock).
 double wall_clock_s();
+
+// This process's environment, NAME -> value (entries without a name are left out).
+std::map<std::string, std::string> current_environment();
+// The "NAME=value" list of execve() for an environment.
+std::vector<std::string> environment_entries(const std::map<std::string, std::string>& environment);
+
+// The exit status (>= 0) of a wait status, or minus the signal that killed the process.
+int exit_code(int wait_status);
+
+// A program to start: `argv` includes argv[0]; `environment` is the complete "NAME=value" list;
+// stdin reads /dev/null, stdout and stderr go to `log_path` (truncated).
+struct SpawnRequest {
+  std::filesystem::path executable;
+  std::vector<std::string> argv;
+  std::vector<std::string> environment;
+  std::filesystem::path log_path;
+};
+
+struct Spawned {
+  pid_t pid = -1;     // > 0 on success
+  std::string error;  // why not, otherwise ("cannot execute ...: No such file or directory")
+};
+
+// Forks and executes `request` in a process group of its own (a terminal's Ctrl-C reaches only the
+// caller, and signalling the group reaches whatever the child spawned), with SIGTERM as its death
+// signal should the calling thread die, default signal dispositions and no inherited descriptor
+// beyond 0-2. Returns only once the exec has succeeded or failed, so that a bad path is an error
+// here rather than an exit status 127 later.
+Spawned spawn_process(const SpawnRequest& request);
+
+// A child started with spawn_process() and reaped by this object. Not thread-safe.
+class ChildProcess {
+ public:
+  // Throws std::runtime_error with spawn_process()'s error.
+  explicit ChildProcess(SpawnRequest request);
+  // A child still running is killed (SIGKILL to its group) and reaped.
+  ~ChildProcess();
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  pid_t pid() const { return pid_; }
+  const std::filesystem::path& log_path() const { return request_.log_path; }
+  // Its log as written so far.
+  std::string log() const;
+  bool running();
+  // The wait status once it has ended; nullopt if it still runs after `timeout`.
+  std::optional<int> wait_for(std::chrono::milliseconds timeout);
+  // To the process itself (not its group); nothing once it has ended.
+  void signal(int signal_number);
+  // SIGTERM; after `grace`, SIGKILL to its group. The wait status.
+  int stop(std::chrono::milliseconds grace);
+
+ private:
+  SpawnRequest request_;
+  pid_t pid_ = -1;                  // > 0: spawned
+  std::optional<int> wait_status_;  // set once reaped
+};
 
 }  // namespace vdr::launcher

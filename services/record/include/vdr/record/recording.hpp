@@ -3,6 +3,9 @@
 // and QoS classes, and the omgidl schema of each type.
 
 #include <vdr/dds/dds.hpp>
+#include <vdr/service/common.hpp>
+
+#include <CLI/CLI.hpp>
 
 #include <stdexcept>
 #include <string>
@@ -35,6 +38,11 @@ dds::QosClass qos_class_for(const TopicInfo& t, dds::QosClass stream_class);
 // text, as Foxglove's omgidl schemas must be. Throws std::invalid_argument
 // for an unknown file.
 std::string schema_text(const std::string& idl_file);
+
+// The services' --domain, --qos-file and --qos (service::add_dds_options)
+// without --source-id: neither tool writes samples of its own. `qos_help`
+// says what --qos selects in the tool.
+void add_dds_options(CLI::App& app, service::DdsOptions& options, const std::string& qos_help);
 
 // "1.2 MB", "340 kB", "12 B".
 std::string human_bytes(double bytes);

@@ -1,6 +1,8 @@
 #pragma once
-// IDL samples -> the JSON payloads of the channels (docs/viz.md). Every
-// timestamp is the glove sample's source stamp, as Foxglove's {sec, nsec}.
+// IDL samples -> the JSON payloads of the channels (docs/viz.md): subsets of
+// each sample's JSON (vdr::msg_json, enums as short names) and Foxglove's
+// schemas. Every timestamp is the glove sample's source stamp, as Foxglove's
+// {sec, nsec}.
 
 #include <vdr_idl/contact.h>
 #include <vdr_idl/force.h>
@@ -17,16 +19,9 @@ namespace vdr::viz {
 
 // {"sec": s, "nsec": ns} of a time in ns since the Unix epoch.
 nlohmann::json to_time_json(std::uint64_t stamp_ns);
-// {"x","y","z"} / {"x","y","z","w"} / {"position","orientation"}.
-nlohmann::json to_json(const msg::Vector3& v);
-nlohmann::json to_json(const msg::Quaternion& q);
+// A foxglove.Pose: {"position": {"x","y","z"}, "orientation": {"x","y","z","w"}}.
 nlohmann::json to_json(const msg::Pose& pose);
 nlohmann::json pose_to_json(const Eigen::Isometry3d& T);
-
-// "idle" ... "release"; "invalid(<n>)" for a value outside the enum.
-std::string segment_name(msg::Segment segment);
-// "segment_changed", "attached", "detached", "object_resting"; "invalid(<n>)" otherwise.
-std::string event_kind_name(msg::GraspEventKind kind);
 
 // One foxglove.FrameTransform.
 nlohmann::json frame_transform(std::uint64_t stamp_ns, const std::string& parent_frame,

@@ -1,4 +1,4 @@
-#include <vdr/validation/svg_plot.hpp>
+#include <vdr/plot/plot.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace vdr::validation {
+namespace vdr::plot {
 namespace {
 
 constexpr double kMarginLeft = 72.0;
@@ -89,7 +89,7 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
   return ticks;
 }
 
-std::string render_svg(const PlotFigure& figure) {
+std::string render_svg(const Figure& figure) {
   if (figure.panels.empty()) throw std::invalid_argument("render_svg: the figure has no panels");
   const double width = figure.width_px;
   const double height =
@@ -103,37 +103,51 @@ std::string render_svg(const PlotFigure& figure) {
       << "font-weight=\"bold\">" << escape(figure.title) << "</text>\n";
 
   for (std::size_t p = 0; p < figure.panels.size(); ++p) {
-    const PlotPanel& panel = figure.panels[p];
+    const Panel& panel = figure.panels[p];
     double x_lo = std::numeric_limits<double>::infinity();
     double x_hi = -x_lo;
     double y_lo = x_lo;
     double y_hi = -x_lo;
-    for (const PlotSeries& s : panel.series) {
+    for (const Series& s : panel.series) {
       if (s.x.size() != s.y.size()) {
         throw std::invalid_argument("render_svg: series '" + s.label + "' has " +
                                     std::to_string(s.x.size()) + " x and " +
                                     std::to_string(s.y.size()) + " y values");
       }
+      if (s.y_low.size() != s.y_high.size() || (!s.y_low.empty() && s.y_low.size() != s.x.size())) {
+        throw std::invalid_argument("render_svg: series '" + s.label +
+                                    "': its bars (y_low, y_high) are not one per x");
+      }
       for (std::size_t i = 0; i < s.x.size(); ++i) {
-        if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) {
+        if (!std::isfinite(s.x[i]) || std::isinf(s.y[i])) {
           throw std::invalid_argument("render_svg: series '" + s.label + "' value " +
                                       std::to_string(i) + " is not finite");
         }
         x_lo = std::min(x_lo, s.x[i]);
         x_hi = std::max(x_hi, s.x[i]);
-        y_lo = std::min(y_lo, s.y[i]);
-        y_hi = std::max(y_hi, s.y[i]);
+        const bool bar = !s.y_low.empty();
+        for (const double v : {s.y[i], bar ? s.y_low[i] : s.y[i], bar ? s.y_high[i] : s.y[i]}) {
+          if (!std::isfinite(v)) continue;
+          y_lo = std::min(y_lo, v);
+          y_hi = std::max(y_hi, v);
+        }
       }
     }
+    const bool has_data = std::isfinite(y_lo);
     if (!std::isfinite(x_lo)) {
       x_lo = 0.0;
       x_hi = 1.0;
+    }
+    if (!has_data) {
       y_lo = 0.0;
       y_hi = 1.0;
     }
     if (panel.y_min < panel.y_max) {
       y_lo = panel.y_min;
       y_hi = panel.y_max;
+    } else if (panel.zero_in_view) {
+      if (y_lo > 0.0 && y_lo < 0.5 * y_hi) y_lo = 0.0;
+      if (y_hi < 0.0 && y_hi > 0.5 * y_lo) y_hi = 0.0;
     }
     const std::vector<double> x_ticks = nice_ticks(x_lo, x_hi, 8);
     const std::vector<double> y_ticks = nice_ticks(y_lo, y_hi, 6);
@@ -179,15 +193,40 @@ std::string render_svg(const PlotFigure& figure) {
     svg << "<clipPath id=\"" << clip << "\"><rect x=\"" << px(left) << "\" y=\"" << px(top)
         << "\" width=\"" << px(right - left) << "\" height=\"" << px(bottom - top)
         << "\"/></clipPath>\n";
-    for (const PlotSeries& s : panel.series) {
-      if (s.x.empty()) continue;
-      svg << "<polyline clip-path=\"url(#" << clip << ")\" fill=\"none\" stroke=\"" << s.color
-          << "\" stroke-width=\"" << px(s.width_px) << "\" stroke-linejoin=\"round\""
-          << (s.dashed ? " stroke-dasharray=\"6 4\"" : "") << " points=\"";
-      for (std::size_t i = 0; i < s.x.size(); ++i) {
-        svg << (i ? " " : "") << px(sx(s.x[i])) << ',' << px(sy(s.y[i]));
+    if (!has_data) {
+      svg << "<text x=\"" << px((left + right) / 2) << "\" y=\"" << px((top + bottom) / 2)
+          << "\" text-anchor=\"middle\" fill=\"#999\">no data</text>\n";
+    }
+    for (const Series& s : panel.series) {
+      const std::string color = escape(s.color);
+      for (std::size_t i = 0; i < s.y_low.size(); ++i) {
+        if (!std::isfinite(s.y_low[i]) || !std::isfinite(s.y_high[i])) continue;
+        const double x = sx(s.x[i]);
+        svg << "<path clip-path=\"url(#" << clip << ")\" d=\"M" << px(x) << ' '
+            << px(sy(s.y_low[i])) << " V" << px(sy(s.y_high[i])) << " M" << px(x - 4) << ' '
+            << px(sy(s.y_low[i])) << " h8 M" << px(x - 4) << ' ' << px(sy(s.y_high[i]))
+            << " h8\" stroke=\"" << color << "\" stroke-width=\"1.2\" fill=\"none\"/>\n";
       }
-      svg << "\"/>\n";
+      // One polyline per run of points without a gap.
+      for (std::size_t i = 0; i < s.x.size();) {
+        if (std::isnan(s.y[i])) {
+          ++i;
+          continue;
+        }
+        svg << "<polyline clip-path=\"url(#" << clip << ")\" fill=\"none\" stroke=\"" << color
+            << "\" stroke-width=\"" << px(s.width_px) << "\" stroke-linejoin=\"round\""
+            << (s.dashed ? " stroke-dasharray=\"6 4\"" : "") << " points=\"";
+        for (const std::size_t first = i; i < s.x.size() && !std::isnan(s.y[i]); ++i) {
+          svg << (i > first ? " " : "") << px(sx(s.x[i])) << ',' << px(sy(s.y[i]));
+        }
+        svg << "\"/>\n";
+      }
+      if (!s.markers) continue;
+      for (std::size_t i = 0; i < s.x.size(); ++i) {
+        if (std::isnan(s.y[i])) continue;
+        svg << "<circle clip-path=\"url(#" << clip << ")\" cx=\"" << px(sx(s.x[i])) << "\" cy=\""
+            << px(sy(s.y[i])) << "\" r=\"3.5\" fill=\"" << color << "\"/>\n";
+      }
     }
     // Legend, top right inside the plot area, on a light backing so that
     // curves passing underneath do not hide it.
@@ -198,13 +237,18 @@ std::string render_svg(const PlotFigure& figure) {
           << px(16.0 * static_cast<double>(panel.series.size()) + 4.0)
           << "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#cccccc\"/>\n";
     }
-    for (const PlotSeries& s : panel.series) {
+    for (const Series& s : panel.series) {
       const double lx = right - 250;
       svg << "<line x1=\"" << px(lx) << "\" y1=\"" << px(legend_y - 4) << "\" x2=\"" << px(lx + 28)
-          << "\" y2=\"" << px(legend_y - 4) << "\" stroke=\"" << s.color << "\" stroke-width=\""
-          << px(s.width_px + 0.4) << "\"" << (s.dashed ? " stroke-dasharray=\"6 4\"" : "")
-          << "/>\n<text x=\"" << px(lx + 34) << "\" y=\"" << px(legend_y) << "\">"
-          << escape(s.label) << "</text>\n";
+          << "\" y2=\"" << px(legend_y - 4) << "\" stroke=\"" << escape(s.color)
+          << "\" stroke-width=\"" << px(s.width_px + 0.4) << "\""
+          << (s.dashed ? " stroke-dasharray=\"6 4\"" : "") << "/>\n";
+      if (s.markers) {
+        svg << "<circle cx=\"" << px(lx + 14) << "\" cy=\"" << px(legend_y - 4)
+            << "\" r=\"3.5\" fill=\"" << escape(s.color) << "\"/>\n";
+      }
+      svg << "<text x=\"" << px(lx + 34) << "\" y=\"" << px(legend_y) << "\">" << escape(s.label)
+          << "</text>\n";
       legend_y += 16;
     }
     svg << "</g>\n";
@@ -213,4 +257,4 @@ std::string render_svg(const PlotFigure& figure) {
   return svg.str();
 }
 
-}  // namespace vdr::validation
+}  // namespace vdr::plot

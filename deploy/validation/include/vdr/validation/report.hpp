@@ -2,8 +2,8 @@
 // Output of the force validation: the samples as CSV, the summary as a
 // markdown table, and figures like the paper's Fig. 7 and 8 as SVG.
 
+#include <vdr/plot/plot.hpp>
 #include <vdr/validation/force_validation.hpp>
-#include <vdr/validation/svg_plot.hpp>
 
 #include <string>
 #include <utility>
@@ -34,10 +34,10 @@ std::string sensitivity_markdown(const std::vector<std::pair<Variation, Experime
 
 // Fig. 7: normal force f, virtual (both modes, with m) against the reference,
 // and the error; Fig. 8: the same for the total force F = f / cos(theta).
-PlotFigure normal_force_figure(const ExperimentResult& result);
-PlotFigure total_force_figure(const ExperimentResult& result);
+plot::Figure normal_force_figure(const ExperimentResult& result);
+plot::Figure total_force_figure(const ExperimentResult& result);
 // Joint angles, exact and eq. (2) penetration, and the friction angle.
-PlotFigure trajectory_figure(const ExperimentResult& result);
+plot::Figure trajectory_figure(const ExperimentResult& result);
 
 // Writes `text` to `path`; throws std::runtime_error naming the path when the
 // file cannot be written.

@@ -52,9 +52,9 @@ Window plot_window(const ExperimentResult& r) {
 }
 
 template <typename Fn>
-PlotSeries series(const ExperimentResult& r, const Window& w, std::string label, std::string color,
-                  bool dashed, Fn value) {
-  PlotSeries s;
+plot::Series series(const ExperimentResult& r, const Window& w, std::string label,
+                    std::string color, bool dashed, Fn value) {
+  plot::Series s;
   s.label = std::move(label);
   s.color = std::move(color);
   s.dashed = dashed;
@@ -66,7 +66,7 @@ PlotSeries series(const ExperimentResult& r, const Window& w, std::string label,
   return s;
 }
 
-PlotFigure force_figure(const ExperimentResult& r, bool total) {
+plot::Figure force_figure(const ExperimentResult& r, bool total) {
   const Window w = plot_window(r);
   const std::size_t paper = variant_index(force::DeformationMode::kPaper, true);
   const std::size_t exact = variant_index(force::DeformationMode::kExact, true);
@@ -76,10 +76,10 @@ PlotFigure force_figure(const ExperimentResult& r, bool total) {
   const auto reference = [total](const Sample& s) {
     return total ? s.reference_total_n : s.reference_normal_n;
   };
-  PlotFigure figure;
+  plot::Figure figure;
   figure.title = total ? "Fig. 8: contact force including friction, F = f / cos θ"
                        : "Fig. 7: contact force without friction, f";
-  PlotPanel forces;
+  plot::Panel forces;
   forces.title = total ? "total force F, virtual (m = 0.1 kg) and reference"
                        : "normal force f, virtual (m = 0.1 kg) and reference (IMPACT)";
   forces.x_label = "time (s)";
@@ -97,7 +97,7 @@ PlotFigure force_figure(const ExperimentResult& r, bool total) {
                                    [](const Sample& s) { return s.reference_normal_n; }));
     forces.series.back().width_px = 1.0;
   }
-  PlotPanel errors;
+  plot::Panel errors;
   errors.title = "error, virtual − reference (contact samples; 0 outside)";
   errors.x_label = "time (s)";
   errors.y_label = total ? "F error (N)" : "f error (N)";
@@ -216,18 +216,20 @@ std::string summary_markdown(const ExperimentResult& r) {
   return out.str();
 }
 
-PlotFigure normal_force_figure(const ExperimentResult& result) {
+plot::Figure normal_force_figure(const ExperimentResult& result) {
   return force_figure(result, false);
 }
 
-PlotFigure total_force_figure(const ExperimentResult& result) { return force_figure(result, true); }
+plot::Figure total_force_figure(const ExperimentResult& result) {
+  return force_figure(result, true);
+}
 
-PlotFigure trajectory_figure(const ExperimentResult& r) {
+plot::Figure trajectory_figure(const ExperimentResult& r) {
   const Window w{0.0, r.config.duration_s};
-  PlotFigure figure;
+  plot::Figure figure;
   figure.title = "Experiment: " + r.config.finger + " finger presses on the 10 mm sphere";
   figure.panel_height_px = 250.0;
-  PlotPanel joints;
+  plot::Panel joints;
   joints.title = "joint angles (abduction 0; DIP = 0.8 PIP)";
   joints.x_label = "time (s)";
   joints.y_label = "angle (rad)";
@@ -237,7 +239,7 @@ PlotFigure trajectory_figure(const ExperimentResult& r) {
       series(r, w, "PIP", "#9467bd", false, [](const Sample& s) { return s.pip_rad; }));
   joints.series.push_back(
       series(r, w, "DIP", "#8c564b", true, [](const Sample& s) { return s.dip_rad; }));
-  PlotPanel depth;
+  plot::Panel depth;
   depth.title = "penetration (negative: clearance)";
   depth.x_label = "time (s)";
   depth.y_label = "x (mm)";
@@ -245,7 +247,7 @@ PlotFigure trajectory_figure(const ExperimentResult& r) {
                                 [](const Sample& s) { return s.depth_exact_m * 1e3; }));
   depth.series.push_back(series(r, w, "eq. (2), R_f + D_o − T_x", kPaperColor, true,
                                 [](const Sample& s) { return s.depth_paper_m * 1e3; }));
-  PlotPanel rate;
+  plot::Panel rate;
   rate.title = "penetration rate: exact (Jacobian) and the virtual model's backward difference";
   rate.x_label = "time (s)";
   rate.y_label = "ẋ (mm/s)";

@@ -89,9 +89,9 @@ int main(int argc, char** argv) {
     };
     write("force_samples.csv", samples_csv(result));
     write("force_summary.md", summary);
-    write("fig7_normal_force.svg", render_svg(normal_force_figure(result)));
-    write("fig8_total_force.svg", render_svg(total_force_figure(result)));
-    write("force_trajectory.svg", render_svg(trajectory_figure(result)));
+    write("fig7_normal_force.svg", vdr::plot::render_svg(normal_force_figure(result)));
+    write("fig8_total_force.svg", vdr::plot::render_svg(total_force_figure(result)));
+    write("force_trajectory.svg", vdr::plot::render_svg(trajectory_figure(result)));
     std::cout << summary;
 
     if (sensitivity) {

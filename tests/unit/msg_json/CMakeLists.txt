@@ -1,0 +1,1 @@
+vdr_add_unit_test(vdr_msg_json_tests SOURCES test_msg_json.cpp LIBS vdr_msg_json)
