@@ -51,6 +51,14 @@ Window plot_window(const ExperimentResult& r) {
           std::min(r.config.duration_s, r.contact_end_s + margin)};
 }
 
+plot::Panel panel(std::string title, std::string x_label, std::string y_label) {
+  plot::Panel p;
+  p.title = std::move(title);
+  p.x_label = std::move(x_label);
+  p.y_label = std::move(y_label);
+  return p;
+}
+
 template <typename Fn>
 plot::Series series(const ExperimentResult& r, const Window& w, std::string label,
                     std::string color, bool dashed, Fn value) {
@@ -79,11 +87,9 @@ plot::Figure force_figure(const ExperimentResult& r, bool total) {
   plot::Figure figure;
   figure.title = total ? "Fig. 8: contact force including friction, F = f / cos θ"
                        : "Fig. 7: contact force without friction, f";
-  plot::Panel forces;
-  forces.title = total ? "total force F, virtual (m = 0.1 kg) and reference"
-                       : "normal force f, virtual (m = 0.1 kg) and reference (IMPACT)";
-  forces.x_label = "time (s)";
-  forces.y_label = total ? "F (N)" : "f (N)";
+  plot::Panel forces = panel(total ? "total force F, virtual (m = 0.1 kg) and reference"
+                                   : "normal force f, virtual (m = 0.1 kg) and reference (IMPACT)",
+                             "time (s)", total ? "F (N)" : "f (N)");
   forces.series.push_back(
       series(r, w, "reference (ADAMS-style IMPACT)", kReferenceColor, false, reference));
   forces.series.back().width_px = 3.0;
@@ -97,10 +103,8 @@ plot::Figure force_figure(const ExperimentResult& r, bool total) {
                                    [](const Sample& s) { return s.reference_normal_n; }));
     forces.series.back().width_px = 1.0;
   }
-  plot::Panel errors;
-  errors.title = "error, virtual − reference (contact samples; 0 outside)";
-  errors.x_label = "time (s)";
-  errors.y_label = total ? "F error (N)" : "f error (N)";
+  plot::Panel errors = panel("error, virtual − reference (contact samples; 0 outside)", "time (s)",
+                             total ? "F error (N)" : "f error (N)");
   const char* const colors[kVariantCount] = {kPaperColor, "#7fb2dd", kExactColor, "#f0a0a0"};
   for (std::size_t v = 0; v < kVariantCount; ++v) {
     errors.series.push_back(series(r, w, variant_title(variants()[v]), colors[v],
@@ -229,28 +233,22 @@ plot::Figure trajectory_figure(const ExperimentResult& r) {
   plot::Figure figure;
   figure.title = "Experiment: " + r.config.finger + " finger presses on the 10 mm sphere";
   figure.panel_height_px = 250.0;
-  plot::Panel joints;
-  joints.title = "joint angles (abduction 0; DIP = 0.8 PIP)";
-  joints.x_label = "time (s)";
-  joints.y_label = "angle (rad)";
+  plot::Panel joints =
+      panel("joint angles (abduction 0; DIP = 0.8 PIP)", "time (s)", "angle (rad)");
   joints.series.push_back(
       series(r, w, "MCP", "#2ca02c", false, [](const Sample& s) { return s.mcp_rad; }));
   joints.series.push_back(
       series(r, w, "PIP", "#9467bd", false, [](const Sample& s) { return s.pip_rad; }));
   joints.series.push_back(
       series(r, w, "DIP", "#8c564b", true, [](const Sample& s) { return s.dip_rad; }));
-  plot::Panel depth;
-  depth.title = "penetration (negative: clearance)";
-  depth.x_label = "time (s)";
-  depth.y_label = "x (mm)";
+  plot::Panel depth = panel("penetration (negative: clearance)", "time (s)", "x (mm)");
   depth.series.push_back(series(r, w, "exact, R_f + R_o − |c_tip − c_o|", kReferenceColor, false,
                                 [](const Sample& s) { return s.depth_exact_m * 1e3; }));
   depth.series.push_back(series(r, w, "eq. (2), R_f + D_o − T_x", kPaperColor, true,
                                 [](const Sample& s) { return s.depth_paper_m * 1e3; }));
-  plot::Panel rate;
-  rate.title = "penetration rate: exact (Jacobian) and the virtual model's backward difference";
-  rate.x_label = "time (s)";
-  rate.y_label = "ẋ (mm/s)";
+  plot::Panel rate =
+      panel("penetration rate: exact (Jacobian) and the virtual model's backward difference",
+            "time (s)", "ẋ (mm/s)");
   rate.series.push_back(series(r, w, "exact, −n·(J q̇)", kReferenceColor, false,
                                [](const Sample& s) { return s.depth_rate_mps * 1e3; }));
   const std::size_t exact = variant_index(force::DeformationMode::kExact, true);
