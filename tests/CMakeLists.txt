@@ -1,4 +1,5 @@
 include(GoogleTest)
+include(VdrTestDomains)
 
 # vdr_add_unit_test(<name> SOURCES ... LIBS ... [LABEL unit|integration|validation]):
 # a GoogleTest binary, one ctest per test case.

@@ -7,3 +7,6 @@ add_executable(bench_collision bench_collision.cpp)
 target_link_libraries(bench_collision PRIVATE vdr_collision vdr_kinematics vdr_collision_conversions
                                               vdr_kinematics_conversions benchmark::benchmark)
 target_compile_definitions(bench_collision PRIVATE VDR_MODELS_DIR="${VDR_MODELS_DIR}")
+# The fixtures it shares with the collision tests (fixtures.hpp: object models, the section 7.2
+# cylinder's pose, a temporary directory).
+target_include_directories(bench_collision PRIVATE ${VDR_SOURCE_DIR}/tests/unit/collision)

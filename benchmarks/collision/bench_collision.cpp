@@ -17,16 +17,16 @@
 #include <vdr/model/model.hpp>
 
 #include "collision/conversions.hpp"
+#include "fixtures.hpp"
 #include "kinematics/conversions.hpp"
 
 #include <vdr/dds/dds.hpp>
-#include <vdr/dds/topics.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -41,14 +41,8 @@ using namespace vdr;
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kConfigurations = 64;
 
-// The section 7.2 cylinder: horizontal, axis along the world y, 105 mm ahead of
-// the wrist and 50 mm below the palm's mid-plane (the palm at the origin).
-Eigen::Isometry3d cylinder_pose() {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::AngleAxisd(kPi / 2.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  T.translation() = Eigen::Vector3d(0.105, 0.0, -0.05);
-  return T;
-}
+using collision::test::object_model;
+using collision::test::section_7_2_cylinder_pose;
 
 // Closes one finger along q = s * direction (its joints only) until its tip
 // sphere (6 mm) overlaps the cylinder's barrel (25 mm) by 1 mm; returns s.
@@ -56,7 +50,7 @@ double close_finger(const model::Model& hand,
                     const std::vector<std::pair<std::string, double>>& direction,
                     const std::string& tip, Eigen::VectorXd& q) {
   kinematics::Workspace ws(hand);
-  const Eigen::Isometry3d T_cylinder_world = cylinder_pose().inverse();
+  const Eigen::Isometry3d T_cylinder_world = section_7_2_cylinder_pose().inverse();
   auto overlap = [&](double s) {
     for (const auto& [joint, value] : direction) {
       q[hand.joint(joint).q_index] = s * value;
@@ -110,17 +104,9 @@ std::vector<kinematics::Workspace> closing_hand(const model::Model& hand) {
   return out;
 }
 
-model::Model object_model(const std::string& name, const std::string& geometry_xml,
-                          const std::string& base_dir = ".") {
-  return model::Model::from_urdf_string("<robot name=\"" + name + "\"><link name=\"" + name +
-                                            "\"><collision><geometry>" + geometry_xml +
-                                            "</geometry></collision></link></robot>",
-                                        name + ".urdf", base_dir);
-}
-
 // Everything the benchmarks share, built once.
 struct Fixture {
-  std::filesystem::path temp_dir;
+  collision::test::TempDir temp_dir;
   model::Model hand;
   model::Model cylinder;
   model::Model mesh_cylinder;
@@ -131,22 +117,14 @@ struct Fixture {
   std::vector<kinematics::Workspace> workspaces;
   int mesh_triangles{0};
 
-  static std::filesystem::path make_temp_dir() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "vdr_bench_XXXXXX").string();
-    if (mkdtemp(pattern.data()) == nullptr) {
-      throw std::runtime_error("bench_collision: cannot create a temporary directory");
-    }
-    return pattern;
-  }
-  static model::Model with_mesh(const std::filesystem::path& dir, const std::string& name,
+  static model::Model with_mesh(const collision::test::TempDir& dir, const std::string& name,
                                 const collision::TriangleMesh& mesh) {
-    collision::write_stl_binary(mesh, (dir / (name + ".stl")).string(), name);
-    return object_model(name, "<mesh filename=\"" + name + ".stl\"/>", dir.string());
+    collision::write_stl_binary(mesh, dir.file(name + ".stl"), name);
+    return object_model(name, "<mesh filename=\"" + name + ".stl\"/>", dir.path());
   }
 
   Fixture()
-      : temp_dir(make_temp_dir()),
-        hand(model::Model::from_urdf_file(std::string(VDR_MODELS_DIR) + "/vdr_hand.urdf")),
+      : hand(model::Model::from_urdf_file(std::string(VDR_MODELS_DIR) + "/vdr_hand.urdf")),
         cylinder(model::Model::from_urdf_file(std::string(VDR_MODELS_DIR) + "/cylinder.urdf")),
         mesh_cylinder(with_mesh(temp_dir, "cylinder_10k",
                                 collision::tessellate_cylinder(0.025, 0.12, 128, 40))),
@@ -156,10 +134,6 @@ struct Fixture {
         mesh_sphere(with_mesh(temp_dir, "sphere_320", collision::tessellate_sphere(0.012, 2))),
         workspaces(closing_hand(hand)),
         mesh_triangles(2 * 128 * 41) {}
-  ~Fixture() {
-    std::error_code ignored;
-    std::filesystem::remove_all(temp_dir, ignored);
-  }
 };
 
 Fixture& fixture() {
@@ -208,14 +182,14 @@ void run_cycles(benchmark::State& state, collision::CollisionScene& scene,
 void BM_Cylinder(benchmark::State& state) {
   Fixture& f = fixture();
   collision::CollisionScene scene(f.hand, {{"cylinder", &f.cylinder}}, options(state));
-  run_cycles(state, scene, {cylinder_pose()});
+  run_cycles(state, scene, {section_7_2_cylinder_pose()});
 }
 
 void BM_Mesh(benchmark::State& state) {
   Fixture& f = fixture();
   collision::CollisionScene scene(f.hand, {{"cylinder", &f.mesh_cylinder}}, options(state));
   state.counters["triangles"] = f.mesh_triangles;
-  run_cycles(state, scene, {cylinder_pose()});
+  run_cycles(state, scene, {section_7_2_cylinder_pose()});
 }
 
 // 99 objects on a 0.8 x 0.6 m table in a jittered 11 x 9 grid (fixed seed),
@@ -231,7 +205,7 @@ TableScene table_scene(bool others, bool table) {
   const double top_z = -0.075 + 0.0001;
   TableScene scene;
   scene.specs = {{"cylinder", &f.cylinder}};
-  scene.poses = {cylinder_pose()};
+  scene.poses = {section_7_2_cylinder_pose()};
   const model::Model* kinds[] = {&f.sphere, &f.box, &f.cylinder, &f.mesh_sphere};
   const double rest_height[] = {0.010, 0.025, 0.06, 0.012};
   std::mt19937 rng(100);
@@ -298,8 +272,7 @@ void BM_ServiceCycle(benchmark::State& state) {
   config.domain_id = 106;  // clear of the tests' domains
   config.name = "bench-collision";
   dds::Participant participant(config);
-  dds::Writer<msg::ContactSet> writer(participant, dds::topics::kContactSet,
-                                      dds::QosClass::kStream);
+  dds::Writer<msg::ContactSet> writer(participant, topics::kContactSet, dds::QosClass::kStream);
   double bytes = 0.0, contacts = 0.0;
   std::size_t i = 0, cycles = 0;
   for (auto _ : state) {

@@ -21,10 +21,10 @@
 
 #include <vdr/dds/dds.hpp>
 #include <vdr/dds/shutdown.hpp>
-#include <vdr/dds/topics.hpp>
 #include <vdr/kinematics/forward_kinematics.hpp>
 #include <vdr/model/model.hpp>
 #include <vdr/service/common.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <vdr_idl/grasp.h>
 #include <vdr_idl/hand.h>
@@ -399,7 +399,7 @@ RunResult run_pipeline(const Options& o, const std::string& mode, const std::str
   s.reserve(expected);
   vdr::dds::Participant p(config(o, "bench-pipeline-sink"));
   vdr::dds::Reader<vdr::msg::GraspStatus> status(
-      p, vdr::dds::topics::kGraspStatus, qos,
+      p, vdr::topics::kGraspStatus, qos,
       [&](const vdr::msg::GraspStatus& m, const vdr::dds::SampleInfo& i) {
         const auto& h = m.header();
         const auto& st = h.stages();
@@ -422,7 +422,7 @@ RunResult run_pipeline(const Options& o, const std::string& mode, const std::str
   // Gate: the glove waits for two HandCommand readers, kinematics and this
   // one, created once the last stage is up, so the whole loop runs from the
   // first sample.
-  vdr::dds::Reader<vdr::msg::HandCommand> gate(p, vdr::dds::topics::kHandCommand,
+  vdr::dds::Reader<vdr::msg::HandCommand> gate(p, vdr::topics::kHandCommand,
                                                vdr::dds::QosClass::kMonitor);
   std::ostringstream scale;
   scale << o.duration_s / kScenarioSeconds;

@@ -6,9 +6,9 @@
 
 #include <vdr/collision/collision_scene.hpp>
 #include <vdr/dds/shutdown.hpp>
-#include <vdr/dds/topics.hpp>
 #include <vdr/scene/scene.hpp>
 #include <vdr/service/common.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <mutex>
 #include <sstream>
@@ -80,7 +80,7 @@ int run(int argc, char** argv) {
     }
     dds::Participant participant(dds_options.participant_config(kProgram));
     dds::Reader<msg::ObjectState> objects(
-        participant, dds::topics::kObjectState, dds::QosClass::kState,
+        participant, topics::kObjectState, dds::QosClass::kState,
         [&](const msg::ObjectState& s, const dds::SampleInfo&) {
           for (std::size_t i = 0; i < world.objects.size(); ++i) {
             if (s.object_id() == world.objects[i].name) {
@@ -91,9 +91,8 @@ int run(int argc, char** argv) {
             }
           }
         });
-    dds::Reader<msg::HandState> states(participant, dds::topics::kHandState,
-                                       dds_options.stream_class());
-    dds::Writer<msg::ContactSet> writer(participant, dds::topics::kContactSet,
+    dds::Reader<msg::HandState> states(participant, topics::kHandState, dds_options.stream_class());
+    dds::Writer<msg::ContactSet> writer(participant, topics::kContactSet,
                                         dds_options.stream_class());
     service::log(kProgram, "scene " + scene_path + ": " + std::to_string(world.objects.size()) +
                                " objects, " + std::to_string(world.supports.size()) +

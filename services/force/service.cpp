@@ -4,11 +4,11 @@
 #include "conversions.hpp"
 
 #include <vdr/dds/shutdown.hpp>
-#include <vdr/dds/topics.hpp>
 #include <vdr/force/force_model.hpp>
 #include <vdr/force/parameters.hpp>
 #include <vdr/model/model.hpp>
 #include <vdr/service/common.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <sstream>
 
@@ -75,9 +75,8 @@ int run(int argc, char** argv) {
     force::ForceModel dut(parameters);
 
     dds::Participant participant(dds_options.participant_config(kProgram));
-    dds::Reader<msg::ContactSet> sets(participant, dds::topics::kContactSet,
-                                      dds_options.stream_class());
-    dds::Writer<msg::ContactForces> writer(participant, dds::topics::kContactForces,
+    dds::Reader<msg::ContactSet> sets(participant, topics::kContactSet, dds_options.stream_class());
+    dds::Writer<msg::ContactForces> writer(participant, topics::kContactForces,
                                            dds_options.stream_class());
     service::log(kProgram, "mode " + std::string(force::to_string(parameters.mode)) + ", " +
                                std::to_string(surface_distances.size()) + " objects, domain " +

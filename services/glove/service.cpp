@@ -7,13 +7,13 @@
 #include "conversions.hpp"
 
 #include <vdr/dds/shutdown.hpp>
-#include <vdr/dds/topics.hpp>
 #include <vdr/glove/error.hpp>
 #include <vdr/glove/operator_source.hpp>
 #include <vdr/glove/replay_source.hpp>
 #include <vdr/glove/scenario_source.hpp>
 #include <vdr/glove/udp_source.hpp>
 #include <vdr/service/common.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <vdr_idl/force.h>
 #include <vdr_idl/grasp.h>
@@ -231,7 +231,7 @@ int run(int argc, char** argv) {
     service::log(kProgram, source->describe());
 
     dds::Participant participant(dds_options.participant_config(kProgram));
-    dds::Writer<msg::HandCommand> writer(participant, dds::topics::kHandCommand,
+    dds::Writer<msg::HandCommand> writer(participant, topics::kHandCommand,
                                          dds_options.stream_class());
     PerceptionInbox inbox;
     std::unique_ptr<dds::Reader<msg::ContactForces>> forces_reader;
@@ -239,14 +239,14 @@ int run(int argc, char** argv) {
     if (operator_model) {
       const glove::OperatorConfig& config = operator_model->config();
       forces_reader = std::make_unique<dds::Reader<msg::ContactForces>>(
-          participant, dds::topics::kContactForces, dds_options.stream_class(),
+          participant, topics::kContactForces, dds_options.stream_class(),
           [&inbox, &config](const msg::ContactForces& s, const dds::SampleInfo&) {
             inbox.add(s.header().source_stamp_ns(),
                       glove_service::fingertip_force_n(s, config.object, config.fingertip_links),
                       std::nullopt);
           });
       status_reader = std::make_unique<dds::Reader<msg::GraspStatus>>(
-          participant, dds::topics::kGraspStatus, dds_options.stream_class(),
+          participant, topics::kGraspStatus, dds_options.stream_class(),
           [&inbox, &config](const msg::GraspStatus& s, const dds::SampleInfo&) {
             if (s.object() != config.object) return;
             inbox.add(s.header().source_stamp_ns(), std::nullopt, s.attached());
@@ -266,17 +266,16 @@ int run(int argc, char** argv) {
       const bool forces_up = forces_reader->wait_for_writers(1, wait_timeout);
       const bool status_up = forces_up && status_reader->wait_for_writers(1, wait_timeout);
       if (!status_up) {
-        service::log(kProgram,
-                     std::string("error: no ") +
-                         (forces_up ? dds::topics::kGraspStatus : dds::topics::kContactForces) +
-                         " writer matched within " + std::to_string(o.wait_timeout_s) +
-                         " s: the operator would perceive nothing");
+        service::log(kProgram, std::string("error: no ") +
+                                   (forces_up ? topics::kGraspStatus : topics::kContactForces) +
+                                   " writer matched within " + std::to_string(o.wait_timeout_s) +
+                                   " s: the operator would perceive nothing");
         return 1;
       }
     }
     {
       std::ostringstream line;
-      line << "publishing " << dds::topics::kHandCommand << " at " << o.rate_hz << " Hz on domain "
+      line << "publishing " << topics::kHandCommand << " at " << o.rate_hz << " Hz on domain "
            << participant.domain_id();
       service::log(kProgram, line.str());
     }

@@ -6,11 +6,11 @@
 #include "conversions.hpp"
 
 #include <vdr/dds/shutdown.hpp>
-#include <vdr/dds/topics.hpp>
 #include <vdr/grasp/parameters.hpp>
 #include <vdr/model/model.hpp>
 #include <vdr/scene/scene.hpp>
 #include <vdr/service/common.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <vdr_idl/hand.h>
 
@@ -136,8 +136,7 @@ int run(int argc, char** argv) {
     std::array<std::pair<std::uint64_t, Eigen::Isometry3d>, kPalmRing> palms{};
     Eigen::Isometry3d latest_palm = Eigen::Isometry3d::Identity();
     bool have_palm = false;
-    dds::Reader<msg::HandState> hand(participant, dds::topics::kHandState,
-                                     dds_options.stream_class(),
+    dds::Reader<msg::HandState> hand(participant, topics::kHandState, dds_options.stream_class(),
                                      [&](const msg::HandState& s, const dds::SampleInfo&) {
                                        for (const auto& l : s.links()) {
                                          if (l.link() != parameters.palm_link) continue;
@@ -149,13 +148,13 @@ int run(int argc, char** argv) {
                                        }
                                        palm_arrived.notify_all();
                                      });
-    dds::Reader<msg::ContactForces> forces(participant, dds::topics::kContactForces,
+    dds::Reader<msg::ContactForces> forces(participant, topics::kContactForces,
                                            dds_options.stream_class());
-    dds::Writer<msg::GraspStatus> status_writer(participant, dds::topics::kGraspStatus,
+    dds::Writer<msg::GraspStatus> status_writer(participant, topics::kGraspStatus,
                                                 dds_options.stream_class());
-    dds::Writer<msg::GraspEvent> event_writer(participant, dds::topics::kGraspEvent,
+    dds::Writer<msg::GraspEvent> event_writer(participant, topics::kGraspEvent,
                                               dds::QosClass::kEvent);
-    dds::Writer<msg::ObjectState> object_writer(participant, dds::topics::kObjectState,
+    dds::Writer<msg::ObjectState> object_writer(participant, topics::kObjectState,
                                                 dds::QosClass::kState);
 
     msg::Header initial;

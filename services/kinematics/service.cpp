@@ -4,8 +4,8 @@
 #include "conversions.hpp"
 
 #include <vdr/dds/shutdown.hpp>
-#include <vdr/dds/topics.hpp>
 #include <vdr/service/common.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -50,10 +50,9 @@ int run(int argc, char** argv) {
     kinematics_service::CommandMapper mapper(hand);
 
     dds::Participant participant(dds_options.participant_config(kProgram));
-    dds::Reader<msg::HandCommand> commands(participant, dds::topics::kHandCommand,
+    dds::Reader<msg::HandCommand> commands(participant, topics::kHandCommand,
                                            dds_options.stream_class());
-    dds::Writer<msg::HandState> states(participant, dds::topics::kHandState,
-                                       dds_options.stream_class());
+    dds::Writer<msg::HandState> states(participant, topics::kHandState, dds_options.stream_class());
     service::log(kProgram, "model " + hand.name() + " (" + std::to_string(hand.links().size()) +
                                " links, " + std::to_string(hand.num_positions()) +
                                " actuated joints), domain " +

@@ -8,8 +8,8 @@
 #include "verbs.hpp"
 
 #include <vdr/dds/shutdown.hpp>
-#include <vdr/dds/topics.hpp>
 #include <vdr/service/common.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <vdr_idl/contact.h>
 #include <vdr_idl/force.h>
@@ -71,7 +71,7 @@ class Monitor {
     auto [it, fresh] = t.last_sequence.try_emplace(source_id, h.sequence_number());
     // Events carry the sequence number of the sample that caused them: they
     // are sparse by nature, so only their order is checked.
-    const bool sparse = topic == vdr::dds::topics::kGraspEvent;
+    const bool sparse = topic == vdr::topics::kGraspEvent;
     if (!fresh && sparse) {
       if (h.sequence_number() < it->second) ++t.reordered;
       it->second = std::max(it->second, h.sequence_number());
@@ -132,7 +132,7 @@ class Monitor {
     const auto seg = static_cast<std::size_t>(segment_);
     line << "segment " << std::setw(9) << std::left
          << (seg < kSegmentNames.size() ? kSegmentNames[seg] : "-") << std::right;
-    for (const char* topic : {vdr::dds::topics::kHandCommand, vdr::dds::topics::kHandState}) {
+    for (const char* topic : {vdr::topics::kHandCommand, vdr::topics::kHandState}) {
       line << " | " << std::string(topic).substr(4) << " " << std::setw(4) << rate(topics_[topic])
            << " Hz";
     }
@@ -238,18 +238,17 @@ void run_stats(const vdr::dds::ParticipantConfig& config, const StatsOptions& op
   // The monitor class requests nothing any writer cannot offer.
   const auto stream = dds::QosClass::kMonitor;
   using dds::SampleInfo;
-  dds::Reader<msg::HandCommand> commands(participant, dds::topics::kHandCommand, stream,
+  dds::Reader<msg::HandCommand> commands(participant, topics::kHandCommand, stream,
                                          [&](const msg::HandCommand& s, const SampleInfo& i) {
-                                           monitor.record(dds::topics::kHandCommand,
+                                           monitor.record(topics::kHandCommand,
                                                           s.source_id().to_string(), s.header(),
                                                           s.header().stages().glove_ns(), 0, i);
                                            monitor.set_segment(static_cast<int>(s.segment()));
                                            monitor.command_seen();
                                          });
   dds::Reader<msg::HandState> states(
-      participant, dds::topics::kHandState, stream,
-      [&](const msg::HandState& s, const SampleInfo& i) {
-        monitor.record(dds::topics::kHandState, s.source_id().to_string(), s.header(),
+      participant, topics::kHandState, stream, [&](const msg::HandState& s, const SampleInfo& i) {
+        monitor.record(topics::kHandState, s.source_id().to_string(), s.header(),
                        s.header().stages().kinematics_ns(), 1, i);
         std::vector<std::pair<std::string, Eigen::Vector3d>> tips;
         for (const auto& l : s.links()) {
@@ -260,16 +259,15 @@ void run_stats(const vdr::dds::ParticipantConfig& config, const StatsOptions& op
         }
         monitor.set_tips(std::move(tips));
       });
-  dds::Reader<msg::ContactSet> contacts(participant, dds::topics::kContactSet, stream,
-                                        [&](const msg::ContactSet& s, const SampleInfo& i) {
-                                          monitor.record(dds::topics::kContactSet,
-                                                         s.source_id().to_string(), s.header(),
-                                                         s.header().stages().collision_ns(), 2, i);
-                                        });
+  dds::Reader<msg::ContactSet> contacts(
+      participant, topics::kContactSet, stream, [&](const msg::ContactSet& s, const SampleInfo& i) {
+        monitor.record(topics::kContactSet, s.source_id().to_string(), s.header(),
+                       s.header().stages().collision_ns(), 2, i);
+      });
   dds::Reader<msg::ContactForces> forces(
-      participant, dds::topics::kContactForces, stream,
+      participant, topics::kContactForces, stream,
       [&](const msg::ContactForces& s, const SampleInfo& i) {
-        monitor.record(dds::topics::kContactForces, s.source_id().to_string(), s.header(),
+        monitor.record(topics::kContactForces, s.source_id().to_string(), s.header(),
                        s.header().stages().force_ns(), 3, i);
         std::ostringstream f;
         f << std::fixed << std::setprecision(1);
@@ -281,9 +279,9 @@ void run_stats(const vdr::dds::ParticipantConfig& config, const StatsOptions& op
         monitor.set_forces(f.str());
       });
   dds::Reader<msg::GraspStatus> status(
-      participant, dds::topics::kGraspStatus, stream,
+      participant, topics::kGraspStatus, stream,
       [&](const msg::GraspStatus& s, const SampleInfo& i) {
-        monitor.record(dds::topics::kGraspStatus, s.source_id().to_string(), s.header(),
+        monitor.record(topics::kGraspStatus, s.source_id().to_string(), s.header(),
                        s.header().stages().grasp_ns(), 4, i);
         std::ostringstream g;
         g << std::fixed << std::setprecision(2) << "grasp "
@@ -295,19 +293,19 @@ void run_stats(const vdr::dds::ParticipantConfig& config, const StatsOptions& op
           << (s.friction_cone().satisfied() ? "ok " : "no ") << s.friction_cone().margin();
         monitor.set_grasp(g.str());
       });
-  dds::Reader<msg::GraspEvent> events(participant, dds::topics::kGraspEvent, dds::QosClass::kEvent,
+  dds::Reader<msg::GraspEvent> events(participant, topics::kGraspEvent, dds::QosClass::kEvent,
                                       [&](const msg::GraspEvent& s, const SampleInfo& i) {
-                                        monitor.record(dds::topics::kGraspEvent,
+                                        monitor.record(topics::kGraspEvent,
                                                        s.source_id().to_string(), s.header(),
                                                        s.header().stages().grasp_ns(), 4, i);
                                         service::log(kProgram, "event: " + s.reason().to_string());
                                       });
-  dds::Reader<msg::ObjectState> objects(
-      participant, dds::topics::kObjectState, dds::QosClass::kState,
-      [&](const msg::ObjectState& s, const SampleInfo& i) {
-        monitor.record(dds::topics::kObjectState, s.object_id().to_string(), s.header(),
-                       s.header().stages().grasp_ns(), 4, i);
-      });
+  dds::Reader<msg::ObjectState> objects(participant, topics::kObjectState, dds::QosClass::kState,
+                                        [&](const msg::ObjectState& s, const SampleInfo& i) {
+                                          monitor.record(topics::kObjectState,
+                                                         s.object_id().to_string(), s.header(),
+                                                         s.header().stages().grasp_ns(), 4, i);
+                                        });
 
   const bool tty = isatty(STDOUT_FILENO) == 1;
   const auto start = std::chrono::steady_clock::now();

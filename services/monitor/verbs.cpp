@@ -4,7 +4,7 @@
 
 #include <vdr/dds/discovery.hpp>
 #include <vdr/dds/shutdown.hpp>
-#include <vdr/dds/topics.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <algorithm>
 #include <array>
@@ -25,11 +25,6 @@ using json = nlohmann::ordered_json;
 
 namespace {
 
-constexpr std::array<const char*, 7> kTopics{dds::topics::kHandCommand, dds::topics::kHandState,
-                                             dds::topics::kContactSet,  dds::topics::kContactForces,
-                                             dds::topics::kGraspStatus, dds::topics::kGraspEvent,
-                                             dds::topics::kObjectState};
-
 constexpr std::array<const char*, 5> kStageNames{"glove", "kinematics", "collision", "force",
                                                  "grasp"};
 
@@ -44,7 +39,7 @@ struct Tag {
 template <class F>
 void with_topic(const std::string& topic, F&& f) {
   using dds::QosClass;
-  namespace t = dds::topics;
+  namespace t = topics;
   if (topic == t::kHandCommand) return f(Tag<msg::HandCommand>{}, QosClass::kMonitor, 0);
   if (topic == t::kHandState) return f(Tag<msg::HandState>{}, QosClass::kMonitor, 1);
   if (topic == t::kContactSet) return f(Tag<msg::ContactSet>{}, QosClass::kMonitor, 2);
@@ -142,15 +137,16 @@ std::vector<dds::Endpoint> discover(const dds::ParticipantConfig& config, double
 }  // namespace
 
 std::optional<std::string> resolve_topic(const std::string& name) {
-  for (const char* t : kTopics) {
-    if (name == t || "vdr/" + name == t) return std::string(t);
+  for (const topics::Topic& t : topics::kAll) {
+    if (name == t.name || "vdr/" + name == t.name) return std::string(t.name);
   }
   return std::nullopt;
 }
 
 std::string known_topics() {
   std::string out;
-  for (const char* t : kTopics) out += (out.empty() ? "" : ", ") + std::string(t);
+  for (const topics::Topic& t : topics::kAll)
+    out += (out.empty() ? "" : ", ") + std::string(t.name);
   return out;
 }
 
@@ -304,9 +300,9 @@ class StopRule {
 int run_echo(const dds::ParticipantConfig& config, const std::string& topic,
              const StreamOptions& options) {
   const std::size_t limit = options.once ? 1 : options.count;
-  if (!options.object_id.empty() && topic != dds::topics::kObjectState) {
-    std::cerr << "vdr-monitor echo: --object-id filters " << dds::topics::kObjectState
-              << " only, not '" << topic << "'\n";
+  if (!options.object_id.empty() && topic != topics::kObjectState) {
+    std::cerr << "vdr-monitor echo: --object-id filters " << topics::kObjectState << " only, not '"
+              << topic << "'\n";
     return 2;
   }
   int code = 0;

@@ -8,10 +8,10 @@
 // at all, fills only its own bounded queue (docs/viz.md).
 
 #include <vdr/dds/shutdown.hpp>
-#include <vdr/dds/topics.hpp>
 #include <vdr/model/model.hpp>
 #include <vdr/scene/scene.hpp>
 #include <vdr/service/common.hpp>
+#include <vdr/topics/topics.hpp>
 #include <vdr/viz/channels.hpp>
 #include <vdr/viz/exporter.hpp>
 #include <vdr/viz/hub.hpp>
@@ -124,23 +124,23 @@ int main(int argc, char** argv) {
     dds::Participant participant(dds_options.participant_config(kProgram));
     const auto qos = dds::QosClass::kMonitor;
     using dds::SampleInfo;
-    dds::Reader<msg::HandCommand> commands(participant, dds::topics::kHandCommand, qos,
+    dds::Reader<msg::HandCommand> commands(participant, topics::kHandCommand, qos,
                                            [&](const msg::HandCommand& s, const SampleInfo& i) {
                                              exporter.on_hand_command(s, i.reception_stamp_ns);
                                            });
-    dds::Reader<msg::HandState> states(participant, dds::topics::kHandState, qos,
+    dds::Reader<msg::HandState> states(participant, topics::kHandState, qos,
                                        [&](const msg::HandState& s, const SampleInfo& i) {
                                          exporter.on_hand_state(s, i.reception_stamp_ns);
                                        });
-    dds::Reader<msg::ContactSet> contacts(participant, dds::topics::kContactSet, qos,
+    dds::Reader<msg::ContactSet> contacts(participant, topics::kContactSet, qos,
                                           [&](const msg::ContactSet& s, const SampleInfo& i) {
                                             exporter.on_contact_set(s, i.reception_stamp_ns);
                                           });
-    dds::Reader<msg::ContactForces> forces(participant, dds::topics::kContactForces, qos,
+    dds::Reader<msg::ContactForces> forces(participant, topics::kContactForces, qos,
                                            [&](const msg::ContactForces& s, const SampleInfo& i) {
                                              exporter.on_contact_forces(s, i.reception_stamp_ns);
                                            });
-    dds::Reader<msg::GraspStatus> statuses(participant, dds::topics::kGraspStatus, qos,
+    dds::Reader<msg::GraspStatus> statuses(participant, topics::kGraspStatus, qos,
                                            [&](const msg::GraspStatus& s, const SampleInfo& i) {
                                              exporter.on_grasp_status(s, i.reception_stamp_ns);
                                            });
@@ -148,16 +148,14 @@ int main(int argc, char** argv) {
     // in: a best-effort reader drops samples when its socket buffer
     // overflows under load. The event writer keeps every event (docs/qos.md),
     // so a reliable reader never holds it back.
-    dds::Reader<msg::GraspEvent> events(participant, dds::topics::kGraspEvent,
-                                        dds::QosClass::kEvent,
+    dds::Reader<msg::GraspEvent> events(participant, topics::kGraspEvent, dds::QosClass::kEvent,
                                         [&](const msg::GraspEvent& s, const SampleInfo& i) {
                                           exporter.on_grasp_event(s, i.reception_stamp_ns);
                                         });
     // ObjectState's ownership is exclusive and ownership kinds must match:
     // tools read it with the state class (docs/qos.md). Keep last 1, so it
     // never holds the grasp service back either.
-    dds::Reader<msg::ObjectState> objects(participant, dds::topics::kObjectState,
-                                          dds::QosClass::kState,
+    dds::Reader<msg::ObjectState> objects(participant, topics::kObjectState, dds::QosClass::kState,
                                           [&](const msg::ObjectState& s, const SampleInfo& i) {
                                             exporter.on_object_state(s, i.reception_stamp_ns);
                                           });

@@ -70,9 +70,6 @@ namespace {
 
 constexpr bool kTypeIntrospection = VDR_TYPE_INTROSPECTION != 0;
 
-constexpr std::array<std::string_view, 5> kQosNames{"stream", "state", "event", "lockstep",
-                                                    "monitor"};
-
 std::int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
   return static_cast<std::int64_t>(t.seconds()) * 1'000'000'000LL + t.nanosec();
 }
@@ -149,15 +146,6 @@ std::string resolve_profiles_file(const std::string& requested) {
 }
 
 }  // namespace
-
-std::string_view to_string(QosClass qos) { return kQosNames[static_cast<std::size_t>(qos)]; }
-
-std::optional<QosClass> qos_class_from_string(std::string_view text) {
-  for (std::size_t i = 0; i < kQosNames.size(); ++i) {
-    if (kQosNames[i] == text) return static_cast<QosClass>(i);
-  }
-  return std::nullopt;
-}
 
 std::string default_profiles_file() { return VDR_DEFAULT_PROFILES_FILE; }
 
@@ -273,11 +261,11 @@ Participant::Participant(const ParticipantConfig& config) : impl_(std::make_uniq
   }
   qos.name(config.name);
   try {
-    const LinkSetup link = resolve_link_setup(config.link, config.segment);
+    const link::LinkSetup link = link::resolve_link_setup(config.link, config.segment);
     detail::apply_link_setup(link, config.name, qos);
     impl_->link_active = link.link.has_value();
-    if (link.link) impl_->qos_tier = std::string(dds::qos_tier(*link.link, "the link").name);
-  } catch (const LinkError& e) {
+    if (link.link) impl_->qos_tier = std::string(link::qos_tier(*link.link, "the link").name);
+  } catch (const link::LinkError& e) {
     throw DdsError(std::string("participant '") + config.name + "': " + e.what());
   }
   impl_->participant =

@@ -1,9 +1,10 @@
 #pragma once
 // The space link inside Fast DDS: a ChainingTransport over UDPv4 that holds
 // back, drops and paces every RTPS datagram a participant receives from the
-// other segment (docs/space_link.md). Private to vdr_dds.
+// other segment (docs/space_link.md), by the model of vdr_link. Private to
+// vdr_dds.
 
-#include <vdr/dds/link.hpp>
+#include <vdr/link/link.hpp>
 
 #include <fastdds/rtps/transport/ChainingTransport.h>
 #include <fastdds/rtps/transport/ChainingTransportDescriptor.h>
@@ -33,30 +34,30 @@ namespace vdr::dds::detail {
 // of a small participant id there, never 'V'); byte 7 makes participants of
 // different segments in one process look like different processes to Fast
 // DDS, so it never uses intraprocess delivery between them.
-eprosima::fastrtps::rtps::GuidPrefix_t make_segment_prefix(LinkSegment segment);
+eprosima::fastrtps::rtps::GuidPrefix_t make_segment_prefix(link::LinkSegment segment);
 
 // The segment of the participant that sent `datagram` (an RTPS message), read
 // from its header's GUID prefix; nullopt when it carries no segment mark or is
 // not an RTPS message.
-std::optional<LinkSegment> sender_segment(const eprosima::fastrtps::rtps::octet* datagram,
-                                          std::uint32_t size);
+std::optional<link::LinkSegment> sender_segment(const eprosima::fastrtps::rtps::octet* datagram,
+                                                std::uint32_t size);
 
 // Applies `setup` to a participant QoS loaded from its profile: the segment's
 // GUID prefix, and when a link is set, the link transport chained over the
 // profile's first UDPv4 transport (or a default one) as the only transport.
 // `participant_name` seeds the link's random streams.
-void apply_link_setup(const LinkSetup& setup, const std::string& participant_name,
+void apply_link_setup(const link::LinkSetup& setup, const std::string& participant_name,
                       eprosima::fastdds::dds::DomainParticipantQos& qos);
 
 struct LinkTransportDescriptor : public eprosima::fastdds::rtps::ChainingTransportDescriptor {
   LinkTransportDescriptor(std::shared_ptr<eprosima::fastdds::rtps::UDPv4TransportDescriptor> low,
-                          const LinkConfig& link, LinkSegment own_segment,
+                          const link::LinkConfig& link, link::LinkSegment own_segment,
                           std::uint64_t stream_seed);
 
   eprosima::fastdds::rtps::TransportInterface* create_transport() const override;
 
-  LinkConfig link;
-  LinkSegment own_segment;
+  link::LinkConfig link;
+  link::LinkSegment own_segment;
   std::uint64_t stream_seed;
 };
 
@@ -94,7 +95,7 @@ class LinkTransport : public eprosima::fastdds::rtps::ChainingTransport {
 
  private:
   struct Pending {
-    LinkModel::Clock::time_point due;
+    link::LinkModel::Clock::time_point due;
     std::vector<eprosima::fastrtps::rtps::octet> data;
     eprosima::fastdds::rtps::TransportReceiverInterface* next{nullptr};
     eprosima::fastrtps::rtps::Locator_t local;
@@ -107,7 +108,7 @@ class LinkTransport : public eprosima::fastdds::rtps::ChainingTransport {
   LinkTransportDescriptor descriptor_;
   std::mutex mutex_;  // guards everything below
   std::condition_variable wake_;
-  LinkModel model_;
+  link::LinkModel model_;
   // Datagrams on the link, due times non-decreasing (LinkModel never reorders).
   std::deque<Pending> queue_;
   // Buffers of delivered datagrams, kept for reuse so that the steady state

@@ -6,13 +6,14 @@
 
 #include "recorder.hpp"
 
-#include <vdr/dds/link.hpp>
 #include <vdr/dds/shutdown.hpp>
 #include <vdr/experiment/metrics.hpp>
 #include <vdr/experiment/sweep.hpp>
 #include <vdr/glove/error.hpp>
 #include <vdr/glove/operator_source.hpp>
 #include <vdr/launcher/deployment.hpp>
+#include <vdr/link/link.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -140,7 +141,7 @@ Topology load_topology(const std::string& name, const Options& o, const fs::path
   if (!grasp->segment) {
     throw experiment::OptionError(where + "service " + grasp->name + " has no segment");
   }
-  t.recorder_segment = std::string(launcher::to_string(*grasp->segment));
+  t.recorder_segment = std::string(link::to_string(*grasp->segment));
   for (std::size_t i = 0; i + 1 < glove->argv.size(); ++i) {
     if (glove->argv[i] == "--operator") t.operator_file = glove->argv[i + 1];
   }
@@ -223,7 +224,7 @@ double uplink_latency_s(experiment::Recorder& recorder, const Topology& t,
   if (!fs::exists(json)) return std::nan("");
   try {
     const auto j = nlohmann::json::parse(read_text(json));
-    return j.at("vdr/HandCommand").at("e2e_latency_ms").at("p50").get<double>() * 1e-3;
+    return j.at(topics::kHandCommand).at("e2e_latency_ms").at("p50").get<double>() * 1e-3;
   } catch (const std::exception&) {
     return std::nan("");
   }
@@ -243,7 +244,7 @@ experiment::RunResult run_one(const experiment::PlannedRun& run, const Topology&
   experiment::RecorderConfig rc;
   rc.domain = run.domain;
   rc.segment = t.recorder_segment;
-  rc.link = dds::parse_link_config(link);
+  rc.link = link::parse_link_config(link);
   rc.object = t.op.object;
   rc.fingertip_links = t.op.fingertip_links;
   experiment::Recorder recorder(rc);
@@ -395,7 +396,7 @@ int main(int argc, char** argv) {
     }
     for (const auto& n : names) topologies.emplace(n, load_topology(n, o, bin_dir));
     runs = experiment::plan_runs(names, delays, o.repeats, o.jitter_s, o.loss, o.domain_base);
-    for (const auto& r : runs) dds::parse_link_config(experiment::link_string(r));
+    for (const auto& r : runs) link::parse_link_config(experiment::link_string(r));
     fs::create_directories(o.out);
   } catch (const std::exception& e) {
     std::cerr << kProgram << ": " << e.what() << "\n";

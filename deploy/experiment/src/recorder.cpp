@@ -1,6 +1,6 @@
 #include "recorder.hpp"
 
-#include <vdr/dds/topics.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <vdr_idl/contact.h>
 #include <vdr_idl/force.h>
@@ -62,7 +62,7 @@ Recorder::Recorder(const RecorderConfig& config) : config_(config) {
   // needs the state class (exclusive ownership must match, docs/qos.md).
   readers_.reset(new Readers{
       dds::Reader<msg::ContactSet>(
-          p, dds::topics::kContactSet, QosClass::kMonitor,
+          p, topics::kContactSet, QosClass::kMonitor,
           [this, tips, object](const msg::ContactSet& s, const SampleInfo&) {
             ContactRecord r;
             r.sequence = s.header().sequence_number();
@@ -82,7 +82,7 @@ Recorder::Recorder(const RecorderConfig& config) : config_(config) {
             recording_.contacts.push_back(r);
           }),
       dds::Reader<msg::ContactForces>(
-          p, dds::topics::kContactForces, QosClass::kMonitor,
+          p, topics::kContactForces, QosClass::kMonitor,
           [this, tips, object](const msg::ContactForces& s, const SampleInfo&) {
             ForceRecord r;
             r.sequence = s.header().sequence_number();
@@ -95,12 +95,12 @@ Recorder::Recorder(const RecorderConfig& config) : config_(config) {
             std::lock_guard<std::mutex> lock(mutex_);
             recording_.forces.push_back(r);
           }),
-      dds::Reader<msg::GraspStatus>(p, dds::topics::kGraspStatus, QosClass::kMonitor,
+      dds::Reader<msg::GraspStatus>(p, topics::kGraspStatus, QosClass::kMonitor,
                                     [this](const msg::GraspStatus&, const SampleInfo&) {
                                       std::lock_guard<std::mutex> lock(mutex_);
                                       ++statuses_;
                                     }),
-      dds::Reader<msg::GraspEvent>(p, dds::topics::kGraspEvent, QosClass::kEvent,
+      dds::Reader<msg::GraspEvent>(p, topics::kGraspEvent, QosClass::kEvent,
                                    [this, object](const msg::GraspEvent& s, const SampleInfo&) {
                                      if (s.object() != object) return;
                                      EventRecord r;
@@ -111,7 +111,7 @@ Recorder::Recorder(const RecorderConfig& config) : config_(config) {
                                      std::lock_guard<std::mutex> lock(mutex_);
                                      recording_.events.push_back(r);
                                    }),
-      dds::Reader<msg::ObjectState>(p, dds::topics::kObjectState, QosClass::kState,
+      dds::Reader<msg::ObjectState>(p, topics::kObjectState, QosClass::kState,
                                     [this, object](const msg::ObjectState& s, const SampleInfo&) {
                                       if (s.object_id() != object) return;
                                       ObjectRecord r;
@@ -137,11 +137,11 @@ std::vector<std::string> Recorder::wait_for_writers(std::chrono::steady_clock::t
   using namespace std::chrono_literals;
   const auto missing = [&] {
     std::vector<std::string> out;
-    if (readers_->contacts.stats().matched_writers < 1) out.push_back(dds::topics::kContactSet);
-    if (readers_->forces.stats().matched_writers < 1) out.push_back(dds::topics::kContactForces);
-    if (readers_->statuses.stats().matched_writers < 1) out.push_back(dds::topics::kGraspStatus);
-    if (readers_->events.stats().matched_writers < 1) out.push_back(dds::topics::kGraspEvent);
-    if (readers_->objects.stats().matched_writers < 1) out.push_back(dds::topics::kObjectState);
+    if (readers_->contacts.stats().matched_writers < 1) out.push_back(topics::kContactSet);
+    if (readers_->forces.stats().matched_writers < 1) out.push_back(topics::kContactForces);
+    if (readers_->statuses.stats().matched_writers < 1) out.push_back(topics::kGraspStatus);
+    if (readers_->events.stats().matched_writers < 1) out.push_back(topics::kGraspEvent);
+    if (readers_->objects.stats().matched_writers < 1) out.push_back(topics::kObjectState);
     return out;
   };
   std::vector<std::string> left = missing();
@@ -155,7 +155,7 @@ std::vector<std::string> Recorder::wait_for_writers(std::chrono::steady_clock::t
 void Recorder::open_command_gate() {
   if (readers_->commands) return;
   readers_->commands = std::make_unique<dds::Reader<msg::HandCommand>>(
-      *participant_, dds::topics::kHandCommand, QosClass::kMonitor,
+      *participant_, topics::kHandCommand, QosClass::kMonitor,
       [this](const msg::HandCommand& s, const SampleInfo& info) {
         const double latency_s =
             static_cast<double>(info.reception_stamp_ns -

@@ -27,9 +27,9 @@ namespace vdr::experiment {
 
 struct RecorderConfig {
   int domain{0};
-  std::string segment;   // "ground" or "space": the grasp service's
-  dds::LinkConfig link;  // the run's link, as every service has it
-  std::string object;    // the grasped object
+  std::string segment;    // "ground" or "space": the grasp service's
+  link::LinkConfig link;  // the run's link, as every service has it
+  std::string object;     // the grasped object
   std::vector<std::string> fingertip_links;
 };
 

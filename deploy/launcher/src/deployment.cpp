@@ -266,7 +266,7 @@ class Parser {
     if (const YAML::Node env = node["env"]; env) service.env = environment(env, path + ".env");
     if (const YAML::Node segment = node["segment"]; segment) {
       const auto parsed =
-          segment.IsScalar() ? link_segment_from_string(segment.Scalar()) : std::nullopt;
+          segment.IsScalar() ? link::link_segment_from_string(segment.Scalar()) : std::nullopt;
       if (!parsed)
         fail(segment, path + ".segment", "expected ground or space, got " + describe(segment));
       service.segment = parsed;
@@ -317,16 +317,6 @@ VariableLookup lookup_in(const Scope& scope) {
 bool is_variable_name(const std::string& name) { return is_env_name(name); }
 
 bool is_launcher_variable(const std::string& name) { return contains(kReservedEnv, name); }
-
-std::string_view to_string(LinkSegment segment) {
-  return segment == LinkSegment::kGround ? "ground" : "space";
-}
-
-std::optional<LinkSegment> link_segment_from_string(std::string_view text) {
-  if (text == "ground") return LinkSegment::kGround;
-  if (text == "space") return LinkSegment::kSpace;
-  return std::nullopt;
-}
 
 DeploymentSpec parse_deployment(std::string_view yaml_text, const std::string& file_label) {
   return Parser(file_label).parse(yaml_text);

@@ -1,6 +1,6 @@
 #include <vdr/record/recording.hpp>
 
-#include <vdr/dds/topics.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <cstdio>
 #include <map>
@@ -14,18 +14,14 @@ const std::map<std::string, std::string>& idl_texts();  // idl_texts.cpp, genera
 }
 
 const std::vector<TopicInfo>& system_topics() {
-  namespace t = dds::topics;
-  using Q = dds::QosClass;
-  static const std::vector<TopicInfo> topics{
-      {t::kHandCommand, "vdr::msg::HandCommand", "glove.idl", Q::kStream, true},
-      {t::kHandState, "vdr::msg::HandState", "hand.idl", Q::kStream, true},
-      {t::kContactSet, "vdr::msg::ContactSet", "contact.idl", Q::kStream, true},
-      {t::kContactForces, "vdr::msg::ContactForces", "force.idl", Q::kStream, true},
-      {t::kGraspStatus, "vdr::msg::GraspStatus", "grasp.idl", Q::kStream, true},
-      {t::kGraspEvent, "vdr::msg::GraspEvent", "grasp.idl", Q::kEvent, false},
-      {t::kObjectState, "vdr::msg::ObjectState", "grasp.idl", Q::kState, false},
-  };
-  return topics;
+  static const std::vector<TopicInfo> all = [] {
+    std::vector<TopicInfo> out;
+    for (const topics::Topic& t : topics::kAll) {
+      out.push_back({t.name, t.type_name, t.idl_file, t.qos, t.qos == topics::QosClass::kStream});
+    }
+    return out;
+  }();
+  return all;
 }
 
 const TopicInfo* find_topic(const std::string& name) {

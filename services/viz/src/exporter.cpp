@@ -1,6 +1,6 @@
 #include <vdr/viz/exporter.hpp>
 
-#include <vdr/dds/topics.hpp>
+#include <vdr/topics/topics.hpp>
 #include <vdr/viz/channels.hpp>
 #include <vdr/viz/conversions.hpp>
 
@@ -9,7 +9,7 @@
 
 namespace vdr::viz {
 
-namespace topics = dds::topics;
+namespace topics = topics;
 using nlohmann::json;
 
 namespace {
@@ -26,9 +26,7 @@ void keep_newest(Map& pending) {
 Exporter::Exporter(Hub& hub, const SceneBuilder& scene, std::int64_t start_ns)
     : hub_(hub),
       scene_(scene),
-      stats_({topics::kHandCommand, topics::kHandState, topics::kContactSet, topics::kContactForces,
-              topics::kGraspStatus, topics::kGraspEvent, topics::kObjectState},
-             start_ns),
+      stats_(topics::names(), start_ns),
       hand_tf_(json::array()),
       start_ns_(static_cast<std::uint64_t>(std::max<std::int64_t>(start_ns, 0))) {
   std::lock_guard<std::mutex> lock(mutex_);

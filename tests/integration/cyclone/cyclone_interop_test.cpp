@@ -17,8 +17,8 @@
 #include "process.hpp"
 
 #include <vdr/dds/dds.hpp>
-#include <vdr/dds/topics.hpp>
 #include <vdr/launcher/deployment.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <vdr_idl/glove.h>
 #include <vdr_idl/grasp.h>
@@ -115,7 +115,7 @@ void write_grasp_deployment(int domain, const std::string& path) {
       f << (i ? ", " : "") << yaml_quoted(s.args[i].text);
     f << "]\n    critical: " << (s.critical ? "true" : "false")
       << "\n    exit_ends_deployment: " << (s.exit_ends_deployment ? "true" : "false") << "\n";
-    if (s.segment) f << "    segment: " << launcher::to_string(*s.segment) << "\n";
+    if (s.segment) f << "    segment: " << link::to_string(*s.segment) << "\n";
   }
 }
 
@@ -163,17 +163,17 @@ void run_grasp(int domain, bool stall_probe, GraspRun& out) {
   config.name = "cyclone-test";
   dds::Participant participant(config);
   FastDdsLines fast;
-  dds::Reader<msg::HandState> hand(participant, dds::topics::kHandState, QosClass::kLockstep,
+  dds::Reader<msg::HandState> hand(participant, topics::kHandState, QosClass::kLockstep,
                                    [&](const msg::HandState& s, const SampleInfo&) {
                                      std::lock_guard<std::mutex> lock(fast.mutex);
                                      fast.hand.push_back(interop::format(s));
                                    });
-  dds::Reader<msg::GraspStatus> status(participant, dds::topics::kGraspStatus, QosClass::kLockstep,
+  dds::Reader<msg::GraspStatus> status(participant, topics::kGraspStatus, QosClass::kLockstep,
                                        [&](const msg::GraspStatus& s, const SampleInfo&) {
                                          std::lock_guard<std::mutex> lock(fast.mutex);
                                          fast.status.push_back(interop::format(s));
                                        });
-  dds::Reader<msg::GraspEvent> event(participant, dds::topics::kGraspEvent, QosClass::kEvent,
+  dds::Reader<msg::GraspEvent> event(participant, topics::kGraspEvent, QosClass::kEvent,
                                      [&](const msg::GraspEvent& s, const SampleInfo&) {
                                        std::lock_guard<std::mutex> lock(fast.mutex);
                                        fast.event.push_back(interop::format(s));
@@ -186,12 +186,12 @@ void run_grasp(int domain, bool stall_probe, GraspRun& out) {
   ASSERT_TRUE(event.wait_for_writers(1, 30s)) << launcher.log();
   // Cyclone must have matched the writers too (both ways: it only reports a
   // match for an announcement it accepted) before the glove starts.
-  for (const char* t : {"vdr/HandState", "vdr/GraspStatus", "vdr/GraspEvent", "vdr/ObjectState"}) {
+  for (const char* t :
+       {topics::kHandState, topics::kGraspStatus, topics::kGraspEvent, topics::kObjectState}) {
     ASSERT_TRUE(wait_matched(probe, t, 30s)) << t << " never matched in Cyclone:\n" << probe.log();
   }
   // The glove's second HandCommand reader: it starts publishing now.
-  dds::Reader<msg::HandCommand> commands(participant, dds::topics::kHandCommand,
-                                         QosClass::kLockstep);
+  dds::Reader<msg::HandCommand> commands(participant, topics::kHandCommand, QosClass::kLockstep);
 
   if (stall_probe) {
     const auto end = std::chrono::steady_clock::now() + 30s;

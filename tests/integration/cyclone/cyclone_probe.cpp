@@ -24,6 +24,8 @@
 #define VDR_INTEROP_CYCLONE_TYPES
 #include "interop_format.hpp"
 
+#include <vdr/topics/topics.hpp>
+
 #include <signal.h>
 
 #include <chrono>
@@ -165,17 +167,17 @@ dds_entity_t reader(dds_entity_t participant, const dds_topic_descriptor_t* type
 int run_read(dds_entity_t participant, const std::string& stream_class, double duration_s) {
   std::vector<Endpoint> eps;
   const dds_entity_t hand =
-      reader(participant, &vdr_msg_HandState_desc, "vdr/HandState", stream_class);
+      reader(participant, &vdr_msg_HandState_desc, vdr::topics::kHandState, stream_class);
   const dds_entity_t status =
-      reader(participant, &vdr_msg_GraspStatus_desc, "vdr/GraspStatus", stream_class);
+      reader(participant, &vdr_msg_GraspStatus_desc, vdr::topics::kGraspStatus, stream_class);
   const dds_entity_t event =
-      reader(participant, &vdr_msg_GraspEvent_desc, "vdr/GraspEvent", "event");
+      reader(participant, &vdr_msg_GraspEvent_desc, vdr::topics::kGraspEvent, "event");
   const dds_entity_t object =
-      reader(participant, &vdr_msg_ObjectState_desc, "vdr/ObjectState", "state");
-  eps.push_back({"vdr/HandState", hand, false});
-  eps.push_back({"vdr/GraspStatus", status, false});
-  eps.push_back({"vdr/GraspEvent", event, false});
-  eps.push_back({"vdr/ObjectState", object, false});
+      reader(participant, &vdr_msg_ObjectState_desc, vdr::topics::kObjectState, "state");
+  eps.push_back({vdr::topics::kHandState, hand, false});
+  eps.push_back({vdr::topics::kGraspStatus, status, false});
+  eps.push_back({vdr::topics::kGraspEvent, event, false});
+  eps.push_back({vdr::topics::kObjectState, object, false});
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration_s);
   while (!g_stop && (duration_s <= 0 || std::chrono::steady_clock::now() < end)) {
     report_matches(eps);
@@ -197,14 +199,14 @@ int run_read(dds_entity_t participant, const std::string& stream_class, double d
 // do not offer: Cyclone refuses them (and says so), Fast DDS still matches it.
 int run_read_commands(dds_entity_t participant, const std::string& qos_class,
                       bool by_source_timestamp, double duration_s) {
-  dds_entity_t t = must(
-      dds_create_topic(participant, &vdr_msg_HandCommand_desc, "vdr/HandCommand", nullptr, nullptr),
-      "vdr/HandCommand");
+  dds_entity_t t = must(dds_create_topic(participant, &vdr_msg_HandCommand_desc,
+                                         vdr::topics::kHandCommand, nullptr, nullptr),
+                        vdr::topics::kHandCommand);
   dds_qos_t* q = class_qos(qos_class, false);
   if (by_source_timestamp) dds_qset_destination_order(q, DDS_DESTINATIONORDER_BY_SOURCE_TIMESTAMP);
   const dds_entity_t r = must(dds_create_reader(participant, t, q, nullptr), "HandCommand reader");
   dds_delete_qos(q);
-  std::vector<Endpoint> eps{{"vdr/HandCommand", r, false}};
+  std::vector<Endpoint> eps{{vdr::topics::kHandCommand, r, false}};
   uint32_t incompatible = 0;
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration_s);
   while (!g_stop && (duration_s <= 0 || std::chrono::steady_clock::now() < end)) {
@@ -235,16 +237,17 @@ struct JointValue {
 
 int run_command(dds_entity_t participant, const std::string& stream_class, int count,
                 const std::vector<JointValue>& joints, double timeout_s) {
-  dds_entity_t t = must(
-      dds_create_topic(participant, &vdr_msg_HandCommand_desc, "vdr/HandCommand", nullptr, nullptr),
-      "vdr/HandCommand");
+  dds_entity_t t = must(dds_create_topic(participant, &vdr_msg_HandCommand_desc,
+                                         vdr::topics::kHandCommand, nullptr, nullptr),
+                        vdr::topics::kHandCommand);
   dds_qos_t* q = class_qos(stream_class, true);
   const dds_entity_t writer =
       must(dds_create_writer(participant, t, q, nullptr), "HandCommand writer");
   dds_delete_qos(q);
   const dds_entity_t hand =
-      reader(participant, &vdr_msg_HandState_desc, "vdr/HandState", stream_class);
-  std::vector<Endpoint> eps{{"vdr/HandCommand", writer, true}, {"vdr/HandState", hand, false}};
+      reader(participant, &vdr_msg_HandState_desc, vdr::topics::kHandState, stream_class);
+  std::vector<Endpoint> eps{{vdr::topics::kHandCommand, writer, true},
+                            {vdr::topics::kHandState, hand, false}};
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (!g_stop && (eps[0].matched == 0 || eps[1].matched == 0) &&
          std::chrono::steady_clock::now() < deadline) {

@@ -1,2 +1,2 @@
 vdr_add_unit_test(dds_test SOURCES dds_test.cpp LIBS vdr_dds LABEL integration)
-target_compile_definitions(dds_test PRIVATE VDR_TEST_DOMAIN=151)
+vdr_test_domains(dds_test TARGET dds_test)

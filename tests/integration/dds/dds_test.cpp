@@ -2,7 +2,7 @@
 // the errors a user sees for bad profiles and domains.
 
 #include <vdr/dds/dds.hpp>
-#include <vdr/dds/topics.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <vdr_idl/glove.h>
 #include <vdr_idl/grasp.h>

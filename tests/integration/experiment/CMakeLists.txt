@@ -1,12 +1,12 @@
 # A short sweep of the space-link experiment through the real programs: vdr-experiment runs
 # deploy/deployments/direct.yaml and local.yaml with vdr-launch at one-way delays of 0 and 0.5 s,
-# one repeat, on DDS domains 201..210. One test case of about 80 s (four runs of 17-22 s); its
+# one repeat, on DDS domains of its own (cmake/VdrTestDomains.cmake). One test case of about 80 s (four runs of 17-22 s); its
 # own timeout, longer than vdr_add_unit_test's 120 s, leaves room for a loaded machine.
 add_executable(experiment_sweep_test experiment_sweep_test.cpp)
 target_link_libraries(experiment_sweep_test PRIVATE vdr_test_support GTest::gtest GTest::gtest_main)
 target_compile_definitions(experiment_sweep_test PRIVATE
-  VDR_EXPERIMENT="$<TARGET_FILE:vdr_experiment>" VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
-  VDR_TEST_DOMAIN_BASE=201)
+  VDR_EXPERIMENT="$<TARGET_FILE:vdr_experiment>" VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+vdr_test_domains(experiment_sweep_test TARGET experiment_sweep_test DEFINE VDR_TEST_DOMAIN_BASE)
 add_dependencies(experiment_sweep_test vdr_experiment vdr_launch svc_glove svc_kinematics
                  svc_collision svc_force svc_grasp svc_monitor)
 add_test(NAME ExperimentShortSweep.DirectOvershootGrowsWithDelayLocalDoesNot

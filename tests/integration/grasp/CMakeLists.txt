@@ -8,10 +8,11 @@ vdr_add_unit_test(grasp_scenario_geometry_test SOURCES scenario_geometry_test.cp
 
 vdr_add_unit_test(grasp_pipeline_test SOURCES grasp_pipeline_test.cpp
                   LIBS vdr_test_support vdr_dds vdr_launcher vdr_glove Eigen3::Eigen LABEL integration)
-# One DDS domain per test case: VDR_TEST_DOMAIN, + 1, + 2 (171..173), and the
-# composed run's.
-target_compile_definitions(grasp_pipeline_test PRIVATE VDR_TEST_DOMAIN=171
-  VDR_TEST_DOMAIN_COMPOSED=100
+# One DDS domain per test case: VDR_TEST_DOMAIN, + 1, + 2, and the composed run's.
+vdr_test_domains(grasp_pipeline_test TARGET grasp_pipeline_test)
+vdr_test_domains(grasp_pipeline_test_composed TARGET grasp_pipeline_test
+                 DEFINE VDR_TEST_DOMAIN_COMPOSED)
+target_compile_definitions(grasp_pipeline_test PRIVATE
   VDR_LAUNCH="$<TARGET_FILE:vdr_launch>" VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(grasp_pipeline_test vdr_launch svc_glove svc_kinematics svc_collision svc_force
                  svc_grasp svc_compose)
@@ -29,6 +30,7 @@ set_target_properties(object_state_rival PROPERTIES OUTPUT_NAME object-state-riv
 target_link_libraries(object_state_rival PRIVATE vdr_dds vdr_idl CLI11::CLI11)
 vdr_add_unit_test(grasp_object_ownership_test SOURCES object_ownership_test.cpp
                   LIBS vdr_test_support vdr_dds vdr_idl LABEL integration)
-target_compile_definitions(grasp_object_ownership_test PRIVATE VDR_TEST_DOMAIN=174
+vdr_test_domains(grasp_object_ownership_test TARGET grasp_object_ownership_test)
+target_compile_definitions(grasp_object_ownership_test PRIVATE
   VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(grasp_object_ownership_test object_state_rival svc_grasp)

@@ -14,9 +14,9 @@
 #include "process.hpp"
 
 #include <vdr/dds/dds.hpp>
-#include <vdr/dds/topics.hpp>
 #include <vdr/glove/scenario_source.hpp>
 #include <vdr/launcher/deployment.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <vdr_idl/contact.h>
 #include <vdr_idl/force.h>
@@ -169,7 +169,7 @@ void write_deployment(const Variant& v, const std::string& dir, const std::strin
     for (std::size_t i = 0; i < s.args.size(); ++i) f << (i ? ", " : "") << quoted(s.args[i].text);
     f << "]\n    critical: " << (s.critical ? "true" : "false")
       << "\n    exit_ends_deployment: " << (s.exit_ends_deployment ? "true" : "false") << "\n";
-    if (s.segment) f << "    segment: " << launcher::to_string(*s.segment) << "\n";
+    if (s.segment) f << "    segment: " << link::to_string(*s.segment) << "\n";
     if (!s.pass_domain) f << "    pass_domain: false\n";
   }
 }
@@ -245,7 +245,7 @@ void run_variant(const Variant& v, RunResult& out) {
   Recording rec;
   using dds::QosClass;
   using dds::SampleInfo;
-  dds::Reader<msg::HandState> hand(participant, dds::topics::kHandState, QosClass::kLockstep,
+  dds::Reader<msg::HandState> hand(participant, topics::kHandState, QosClass::kLockstep,
                                    [&](const msg::HandState& s, const SampleInfo&) {
                                      std::lock_guard<std::mutex> lock(rec.mutex);
                                      ++rec.hand_states;
@@ -256,30 +256,27 @@ void run_variant(const Variant& v, RunResult& out) {
                                        }
                                      }
                                    });
-  dds::Reader<msg::ContactSet> contacts(participant, dds::topics::kContactSet, QosClass::kLockstep,
+  dds::Reader<msg::ContactSet> contacts(participant, topics::kContactSet, QosClass::kLockstep,
                                         [&](const msg::ContactSet& s, const SampleInfo&) {
                                           std::lock_guard<std::mutex> lock(rec.mutex);
                                           rec.contacts.push_back(s);
                                         });
-  dds::Reader<msg::ContactForces> forces(participant, dds::topics::kContactForces,
-                                         QosClass::kLockstep,
+  dds::Reader<msg::ContactForces> forces(participant, topics::kContactForces, QosClass::kLockstep,
                                          [&](const msg::ContactForces& s, const SampleInfo&) {
                                            std::lock_guard<std::mutex> lock(rec.mutex);
                                            rec.forces.push_back(s);
                                          });
-  dds::Reader<msg::GraspStatus> statuses(participant, dds::topics::kGraspStatus,
-                                         QosClass::kLockstep,
+  dds::Reader<msg::GraspStatus> statuses(participant, topics::kGraspStatus, QosClass::kLockstep,
                                          [&](const msg::GraspStatus& s, const SampleInfo&) {
                                            std::lock_guard<std::mutex> lock(rec.mutex);
                                            rec.statuses.push_back(s);
                                          });
-  dds::Reader<msg::GraspEvent> events(participant, dds::topics::kGraspEvent, QosClass::kEvent,
+  dds::Reader<msg::GraspEvent> events(participant, topics::kGraspEvent, QosClass::kEvent,
                                       [&](const msg::GraspEvent& s, const SampleInfo&) {
                                         std::lock_guard<std::mutex> lock(rec.mutex);
                                         rec.events.push_back(s);
                                       });
-  dds::Reader<msg::ObjectState> objects(state_participant, dds::topics::kObjectState,
-                                        QosClass::kState,
+  dds::Reader<msg::ObjectState> objects(state_participant, topics::kObjectState, QosClass::kState,
                                         [&](const msg::ObjectState& s, const SampleInfo&) {
                                           std::lock_guard<std::mutex> lock(rec.mutex);
                                           rec.objects.push_back(s);
@@ -297,8 +294,7 @@ void run_variant(const Variant& v, RunResult& out) {
   ASSERT_TRUE(statuses.wait_for_writers(1, 20s)) << "grasp did not come up\n" << launcher.log();
   ASSERT_TRUE(events.wait_for_writers(1, 20s)) << launcher.log();
   ASSERT_TRUE(objects.wait_for_writers(1, 20s)) << launcher.log();
-  dds::Reader<msg::HandCommand> commands(participant, dds::topics::kHandCommand,
-                                         QosClass::kLockstep,
+  dds::Reader<msg::HandCommand> commands(participant, topics::kHandCommand, QosClass::kLockstep,
                                          [&](const msg::HandCommand& s, const SampleInfo&) {
                                            std::lock_guard<std::mutex> lock(rec.mutex);
                                            rec.commands.push_back(s);

@@ -14,7 +14,7 @@
 #include "process.hpp"
 
 #include <vdr/dds/dds.hpp>
-#include <vdr/dds/topics.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <vdr_idl/grasp.h>
 
@@ -134,7 +134,7 @@ TEST_F(ObjectOwnershipTest, OnlyTheGraspServiceOwnsTheObjectState) {
   std::mutex mutex;
   std::vector<Received> received;
   dds::Reader<msg::ObjectState> reader(
-      participant, dds::topics::kObjectState, dds::QosClass::kState,
+      participant, topics::kObjectState, dds::QosClass::kState,
       [&](const msg::ObjectState& s, const dds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(mutex);
         received.push_back({s.source_id().to_string(), s.T_world_object().position_m().x()});

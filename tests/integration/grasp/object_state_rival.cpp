@@ -5,7 +5,7 @@
 // end it prints "rival: wrote=<n> matched=<readers>" on stdout.
 
 #include <vdr/dds/dds.hpp>
-#include <vdr/dds/topics.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <vdr_idl/grasp.h>
 
@@ -43,8 +43,7 @@ int main(int argc, char** argv) {
     config.profiles_file = profiles;
     config.name = "object-state-rival";
     dds::Participant participant(config);
-    dds::Writer<msg::ObjectState> writer(participant, dds::topics::kObjectState,
-                                         dds::QosClass::kState);
+    dds::Writer<msg::ObjectState> writer(participant, topics::kObjectState, dds::QosClass::kState);
     if (!writer.wait_for_readers(wait_readers, std::chrono::seconds(10))) {
       std::cerr << "object-state-rival: no " << wait_readers << " reader(s) within 10 s\n";
       return 1;

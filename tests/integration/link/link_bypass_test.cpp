@@ -11,9 +11,8 @@ namespace vdr::dds {
 namespace {
 
 using namespace std::chrono_literals;
-using link_test::LoggingReader;
+using link_test::Crossing;
 using link_test::median;
-using link_test::write_periodic;
 
 TEST(SpaceLinkBypass, SameProcessAcrossSegmentsStillCrossesTheLink) {
   constexpr double kDelay_s = 0.1;
@@ -22,28 +21,23 @@ TEST(SpaceLinkBypass, SameProcessAcrossSegmentsStillCrossesTheLink) {
     return link_test::participant_config(name, VDR_TEST_DOMAIN, segment, link,
                                          default_profiles_file(), "vdr.participant");
   };
-  Participant ground(config("ground", "ground"));
-  Participant ground_viewer(config("ground-viewer", "ground"));
-  Participant space(config("space", "space"));
-  Writer<msg::HandCommand> writer(ground, "test/link/bypass", QosClass::kStream);
-  LoggingReader dut(space, "test/link/bypass", QosClass::kStream);
-  LoggingReader viewer(ground_viewer, "test/link/bypass", QosClass::kStream);
-  ASSERT_TRUE(writer.wait_for_readers(2, 15s));
-  ASSERT_TRUE(dut.reader.wait_for_writers(1, 15s));
-  ASSERT_TRUE(viewer.reader.wait_for_writers(1, 15s));
+  // Reader 0 inside the ground segment, reader 1 across the link.
+  Crossing dut(config("ground", "ground"),
+               {config("ground-viewer", "ground"), config("space", "space")}, "test/link/bypass",
+               QosClass::kStream);
+  ASSERT_TRUE(dut.matched(15s));
 
   constexpr std::uint64_t kCount = 100;
-  write_periodic(writer, kCount, 20ms);
-  dut.log->wait_for(kCount, 2s);
+  dut.write_and_wait(kCount, 20ms, 2s, 1);
 
-  const auto crossing = dut.log->latencies();
-  ASSERT_GE(crossing.size(), kCount * 95 / 100);
+  ASSERT_TRUE(dut.received_most(kCount, 1));
+  const auto crossing = dut.log(1).latencies();
   for (const double l : crossing) EXPECT_GE(l, kDelay_s - 0.001) << "a sample bypassed the link";
   EXPECT_NEAR(median(crossing), kDelay_s, 0.005);
 
   // Inside the ground segment the same process may deliver directly.
-  const auto inside = viewer.log->latencies();
-  ASSERT_GE(inside.size(), kCount * 95 / 100);
+  ASSERT_TRUE(dut.received_most(kCount, 0));
+  const auto inside = dut.log(0).latencies();
   EXPECT_LT(median(inside), 0.005);
   std::printf(
       "[ measured ] project profile, one process: across median %.4f s, inside median "

@@ -2,13 +2,13 @@
 // docs/qos.md "Crossing the space link"): the tier a link selects, no lost
 // ObjectState update or GraspEvent over the Moon link with 10 % loss, and
 // stale commands dropped by lifespan. A ground and a space participant in one
-// process, one DDS domain per test (188..190); between segments the link's
+// process, one DDS domain per test (VDR_TEST_DOMAIN + 0..2); between segments the link's
 // GUID prefix mark keeps intraprocess delivery out, so every datagram crosses
 // the link transport.
 
 #include "link_test_util.hpp"
 
-#include <vdr/dds/topics.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <vdr_idl/grasp.h>
 
@@ -27,9 +27,9 @@ namespace {
 
 using namespace std::chrono_literals;
 
-constexpr int kTierDomain = VDR_TEST_DOMAIN;          // 188
-constexpr int kMoonLossDomain = VDR_TEST_DOMAIN + 1;  // 189
-constexpr int kLifespanDomain = VDR_TEST_DOMAIN + 2;  // 190
+constexpr int kTierDomain = VDR_TEST_DOMAIN;
+constexpr int kMoonLossDomain = VDR_TEST_DOMAIN + 1;
+constexpr int kLifespanDomain = VDR_TEST_DOMAIN + 2;
 
 // The system's own profiles (deploy/qos/vdr_profiles.xml).
 ParticipantConfig config(const std::string& name, int domain, const std::string& segment,
@@ -81,8 +81,7 @@ TEST(LinkQos, TierFollowsTheLinksLatestArrival) {
     Participant too_far(config("far", kTierDomain, "space", "custom:delay=5"));
     ADD_FAILURE() << "a 5 s link was accepted";
   } catch (const DdsError& e) {
-    EXPECT_NE(std::string(e.what()).find("beyond the slowest QoS tier (etsvii"),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("beyond the slowest QoS tier (etsvii"), std::string::npos)
         << e.what();
   }
 }
@@ -154,11 +153,10 @@ TEST(LinkQos, MoonLinkWithLossLosesNoObjectStateUpdateOrGraspEvent) {
   Writer<msg::ObjectState> object(space, topics::kObjectState, QosClass::kState);
   Writer<msg::GraspEvent> events(space, topics::kGraspEvent, QosClass::kEvent);
   SequenceLog objects_seen, events_seen;
-  Reader<msg::ObjectState> object_reader(
-      ground, topics::kObjectState, QosClass::kState,
-      [&](const msg::ObjectState& s, const SampleInfo&) {
-        objects_seen.add(s.header().sequence_number());
-      });
+  Reader<msg::ObjectState> object_reader(ground, topics::kObjectState, QosClass::kState,
+                                         [&](const msg::ObjectState& s, const SampleInfo&) {
+                                           objects_seen.add(s.header().sequence_number());
+                                         });
   Reader<msg::GraspEvent> event_reader(ground, topics::kGraspEvent, QosClass::kEvent,
                                        [&](const msg::GraspEvent& e, const SampleInfo&) {
                                          events_seen.add(e.header().sequence_number());
@@ -198,11 +196,10 @@ TEST(LinkQos, MoonLinkWithLossLosesNoObjectStateUpdateOrGraspEvent) {
   Participant space_control(control_config);
   Writer<msg::ObjectState> control(space_control, "vdr/ObjectStateBase", QosClass::kState);
   SequenceLog control_seen;
-  Reader<msg::ObjectState> control_reader(
-      ground, "vdr/ObjectStateBase", QosClass::kState,
-      [&](const msg::ObjectState& s, const SampleInfo&) {
-        control_seen.add(s.header().sequence_number());
-      });
+  Reader<msg::ObjectState> control_reader(ground, "vdr/ObjectStateBase", QosClass::kState,
+                                          [&](const msg::ObjectState& s, const SampleInfo&) {
+                                            control_seen.add(s.header().sequence_number());
+                                          });
   std::remove(control_file.c_str());
   ASSERT_EQ(control.profile(), "ObjectStateBase.state.moon.writer");
   ASSERT_TRUE(control.wait_for_readers(1, 30s));

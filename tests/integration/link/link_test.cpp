@@ -17,16 +17,16 @@ namespace vdr::dds {
 namespace {
 
 using namespace std::chrono_literals;
-using link_test::LoggingReader;
+using link_test::Crossing;
 using link_test::median;
 using link_test::write_periodic;
 
-constexpr int kLatencyDomain = VDR_TEST_DOMAIN;        // 181
-constexpr int kLossDomain = VDR_TEST_DOMAIN + 1;       // 182
-constexpr int kSegmentDomain = VDR_TEST_DOMAIN + 2;    // 183
-constexpr int kReliableDomain = VDR_TEST_DOMAIN + 3;   // 184
-constexpr int kErrorDomain = VDR_TEST_DOMAIN + 5;      // 186
-constexpr int kBandwidthDomain = VDR_TEST_DOMAIN + 6;  // 187
+constexpr int kLatencyDomain = VDR_TEST_DOMAIN;
+constexpr int kLossDomain = VDR_TEST_DOMAIN + 1;
+constexpr int kSegmentDomain = VDR_TEST_DOMAIN + 2;
+constexpr int kReliableDomain = VDR_TEST_DOMAIN + 3;
+constexpr int kErrorDomain = VDR_TEST_DOMAIN + 4;
+constexpr int kBandwidthDomain = VDR_TEST_DOMAIN + 5;
 
 // Upper allowance over the link's bound for delivery work after the due time:
 // the transport's worker waking up, RTPS processing and the listener. Typical
@@ -43,25 +43,27 @@ ParticipantConfig config(const std::string& name, int domain, const std::string&
                                        "link.participant");
 }
 
+// A ground writer and a space reader behind `link`, on `domain`.
+Crossing ground_to_space(int domain, const std::string& link, const std::string& topic,
+                         QosClass qos) {
+  return Crossing(config("ground", domain, "ground", link),
+                  {config("space", domain, "space", link)}, topic, qos);
+}
+
 TEST(SpaceLink, CrossingLatencyFollowsDelayAndJitter) {
   constexpr double kDelay_s = 0.2;
   constexpr double kJitter_s = 0.01;
   const std::string link = "custom:delay=0.2,jitter=0.01,seed=11";
-  Participant ground(config("ground", kLatencyDomain, "ground", link));
-  Participant space(config("space", kLatencyDomain, "space", link));
-  Writer<msg::HandCommand> writer(ground, "test/link/latency", QosClass::kStream);
-  LoggingReader dut(space, "test/link/latency", QosClass::kStream);
-  ASSERT_TRUE(writer.wait_for_readers(1, 15s));
-  ASSERT_TRUE(dut.reader.wait_for_writers(1, 15s));
+  Crossing dut = ground_to_space(kLatencyDomain, link, "test/link/latency", QosClass::kStream);
+  ASSERT_TRUE(dut.matched(15s));
 
   // 50 Hz: the period exceeds twice the jitter, so the link's no-reordering
   // rule never holds a sample back and the draws show unaltered.
   constexpr std::uint64_t kCount = 300;
-  write_periodic(writer, kCount, 20ms);
-  dut.log->wait_for(kCount, 2s);
+  dut.write_and_wait(kCount, 20ms, 2s);
 
-  const auto latencies = dut.log->latencies();
-  ASSERT_GE(latencies.size(), kCount * 95 / 100) << "no loss configured";
+  ASSERT_TRUE(dut.received_most(kCount)) << "no loss configured";
+  const auto latencies = dut.log().latencies();
   const double med = median(latencies);
   EXPECT_NEAR(med, kDelay_s, 0.005);
   double lowest = latencies.front();
@@ -85,23 +87,19 @@ TEST(SpaceLink, CrossingLossFollowsConfiguredRate) {
   constexpr double kLoss = 0.2;
   // No delay: the loss draws alone, and a short test.
   const std::string link = "custom:loss=0.2,seed=5";
-  Participant ground(config("ground", kLossDomain, "ground", link));
-  Participant space(config("space", kLossDomain, "space", link));
-  Writer<msg::HandCommand> writer(ground, "test/link/loss", QosClass::kStream);
-  LoggingReader dut(space, "test/link/loss", QosClass::kStream);
+  Crossing dut = ground_to_space(kLossDomain, link, "test/link/loss", QosClass::kStream);
   // Discovery itself crosses the lossy link: give it a few announcements.
-  ASSERT_TRUE(writer.wait_for_readers(1, 15s));
-  ASSERT_TRUE(dut.reader.wait_for_writers(1, 15s));
+  ASSERT_TRUE(dut.matched(15s));
 
   constexpr std::uint64_t kCount = 5000;
-  write_periodic(writer, kCount, 1ms);
+  write_periodic(dut.writer(), kCount, 1ms);
   std::this_thread::sleep_for(500ms);
 
-  const double received = static_cast<double>(dut.log->distinct());
+  const double received = static_cast<double>(dut.log().distinct());
   const double measured_loss = 1.0 - received / static_cast<double>(kCount);
   // 5000 draws at 20 %: one standard deviation is 0.57 points.
   EXPECT_NEAR(measured_loss, kLoss, 0.02);
-  for (const auto& [seq, values] : dut.log->samples()) {
+  for (const auto& [seq, values] : dut.log().samples()) {
     EXPECT_EQ(values.size(), 1u) << "sample " << seq << " delivered more than once";
   }
   std::printf(
@@ -112,29 +110,25 @@ TEST(SpaceLink, CrossingLossFollowsConfiguredRate) {
 
 TEST(SpaceLink, TrafficInsideASegmentIsNotDelayed) {
   const std::string link = "custom:delay=0.2,jitter=0.01,seed=3";
-  Participant ground_writer(config("ground-writer", kSegmentDomain, "ground", link));
-  Participant ground_reader(config("ground-reader", kSegmentDomain, "ground", link));
-  Participant space_reader(config("space-reader", kSegmentDomain, "space", link));
-  Writer<msg::HandCommand> writer(ground_writer, "test/link/segment", QosClass::kStream);
-  LoggingReader dut(ground_reader, "test/link/segment", QosClass::kStream);
-  LoggingReader across(space_reader, "test/link/segment", QosClass::kStream);
-  ASSERT_TRUE(writer.wait_for_readers(2, 15s));
-  ASSERT_TRUE(dut.reader.wait_for_writers(1, 15s));
-  ASSERT_TRUE(across.reader.wait_for_writers(1, 15s));
+  // Reader 0 inside the ground segment, reader 1 across the link.
+  Crossing dut(config("ground-writer", kSegmentDomain, "ground", link),
+               {config("ground-reader", kSegmentDomain, "ground", link),
+                config("space-reader", kSegmentDomain, "space", link)},
+               "test/link/segment", QosClass::kStream);
+  ASSERT_TRUE(dut.matched(15s));
 
   constexpr std::uint64_t kCount = 200;
-  write_periodic(writer, kCount, 10ms);
-  across.log->wait_for(kCount, 2s);
+  dut.write_and_wait(kCount, 10ms, 2s, 1);
 
-  const auto inside = dut.log->latencies();
-  ASSERT_GE(inside.size(), kCount * 95 / 100);
+  ASSERT_TRUE(dut.received_most(kCount, 0));
+  const auto inside = dut.log(0).latencies();
   const double inside_median = median(inside);
   EXPECT_LT(inside_median, 0.005);
   for (const double l : inside) EXPECT_LT(l, 0.1) << "a sample inside the segment was delayed";
 
   // The same samples, read across the link, are delayed: the link is on.
-  const auto crossing = across.log->latencies();
-  ASSERT_GE(crossing.size(), kCount * 95 / 100);
+  ASSERT_TRUE(dut.received_most(kCount, 1));
+  const auto crossing = dut.log(1).latencies();
   const double crossing_median = median(crossing);
   EXPECT_NEAR(crossing_median, 0.2, 0.005);
   std::printf(
@@ -147,25 +141,21 @@ TEST(SpaceLink, ReliableTopicDeliversEverySampleOverLossyMoonLink) {
   // The moon preset (1.28 s) with 10 % loss on every datagram: data,
   // heartbeats, acknowledgements and discovery.
   const std::string link = "moon:loss=0.1,seed=17";
-  const LinkConfig moon = parse_link_config(link);
+  const link::LinkConfig moon = link::parse_link_config(link);
   // Reported, not asserted: how long matching takes across this link.
   const auto created = std::chrono::steady_clock::now();
-  Participant ground(config("ground", kReliableDomain, "ground", link));
-  Participant space(config("space", kReliableDomain, "space", link));
-  Writer<msg::HandCommand> writer(ground, "test/link/reliable", QosClass::kLockstep);
-  LoggingReader dut(space, "test/link/reliable", QosClass::kLockstep);
-  ASSERT_TRUE(writer.wait_for_readers(1, 20s));
-  ASSERT_TRUE(dut.reader.wait_for_writers(1, 20s));
+  Crossing dut = ground_to_space(kReliableDomain, link, "test/link/reliable", QosClass::kLockstep);
+  ASSERT_TRUE(dut.matched(20s));
   const double matching_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - created).count();
 
   constexpr std::uint64_t kCount = 40;
-  write_periodic(writer, kCount, 50ms);
-  EXPECT_TRUE(dut.log->wait_for(kCount, 20s))
-      << dut.log->distinct() << " of " << kCount << " samples arrived";
-  EXPECT_TRUE(writer.wait_for_acknowledgments(10s));
+  write_periodic(dut.writer(), kCount, 50ms);
+  EXPECT_TRUE(dut.log().wait_for(kCount, 20s))
+      << dut.log().distinct() << " of " << kCount << " samples arrived";
+  EXPECT_TRUE(dut.writer().wait_for_acknowledgments(10s));
 
-  const auto samples = dut.log->samples();
+  const auto samples = dut.log().samples();
   ASSERT_EQ(samples.size(), kCount);
   std::uint64_t expected = 1;
   double repaired_max = 0.0;
@@ -186,22 +176,18 @@ TEST(SpaceLink, BandwidthCapPacesABurst) {
   constexpr double kBandwidth_bps = 2e5;
   // No delay, and a transmitter queue long enough for the whole burst.
   const std::string link = "custom:bw=2e5,queue=5,seed=4";
-  Participant ground(config("ground", kBandwidthDomain, "ground", link));
-  Participant space(config("space", kBandwidthDomain, "space", link));
-  Writer<msg::HandCommand> writer(ground, "test/link/bandwidth", QosClass::kStream);
-  LoggingReader dut(space, "test/link/bandwidth", QosClass::kStream);
-  ASSERT_TRUE(writer.wait_for_readers(1, 15s));
-  ASSERT_TRUE(dut.reader.wait_for_writers(1, 15s));
+  Crossing dut = ground_to_space(kBandwidthDomain, link, "test/link/bandwidth", QosClass::kStream);
+  ASSERT_TRUE(dut.matched(15s));
   // Let the discovery traffic, which shares the transmitter, drain.
   std::this_thread::sleep_for(1s);
 
   constexpr std::uint64_t kCount = 50;
-  for (std::uint64_t seq = 1; seq <= kCount; ++seq) writer.write(link_test::command(seq));
-  ASSERT_TRUE(dut.log->wait_for(kCount, 10s)) << dut.log->distinct() << " of " << kCount;
+  for (std::uint64_t seq = 1; seq <= kCount; ++seq) dut.writer().write(link_test::command(seq));
+  ASSERT_TRUE(dut.log().wait_for(kCount, 10s)) << dut.log().distinct() << " of " << kCount;
 
   // Each sample waits for the ones before it: latency grows by one datagram's
   // transmission time per sample.
-  const auto samples = dut.log->samples();
+  const auto samples = dut.log().samples();
   std::vector<double> steps;
   double previous = samples.begin()->second.at(0);
   for (auto it = std::next(samples.begin()); it != samples.end(); ++it) {

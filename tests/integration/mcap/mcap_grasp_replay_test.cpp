@@ -10,9 +10,9 @@
 
 #include <vdr/dds/dds.hpp>
 #include <vdr/dds/raw.hpp>
-#include <vdr/dds/topics.hpp>
 #include <vdr/launcher/deployment.hpp>
 #include <vdr/mcap/mcap.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <vdr_idl/grasp.h>
 
@@ -35,7 +35,6 @@ namespace vdr {
 namespace {
 
 using namespace std::chrono_literals;
-namespace topics = dds::topics;
 
 const std::string kBin = VDR_BIN_DIR;
 const std::string kDeployment = std::string(VDR_SOURCE_DIR) + "/deploy/deployments/grasp.yaml";
@@ -65,7 +64,7 @@ void write_deployment(const std::set<std::string>& keep, int domain, const std::
     f << "  - name: " << s.name << "\n    program: " << quoted(s.program.text) << "\n    args: [";
     for (std::size_t i = 0; i < s.args.size(); ++i) f << (i ? ", " : "") << quoted(s.args[i].text);
     f << "]\n    critical: " << (glove ? "false" : "true") << "\n    exit_ends_deployment: false\n";
-    if (s.segment) f << "    segment: " << launcher::to_string(*s.segment) << "\n";
+    if (s.segment) f << "    segment: " << link::to_string(*s.segment) << "\n";
   }
 }
 

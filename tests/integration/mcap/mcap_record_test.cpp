@@ -14,8 +14,8 @@
 
 #include <vdr/dds/dds.hpp>
 #include <vdr/dds/raw.hpp>
-#include <vdr/dds/topics.hpp>
 #include <vdr/mcap/mcap.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -37,7 +37,6 @@ namespace {
 using namespace std::chrono_literals;
 using nlohmann::json;
 namespace fs = std::filesystem;
-namespace topics = dds::topics;
 
 const std::string kTestDir = std::string(VDR_SOURCE_DIR) + "/tests/integration/mcap";
 const std::string kBin = VDR_BIN_DIR;

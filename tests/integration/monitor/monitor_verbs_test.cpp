@@ -8,7 +8,7 @@
 #include "process.hpp"
 
 #include <vdr/dds/dds.hpp>
-#include <vdr/dds/topics.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <vdr_idl/glove.h>
 #include <vdr_idl/grasp.h>
@@ -121,8 +121,8 @@ TEST(MonitorVerbs, ListShowsEveryWriterAndReaderWithParticipantAndQos) {
   ASSERT_TRUE(j.is_object()) << out;
   std::map<std::string, json> topics;
   for (const auto& t : j["topics"]) topics[t["name"]] = t;
-  ASSERT_EQ(topics.count(dds::topics::kHandState), 1u) << out;
-  const json& hs = topics[dds::topics::kHandState];
+  ASSERT_EQ(topics.count(topics::kHandState), 1u) << out;
+  const json& hs = topics[topics::kHandState];
   EXPECT_EQ(hs["types"], json::array({"vdr::msg::HandState"}));
   ASSERT_EQ(hs["writers"].size(), 1u) << hs.dump(2);
   const json& w = hs["writers"][0];
@@ -134,7 +134,7 @@ TEST(MonitorVerbs, ListShowsEveryWriterAndReaderWithParticipantAndQos) {
   EXPECT_DOUBLE_EQ(w["qos"]["deadline_s"].get<double>(), 0.02);
   EXPECT_EQ(w["qos"]["ownership"], "SHARED");
   // HandCommand: the glove writes, kinematics reads.
-  const json& hc = topics[dds::topics::kHandCommand];
+  const json& hc = topics[topics::kHandCommand];
   ASSERT_EQ(hc["writers"].size(), 1u) << hc.dump(2);
   EXPECT_NE(hc["writers"][0]["participant"].get<std::string>().find("vdr-glove"),
             std::string::npos);
@@ -154,8 +154,7 @@ TEST(MonitorVerbs, EchoGivesTheSamplesAReaderReceives) {
   std::mutex mutex;
   std::map<std::uint64_t, msg::HandCommand> got;  // by sequence number
   dds::Participant participant(config(domain, "monitor-test"));
-  dds::Reader<msg::HandCommand> reader(participant, dds::topics::kHandCommand,
-                                       dds::QosClass::kMonitor,
+  dds::Reader<msg::HandCommand> reader(participant, topics::kHandCommand, dds::QosClass::kMonitor,
                                        [&](const msg::HandCommand& s, const dds::SampleInfo&) {
                                          std::lock_guard<std::mutex> lock(mutex);
                                          got[s.header().sequence_number()] = s;
@@ -252,8 +251,7 @@ TEST(MonitorVerbs, BwIsTheSerializedSizeTimesTheRate) {
   msg::HandState sample;
   {
     dds::Participant participant(config(domain, "monitor-test"));
-    dds::Reader<msg::HandState> reader(participant, dds::topics::kHandState,
-                                       dds::QosClass::kMonitor);
+    dds::Reader<msg::HandState> reader(participant, topics::kHandState, dds::QosClass::kMonitor);
     Deployment d(domain);
     ASSERT_TRUE(reader.take(sample, nullptr, 30s)) << d.launcher_log();
     const auto [code, out] =
@@ -284,7 +282,7 @@ TEST(MonitorVerbs, InfoNamesTheIncompatiblePolicy) {
   // A reader that requests RELIABLE delivery of HandState, which kinematics
   // writes best effort: it can never match.
   dds::Participant participant(config(domain, "monitor-test-probe"));
-  dds::Reader<msg::HandState> probe(participant, dds::topics::kHandState, dds::QosClass::kLockstep);
+  dds::Reader<msg::HandState> probe(participant, topics::kHandState, dds::QosClass::kLockstep);
   Deployment d(domain);
   const auto [code, out] = d.monitor({"info", "vdr/HandState", "--json", "--wait", "3"});
   ASSERT_EQ(code, 0) << out;
@@ -327,10 +325,9 @@ TEST(MonitorVerbs, GraspPipelineObjectFilterAndEveryHop) {
   std::map<std::uint64_t, msg::ObjectState> objects;  // by sequence number
   dds::Participant participant(config(domain, "monitor-test"));
   // The glove of grasp.yaml waits for a second HandCommand reader: this one.
-  dds::Reader<msg::HandCommand> commands(participant, dds::topics::kHandCommand,
+  dds::Reader<msg::HandCommand> commands(participant, topics::kHandCommand,
                                          dds::QosClass::kMonitor);
-  dds::Reader<msg::ObjectState> reader(participant, dds::topics::kObjectState,
-                                       dds::QosClass::kState,
+  dds::Reader<msg::ObjectState> reader(participant, topics::kObjectState, dds::QosClass::kState,
                                        [&](const msg::ObjectState& s, const dds::SampleInfo&) {
                                          std::lock_guard<std::mutex> lock(mutex);
                                          objects[s.header().sequence_number()] = s;

@@ -1,12 +1,14 @@
 # Multi-process tests: real binaries, one DDS domain per test, hard timeouts.
 vdr_add_unit_test(pipeline_test SOURCES pipeline_test.cpp
                   LIBS vdr_test_support vdr_dds vdr_model vdr_kinematics LABEL integration)
-target_compile_definitions(pipeline_test PRIVATE VDR_TEST_DOMAIN=161
+vdr_test_domains(pipeline_test TARGET pipeline_test)
+target_compile_definitions(pipeline_test PRIVATE
   VDR_LAUNCH="$<TARGET_FILE:vdr_launch>" VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(pipeline_test vdr_launch svc_glove svc_kinematics)
 
 vdr_add_unit_test(glove_udp_test SOURCES glove_udp_test.cpp
                   LIBS vdr_test_support vdr_dds vdr_glove LABEL integration)
-target_compile_definitions(glove_udp_test PRIVATE VDR_TEST_DOMAIN=162
+vdr_test_domains(glove_udp_test TARGET glove_udp_test)
+target_compile_definitions(glove_udp_test PRIVATE
   VDR_GLOVE="$<TARGET_FILE:svc_glove>")
 add_dependencies(glove_udp_test svc_glove)

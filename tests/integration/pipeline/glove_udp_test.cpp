@@ -4,11 +4,11 @@
 #include "process.hpp"
 
 #include <vdr/dds/dds.hpp>
-#include <vdr/dds/topics.hpp>
 #include <vdr/glove/calibration.hpp>
 #include <vdr/glove/datagram.hpp>
 #include <vdr/glove/glove_model.hpp>
 #include <vdr/glove/mapping.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <vdr_idl/glove.h>
 
@@ -89,7 +89,7 @@ TEST(GloveUdp, MalformedDatagramsAreRejectedCountedAndTheServiceKeepsRunning) {
   dds::ParticipantConfig config;
   config.domain_id = VDR_TEST_DOMAIN;
   dds::Participant participant(config);
-  dds::Reader<msg::HandCommand> commands(participant, dds::topics::kHandCommand,
+  dds::Reader<msg::HandCommand> commands(participant, topics::kHandCommand,
                                          dds::QosClass::kLockstep);
   ASSERT_TRUE(commands.wait_for_writers(1, 20s)) << glove.log();
 

@@ -6,9 +6,9 @@
 #include "process.hpp"
 
 #include <vdr/dds/dds.hpp>
-#include <vdr/dds/topics.hpp>
 #include <vdr/kinematics/forward_kinematics.hpp>
 #include <vdr/model/model.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <vdr_idl/glove.h>
 #include <vdr_idl/hand.h>
@@ -88,10 +88,9 @@ TEST(Pipeline, EveryCommandArrivesInOrderAndHandStateEqualsForwardKinematics) {
   config.domain_id = VDR_TEST_DOMAIN;
   config.name = "pipeline-test";
   dds::Participant participant(config);
-  dds::Reader<msg::HandCommand> commands(participant, dds::topics::kHandCommand,
+  dds::Reader<msg::HandCommand> commands(participant, topics::kHandCommand,
                                          dds::QosClass::kLockstep);
-  dds::Reader<msg::HandState> states(participant, dds::topics::kHandState,
-                                     dds::QosClass::kLockstep);
+  dds::Reader<msg::HandState> states(participant, topics::kHandState, dds::QosClass::kLockstep);
 
   test::Process launcher(
       {VDR_LAUNCH, "run", deployment, "--bin-dir", VDR_BIN_DIR, "--run-dir", dir + "/run"},

@@ -1,5 +1,5 @@
 # vdr-viz with the grasp pipeline as real processes (deploy/deployments/viz.yaml
-# run by vdr-launch), one DDS domain per run (191..193).
+# run by vdr-launch), one DDS domain per run (cmake/VdrTestDomains.cmake).
 # viz_foxglove_test: a Node.js Foxglove client (foxglove_client.mjs, packages
 # from package-lock.json: `npm ci --prefix tests/integration/viz`, with the
 # official JSON schemas of @foxglove/schemas) checked against the pipeline's
@@ -19,16 +19,17 @@ set(viz_pipeline_programs vdr_launch svc_glove svc_kinematics svc_collision svc_
 
 vdr_add_unit_test(viz_foxglove_test SOURCES viz_foxglove_test.cpp
                   LIBS vdr_viz_test_pipeline nlohmann_json::nlohmann_json LABEL integration)
-target_compile_definitions(viz_foxglove_test PRIVATE VDR_TEST_DOMAIN=191 VDR_NODE="${VDR_NODE}")
+vdr_test_domains(viz_foxglove_test TARGET viz_foxglove_test)
+target_compile_definitions(viz_foxglove_test PRIVATE VDR_NODE="${VDR_NODE}")
 add_dependencies(viz_foxglove_test ${viz_pipeline_programs})
 
-# Two runs of the pipeline, VDR_TEST_DOMAIN and + 1 (192, 193): about 30 s,
+# Two runs of the pipeline, VDR_TEST_DOMAIN and + 1: about 30 s,
 # 70 s under the sanitizers, so its own timeout rather than
 # vdr_add_unit_test's 120 s.
 add_executable(viz_backpressure_test viz_backpressure_test.cpp)
 target_link_libraries(viz_backpressure_test PRIVATE vdr_viz_test_pipeline
                       nlohmann_json::nlohmann_json Boost::headers Threads::Threads GTest::gtest_main)
-target_compile_definitions(viz_backpressure_test PRIVATE VDR_TEST_DOMAIN=192)
+vdr_test_domains(viz_backpressure_test TARGET viz_backpressure_test)
 gtest_discover_tests(viz_backpressure_test DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS integration TIMEOUT 240)
 add_dependencies(viz_backpressure_test ${viz_pipeline_programs})

@@ -1,7 +1,7 @@
 #include "viz_pipeline.hpp"
 
-#include <vdr/dds/topics.hpp>
 #include <vdr/launcher/deployment.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <gtest/gtest.h>
 
@@ -71,7 +71,7 @@ void write_deployment(int domain, const std::vector<std::string>& extra_viz_args
     for (std::size_t i = 0; i < s.args.size(); ++i) f << (i ? ", " : "") << quoted(s.args[i].text);
     f << "]\n    critical: " << (s.critical ? "true" : "false")
       << "\n    exit_ends_deployment: " << (s.exit_ends_deployment ? "true" : "false") << "\n";
-    if (s.segment) f << "    segment: " << launcher::to_string(*s.segment) << "\n";
+    if (s.segment) f << "    segment: " << link::to_string(*s.segment) << "\n";
   }
 }
 
@@ -138,7 +138,7 @@ void VizPipeline::start() {
   using dds::SampleInfo;
   PipelineRecording& rec = rec_;
   hand_ = std::make_unique<dds::Reader<msg::HandState>>(
-      *participant_, dds::topics::kHandState, QosClass::kLockstep,
+      *participant_, topics::kHandState, QosClass::kLockstep,
       [&rec](const msg::HandState& s, const SampleInfo& i) {
         std::lock_guard<std::mutex> lock(rec.mutex);
         rec.hand_states[s.header().source_stamp_ns()] = s;
@@ -149,26 +149,26 @@ void VizPipeline::start() {
             1e-6);
       });
   contacts_ = std::make_unique<dds::Reader<msg::ContactSet>>(
-      *participant_, dds::topics::kContactSet, QosClass::kLockstep,
+      *participant_, topics::kContactSet, QosClass::kLockstep,
       [&rec](const msg::ContactSet& s, const SampleInfo&) {
         std::lock_guard<std::mutex> lock(rec.mutex);
         rec.contact_sequences.push_back(s.header().sequence_number());
       });
   forces_ = std::make_unique<dds::Reader<msg::ContactForces>>(
-      *participant_, dds::topics::kContactForces, QosClass::kLockstep,
+      *participant_, topics::kContactForces, QosClass::kLockstep,
       [&rec](const msg::ContactForces& s, const SampleInfo&) {
         std::lock_guard<std::mutex> lock(rec.mutex);
         rec.force_sequences.push_back(s.header().sequence_number());
       });
   statuses_ = std::make_unique<dds::Reader<msg::GraspStatus>>(
-      *participant_, dds::topics::kGraspStatus, QosClass::kLockstep,
+      *participant_, topics::kGraspStatus, QosClass::kLockstep,
       [&rec](const msg::GraspStatus& s, const SampleInfo&) {
         std::lock_guard<std::mutex> lock(rec.mutex);
         rec.status_sequences.push_back(s.header().sequence_number());
         rec.statuses_by_sequence[s.header().sequence_number()] = s;
       });
   objects_ = std::make_unique<dds::Reader<msg::ObjectState>>(
-      *state_participant_, dds::topics::kObjectState, QosClass::kState,
+      *state_participant_, topics::kObjectState, QosClass::kState,
       [&rec](const msg::ObjectState& s, const SampleInfo&) {
         std::lock_guard<std::mutex> lock(rec.mutex);
         rec.objects[s.header().source_stamp_ns()] = s;
@@ -201,8 +201,8 @@ void VizPipeline::start() {
 }
 
 void VizPipeline::release_glove() {
-  commands_ = std::make_unique<dds::Reader<msg::HandCommand>>(
-      *participant_, dds::topics::kHandCommand, dds::QosClass::kLockstep);
+  commands_ = std::make_unique<dds::Reader<msg::HandCommand>>(*participant_, topics::kHandCommand,
+                                                              dds::QosClass::kLockstep);
 }
 
 void VizPipeline::finish() {

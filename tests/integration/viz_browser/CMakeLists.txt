@@ -1,5 +1,5 @@
 # viz_browser_test: the vdr-viz page in a real browser. viz_browser_test.mjs starts the
-# section 7.2 grasp deployment with vdr-viz (deploy/deployments/viz.yaml) on DDS domain 196,
+# section 7.2 grasp deployment with vdr-viz (deploy/deployments/viz.yaml) on a DDS domain of its own,
 # opens the page in headless Chromium and checks that the fingertips turn red and the grasp
 # status reads "grasped", then "released". Needs node, /usr/bin/chromium and the npm packages
 # of this folder and of services/viz/web (`npm ci --prefix tests/integration/viz_browser`,
@@ -11,13 +11,13 @@ if(NOT VDR_NODE_EXECUTABLE)
   set(VDR_NODE_EXECUTABLE node)
 endif()
 
-# The DDS domain: 196, unless the build is configured with another
+# The DDS domain: 196 (cmake/VdrTestDomains.cmake), unless the build is configured with another
 # (-DVDR_VIZ_BROWSER_TEST_DOMAIN=N), for checkouts on one machine whose runs would meet.
-set(VDR_VIZ_BROWSER_TEST_DOMAIN 196 CACHE STRING "DDS domain of viz_browser_test")
+vdr_test_domains(viz_browser_test FIRST viz_browser_domain)
 add_test(NAME viz_browser_test
          COMMAND ${VDR_NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/viz_browser_test.mjs
                  --bin-dir ${CMAKE_BINARY_DIR}/bin
-                 --domain ${VDR_VIZ_BROWSER_TEST_DOMAIN}
+                 --domain ${viz_browser_domain}
                  --out-dir ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
 set_tests_properties(viz_browser_test PROPERTIES LABELS integration TIMEOUT 180)
 

@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <random>
 #include <string>
 
@@ -31,25 +32,8 @@ namespace fs = std::filesystem;
 
 constexpr double kPi = 3.14159265358979323846;
 
-// A fresh directory under the system temp dir, removed at the end.
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "vdr_collision_XXXXXX").string();
-    if (mkdtemp(pattern.data()) == nullptr) {
-      throw std::runtime_error("mkdtemp failed");
-    }
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
+using test::error_of;
+using test::TempDir;
 
 std::string read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -59,18 +43,6 @@ std::string read_bytes(const std::string& path) {
 void write_text(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
-}
-
-// Error message of `f`, which must throw CollisionError.
-template <class F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const CollisionError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no CollisionError";
-  return "";
 }
 
 double triangle_distance_brute_force(const TriangleMesh& mesh, const Eigen::Vector3d& p) {
@@ -389,6 +361,26 @@ TEST(CollisionMeshSignedDistance, PointsOnVerticesEdgesAndFacesAreAtZero) {
   }
 }
 
+// A 6 mm fingertip sphere at `centre` (shape frame) against the mesh and the
+// exact shape, both at `T`: the mesh's depth minus the exact one, checked
+// within `bounds`, and the mesh contact in `on_mesh`. nullopt when the mesh
+// reports no contact, which is right only while the exact depth is within the
+// inner bound.
+std::optional<double> mesh_depth_error(const CollisionShape& mesh, const CollisionShape& exact,
+                                       const Eigen::Isometry3d& T, const Eigen::Vector3d& centre,
+                                       const ChordBounds& bounds, SphereContact& on_mesh) {
+  SphereContact on_exact;
+  EXPECT_TRUE(sphere_contact(exact, T, T * centre, 0.006, on_exact));
+  if (!sphere_contact(mesh, T, T * centre, 0.006, on_mesh)) {
+    EXPECT_LE(on_exact.depth_m, bounds.inner_m);
+    return std::nullopt;
+  }
+  const double error = on_mesh.depth_m - on_exact.depth_m;
+  EXPECT_GE(error, -bounds.inner_m - 1e-15);
+  EXPECT_LE(error, bounds.outer_m + 1e-15);
+  return error;
+}
+
 // The tessellated sphere of the paper's section 7.1 (committed STL, 1280
 // triangles) against the analytic sphere: the fingertip's overlap on the mesh is
 // within the chord bounds computed from the file's vertices.
@@ -414,15 +406,9 @@ TEST(CollisionTessellatedShapes, StlSphereWithinChordErrorOfAnalyticSphere) {
     const Eigen::Vector3d centre = (0.016 - overlap(rng)) * u;
     const Eigen::Isometry3d T = test::random_pose(rng);
     SphereContact on_mesh;
-    SphereContact on_sphere;
-    ASSERT_TRUE(sphere_contact(exact, T, T * centre, 0.006, on_sphere));
-    if (!sphere_contact(mesh, T, T * centre, 0.006, on_mesh)) {
-      EXPECT_LE(on_sphere.depth_m, bounds.inner_m);
-      continue;
-    }
-    const double error = on_mesh.depth_m - on_sphere.depth_m;
-    EXPECT_GE(error, -bounds.inner_m - 1e-15);
-    EXPECT_LE(error, bounds.outer_m + 1e-15);
+    const auto found = mesh_depth_error(mesh, exact, T, centre, bounds, on_mesh);
+    if (!found) continue;
+    const double error = *found;
     max_below = std::max(max_below, -error);
     max_above = std::max(max_above, error);
     // The normal of the mesh contact points out of the sphere too.
@@ -472,17 +458,11 @@ TEST(CollisionTessellatedShapes, StlCylinderWithinChordErrorOfAnalyticCylinder) 
                      (std::cos(t) * radial_unit + std::sin(t) * Eigen::Vector3d::UnitZ());
       }
     }
-    const Eigen::Isometry3d T = test::random_pose(rng);
     SphereContact on_mesh;
-    SphereContact on_cylinder;
-    ASSERT_TRUE(sphere_contact(exact, T, T * centre, 0.006, on_cylinder));
-    if (!sphere_contact(mesh, T, T * centre, 0.006, on_mesh)) {
-      EXPECT_LE(on_cylinder.depth_m, bounds.inner_m);
-      continue;
-    }
-    const double error = on_mesh.depth_m - on_cylinder.depth_m;
-    EXPECT_GE(error, -bounds.inner_m - 1e-15);
-    EXPECT_LE(error, bounds.outer_m + 1e-15);
+    const auto found =
+        mesh_depth_error(mesh, exact, test::random_pose(rng), centre, bounds, on_mesh);
+    if (!found) continue;
+    const double error = *found;
     if (i % 3 == 0) {
       max_side = std::max(max_side, -error);
     }

@@ -26,6 +26,10 @@ namespace {
 
 namespace fs = std::filesystem;
 using test::angle_between;
+using test::error_of;
+using test::object_model;
+using test::section_7_2_cylinder_pose;
+using test::TempDir;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -33,49 +37,12 @@ model::Model load(const std::string& file) {
   return model::Model::from_urdf_file(test::models_dir() + "/" + file);
 }
 
-// A one-link object model around `geometry_xml`, relative paths from `base_dir`.
-model::Model object_model(const std::string& name, const std::string& geometry_xml,
-                          const std::string& base_dir = ".") {
-  return model::Model::from_urdf_string("<robot name=\"" + name + "\"><link name=\"" + name +
-                                            "\"><collision><geometry>" + geometry_xml +
-                                            "</geometry></collision></link></robot>",
-                                        name + ".urdf", base_dir);
-}
-
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "vdr_scene_XXXXXX").string();
-    if (mkdtemp(pattern.data()) == nullptr) {
-      throw std::runtime_error("mkdtemp failed");
-    }
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::string path() const { return path_.string(); }
-
- private:
-  fs::path path_;
-};
-
-template <class F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const CollisionError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no CollisionError";
-  return "";
-}
-
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
+
+Eigen::VectorXd grasp_configuration(const model::Model& hand,
+                                    const Eigen::Isometry3d& T_world_cylinder);
 
 class CollisionHand : public ::testing::Test {
  protected:
@@ -87,6 +54,16 @@ class CollisionHand : public ::testing::Test {
     return ws_.T_world_link[static_cast<std::size_t>(hand_.link_index(link))];
   }
   void fk() { kinematics::forward_kinematics(hand_, Eigen::Isometry3d::Identity(), q_, ws_); }
+  // One cycle of `dut` (its object at `T_world_object`) with the hand closed by
+  // grasp_configuration(): the contacts.
+  ContactSet grasp(CollisionScene& dut, const Eigen::Isometry3d& T_world_object) {
+    q_ = grasp_configuration(hand_, T_world_object);
+    fk();
+    dut.update(ws_, {T_world_object});
+    ContactSet set;
+    dut.find_contacts(set);
+    return set;
+  }
 
   model::Model hand_;
   kinematics::Workspace ws_;
@@ -499,22 +476,11 @@ Eigen::VectorXd grasp_configuration(const model::Model& hand,
   return q;
 }
 
-Eigen::Isometry3d section_7_2_cylinder_pose() {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::AngleAxisd(kPi / 2.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  T.translation() = Eigen::Vector3d(0.105, 0.0, -0.05);
-  return T;
-}
-
 TEST_F(CollisionHand, HandClosingOnTheCylinderTouchesExactlyThumbIndexMiddleTips) {
   const model::Model cylinder = load("cylinder.urdf");
   const Eigen::Isometry3d T_world_cylinder = section_7_2_cylinder_pose();
   CollisionScene dut(hand_, {{"cylinder", &cylinder}});
-  q_ = grasp_configuration(hand_, T_world_cylinder);
-  fk();
-  dut.update(ws_, {T_world_cylinder});
-  ContactSet set;
-  dut.find_contacts(set);
+  ContactSet set = grasp(dut, T_world_cylinder);
   EXPECT_EQ(set.links_in_contact,
             (std::vector<std::string_view>{"thumb_tip", "index_tip", "middle_tip"}));
   ASSERT_EQ(set.contacts.size(), 3u);
@@ -556,11 +522,7 @@ TEST_F(CollisionHand, HandClosingOnTheMeshCylinderTouchesTheSameTips) {
       "mesh_cylinder", "<mesh filename=\"cylinder_r25mm_l120mm_n128.stl\"/>", test::meshes_dir());
   const Eigen::Isometry3d T_world_cylinder = section_7_2_cylinder_pose();
   CollisionScene dut(hand_, {{"cylinder", &cylinder}});
-  q_ = grasp_configuration(hand_, T_world_cylinder);
-  fk();
-  dut.update(ws_, {T_world_cylinder});
-  ContactSet set;
-  dut.find_contacts(set);
+  const ContactSet set = grasp(dut, T_world_cylinder);
   EXPECT_EQ(set.links_in_contact,
             (std::vector<std::string_view>{"thumb_tip", "index_tip", "middle_tip"}));
   const double inner = std::sqrt(2.0) * 0.025 * (1.0 - std::cos(kPi / 128.0)) + 5e-9;

@@ -1,45 +1,20 @@
 #pragma once
-// Helpers shared by the collision tests.
+// Helpers shared by the collision tests, over the fixtures they share with
+// benchmarks/collision.
+
+#include "fixtures.hpp"
 
 #include <vdr/collision/geometry.hpp>
-#include <vdr/model/model.hpp>
 
 #include <Eigen/Geometry>
+
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 #include <string>
 
 namespace vdr::collision::test {
-
-inline model::Shape sphere_shape(double radius_m) {
-  model::Shape s;
-  s.geometry.kind = model::Geometry::Kind::kSphere;
-  s.geometry.radius_m = radius_m;
-  return s;
-}
-
-inline model::Shape box_shape(const Eigen::Vector3d& size_m) {
-  model::Shape s;
-  s.geometry.kind = model::Geometry::Kind::kBox;
-  s.geometry.box_size_m = size_m;
-  return s;
-}
-
-inline model::Shape cylinder_shape(double radius_m, double length_m) {
-  model::Shape s;
-  s.geometry.kind = model::Geometry::Kind::kCylinder;
-  s.geometry.radius_m = radius_m;
-  s.geometry.length_m = length_m;
-  return s;
-}
-
-inline model::Shape mesh_shape(const std::string& path) {
-  model::Shape s;
-  s.geometry.kind = model::Geometry::Kind::kMesh;
-  s.geometry.mesh_path = path;
-  return s;
-}
 
 // A rigid transform with a uniformly random rotation and a translation within
 // +-0.5 m on each axis.
@@ -59,7 +34,16 @@ inline double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) 
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
-inline std::string models_dir() { return VDR_MODELS_DIR; }
-inline std::string meshes_dir() { return std::string(VDR_MODELS_DIR) + "/meshes"; }
+// The message of the CollisionError `f` throws; a test failure when it throws none.
+template <class F>
+std::string error_of(F f) {
+  try {
+    f();
+  } catch (const CollisionError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no CollisionError";
+  return "";
+}
 
 }  // namespace vdr::collision::test

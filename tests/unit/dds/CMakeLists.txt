@@ -1,1 +1,2 @@
 vdr_add_unit_test(dds_exit_budget_test SOURCES exit_budget_test.cpp LIBS vdr_dds)
+vdr_test_domains(dds_exit_budget_test TARGET dds_exit_budget_test)

@@ -50,7 +50,7 @@ TEST(DdsExitBudget, BadValuesAreNamed) {
 TEST(DdsExitBudget, ParticipantRefusesABadBudgetAtStart) {
   BudgetEnv env("forever");
   ParticipantConfig config;
-  config.domain_id = 127;
+  config.domain_id = VDR_TEST_DOMAIN;
   try {
     Participant p(config);
     ADD_FAILURE() << "participant created with a bad budget";

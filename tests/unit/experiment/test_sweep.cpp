@@ -1,9 +1,9 @@
 // The sweep without processes: options, the plan of runs and their links,
 // the glove's summary line, progress lines, the summary, the files, the plots.
 
-#include <vdr/dds/link.hpp>
 #include <vdr/experiment/plot.hpp>
 #include <vdr/experiment/sweep.hpp>
+#include <vdr/link/link.hpp>
 
 #include <gtest/gtest.h>
 
@@ -100,7 +100,7 @@ TEST(ExperimentSweep, PlansRepeatsThenDelaysThenTopologies) {
     EXPECT_EQ(runs[i].domain, 201 + static_cast<int>(i % 10));
     EXPECT_DOUBLE_EQ(runs[i].loss, 0.01);
     // Every link string is one the DDS layer accepts, with the same values.
-    const dds::LinkConfig link = dds::parse_link_config(link_string(runs[i]));
+    const link::LinkConfig link = link::parse_link_config(link_string(runs[i]));
     EXPECT_DOUBLE_EQ(link.one_way_delay_s, runs[i].delay_s);
     EXPECT_DOUBLE_EQ(link.jitter_s, runs[i].jitter_s);
     EXPECT_DOUBLE_EQ(link.loss, 0.01);

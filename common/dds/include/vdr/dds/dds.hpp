@@ -13,8 +13,9 @@
 #include <string>
 #include <string_view>
 
-#include <vdr/dds/link.hpp>
 #include <vdr/dds/shutdown.hpp>
+#include <vdr/link/link.hpp>
+#include <vdr/topics/topics.hpp>
 
 namespace vdr::msg {
 class HandCommand;
@@ -36,13 +37,11 @@ class DdsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The QoS classes of docs/qos.md. Each maps to XML profiles named
-// "<class>.writer" / "<class>.reader"; a topic may override them with
-// "<Topic>.<class>.writer" / "<Topic>.<class>.reader". kMonitor is for
-// readers of tools: it requests nothing a writer of any class cannot offer.
-enum class QosClass { kStream, kState, kEvent, kLockstep, kMonitor };
-std::string_view to_string(QosClass qos);
-std::optional<QosClass> qos_class_from_string(std::string_view text);
+// The QoS classes of docs/qos.md, defined without Fast DDS beside the topics
+// (vdr/topics/topics.hpp); each maps to the XML profiles named there.
+using QosClass = topics::QosClass;
+using topics::qos_class_from_string;
+using topics::to_string;
 
 struct ParticipantConfig {
   // nullopt: $VDR_DOMAIN, else 0. Valid: 0..232.
@@ -57,8 +56,8 @@ struct ParticipantConfig {
   // Empty: $VDR_SEGMENT, else none (the participant stays outside the link).
   std::string segment;
   // The link applied to traffic from the other segment. nullopt: $VDR_LINK
-  // (e.g. "moon"), else none. Needs a segment; see resolve_link_setup().
-  std::optional<LinkConfig> link;
+  // (e.g. "moon"), else none. Needs a segment; see link::resolve_link_setup().
+  std::optional<link::LinkConfig> link;
 };
 
 // deploy/qos/vdr_profiles.xml of the source tree.
@@ -217,7 +216,7 @@ class Participant {
   int domain_id() const;
   const std::string& profiles_file() const;
   // The QoS tier of the participant's link ("geo", "iss", "moon", "etsvii";
-  // dds::qos_tier()), empty without a link. Writers and readers then take the
+  // link::qos_tier()), empty without a link. Writers and readers then take the
   // first profile the file has of "<Topic>.<class>.<tier>.<role>",
   // "<class>.<tier>.<role>", "<Topic>.<class>.<role>", "<class>.<role>".
   const std::string& qos_tier() const;

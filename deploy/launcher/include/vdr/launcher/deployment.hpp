@@ -14,6 +14,8 @@
 #include <utility>
 #include <vector>
 
+#include <vdr/link/link.hpp>
+
 namespace vdr::launcher {
 
 class DeploymentError : public std::runtime_error {
@@ -21,13 +23,9 @@ class DeploymentError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Which side of the space link a service runs on.
-enum class LinkSegment { kGround, kSpace };
-
-// "ground" / "space".
-std::string_view to_string(LinkSegment segment);
-// Inverse of to_string(); nullopt for any other text.
-std::optional<LinkSegment> link_segment_from_string(std::string_view text);
+// Which side of the space link a service runs on: the segments of vdr_link, with their names
+// (link::to_string(), link::link_segment_from_string()).
+using link::LinkSegment;
 
 // Text from the file that may hold ${VAR} references, with the place it came from.
 struct SourceText {

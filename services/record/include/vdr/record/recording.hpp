@@ -19,7 +19,7 @@ struct TopicInfo {
   bool stream{true};
 };
 
-// The seven topics of common/dds/include/vdr/dds/topics.hpp.
+// The topics of vdr::topics::kAll (vdr/topics/topics.hpp), in its order.
 const std::vector<TopicInfo>& system_topics();
 // By full name ("vdr/HandState") or short name ("HandState"); null if none.
 const TopicInfo* find_topic(const std::string& name);

@@ -2,7 +2,7 @@
 // environment fallbacks, and the LinkModel's delay, jitter, loss, bandwidth
 // and ordering, on a simulated clock.
 
-#include <vdr/dds/link.hpp>
+#include <vdr/link/link.hpp>
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace vdr::dds {
+namespace vdr::link {
 namespace {
 
 using Clock = LinkModel::Clock;
@@ -118,26 +118,26 @@ class LinkSetupTest : public ::testing::Test {
     ::unsetenv("VDR_SEGMENT");
   }
   void TearDown() override { SetUp(); }
+
+  // `dut` puts the participant in `segment` behind a link of `delay_s` one way.
+  static void expect_setup(const LinkSetup& dut, LinkSegment segment, double delay_s) {
+    ASSERT_TRUE(dut.segment);
+    EXPECT_EQ(*dut.segment, segment);
+    ASSERT_TRUE(dut.link);
+    EXPECT_DOUBLE_EQ(dut.link->one_way_delay_s, delay_s);
+  }
 };
 
 TEST_F(LinkSetupTest, ExplicitValuesWinOverTheEnvironment) {
   ::setenv("VDR_LINK", "geo", 1);
   ::setenv("VDR_SEGMENT", "space", 1);
-  const LinkSetup dut = resolve_link_setup(parse_link_config("moon"), "ground");
-  ASSERT_TRUE(dut.segment);
-  EXPECT_EQ(*dut.segment, LinkSegment::kGround);
-  ASSERT_TRUE(dut.link);
-  EXPECT_DOUBLE_EQ(dut.link->one_way_delay_s, 1.28);
+  expect_setup(resolve_link_setup(parse_link_config("moon"), "ground"), LinkSegment::kGround, 1.28);
 }
 
 TEST_F(LinkSetupTest, EnvironmentIsTheFallback) {
   ::setenv("VDR_LINK", "iss", 1);
   ::setenv("VDR_SEGMENT", "space", 1);
-  const LinkSetup dut = resolve_link_setup(std::nullopt, "");
-  ASSERT_TRUE(dut.segment);
-  EXPECT_EQ(*dut.segment, LinkSegment::kSpace);
-  ASSERT_TRUE(dut.link);
-  EXPECT_DOUBLE_EQ(dut.link->one_way_delay_s, 0.5);
+  expect_setup(resolve_link_setup(std::nullopt, ""), LinkSegment::kSpace, 0.5);
 }
 
 TEST_F(LinkSetupTest, NoSegmentMeansOutsideTheLink) {
@@ -292,4 +292,4 @@ TEST(LinkSegment, Names) {
 }
 
 }  // namespace
-}  // namespace vdr::dds
+}  // namespace vdr::link

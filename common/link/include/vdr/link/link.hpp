@@ -2,8 +2,9 @@
 // The space link between the ground (operator) segment and the space (robot)
 // segment: its parameters, the presets, parsing from text, and the model that
 // decides the fate of each datagram. docs/space_link.md describes the whole.
-// No middleware types here: the DDS layer applies the model in its transport,
-// and anything else (an in-memory bus in tests) can apply the same model.
+// No middleware here (library vdr_link): the DDS layer (vdr_dds) applies the
+// model in its transport, the launcher names the segments with it, and anything
+// else (an in-memory bus in tests) can apply the same model.
 
 #include <chrono>
 #include <cstddef>
@@ -15,7 +16,7 @@
 #include <string_view>
 #include <vector>
 
-namespace vdr::dds {
+namespace vdr::link {
 
 // A link description or segment that cannot be used. what() names the text or
 // variable it came from and what is wrong with it.
@@ -83,8 +84,8 @@ std::string to_string(const LinkConfig& config);
 // one_way_delay_s + jitter_s (queueing behind a bandwidth cap is left out on
 // purpose: a command that waited that long is stale).
 struct QosTier {
-  std::string_view name;        // "geo", "iss", "moon", "etsvii": profile names' suffix
-  double max_arrival_s{0.0};    // latest one-way arrival the tier's profiles are tuned for
+  std::string_view name;      // "geo", "iss", "moon", "etsvii": profile names' suffix
+  double max_arrival_s{0.0};  // latest one-way arrival the tier's profiles are tuned for
 };
 // The tiers, shortest first.
 const std::vector<QosTier>& qos_tiers();
@@ -146,4 +147,4 @@ class LinkModel {
   LinkStats stats_;
 };
 
-}  // namespace vdr::dds
+}  // namespace vdr::link
