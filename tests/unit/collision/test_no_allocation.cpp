@@ -9,32 +9,22 @@
 #include <gtest/gtest.h>
 
 #include "counting_new.hpp"
+#include "fixtures.hpp"
 
 #include <string>
 #include <vector>
 
-
 namespace vdr::collision {
 namespace {
 
-TEST(CollisionHeap, CounterSeesAnAllocation) {
-  const long before = test::allocation_count();
-  // volatile: the compiler may not elide the new-expression of an object
-  // whose address escapes.
-  std::vector<double>* volatile block = new std::vector<double>(16);
-  const long after = test::allocation_count();
-  delete block;
-  EXPECT_GE(after - before, 2);
-}
+TEST(CollisionHeap, CounterSeesAnAllocation) { EXPECT_GE(vdr::test::allocations_of_a_vector(), 2); }
 
 TEST(CollisionHeap, NoAllocationPerCycleForExactPairs) {
   const std::string dir = VDR_MODELS_DIR;
   const model::Model hand = model::Model::from_urdf_file(dir + "/vdr_hand.urdf");
   const model::Model sphere = model::Model::from_urdf_file(dir + "/sphere_r10mm.urdf");
-  const model::Model mesh_sphere = model::Model::from_urdf_string(
-      "<robot name=\"m\"><link name=\"m\"><collision><geometry><mesh "
-      "filename=\"sphere_r10mm_ico3.stl\"/></geometry></collision></link></robot>",
-      "mesh_sphere.urdf", dir + "/meshes");
+  const model::Model mesh_sphere =
+      test::object_model("m", "<mesh filename=\"sphere_r10mm_ico3.stl\"/>", test::meshes_dir());
   {
     // The broad phase only: brute force also runs FCL on the phalanx
     // cylinders against the mesh, which do not touch but allocate in FCL.
@@ -55,7 +45,7 @@ TEST(CollisionHeap, NoAllocationPerCycleForExactPairs) {
     set.links_in_contact.reserve(8);
     dut.update(ws, poses);
     dut.find_contacts(set);  // warm-up: scratch buffers reach their size
-    const long before = test::allocation_count();
+    const long before = vdr::test::allocation_count();
     std::size_t found = 0;
     for (int cycle = 0; cycle < 200; ++cycle) {
       // Push the spheres in and out by up to 1 mm.
@@ -65,7 +55,7 @@ TEST(CollisionHeap, NoAllocationPerCycleForExactPairs) {
       dut.find_contacts(set);
       found += set.contacts.size();
     }
-    EXPECT_EQ(test::allocation_count() - before, 0);
+    EXPECT_EQ(vdr::test::allocation_count() - before, 0);
     EXPECT_GE(found, 200u);  // the work was done
   }
 }

@@ -10,18 +10,11 @@
 #include <string>
 #include <vector>
 
-
 namespace vdr::kinematics {
 namespace {
 
 TEST(ForwardKinematicsHeap, CounterSeesAnAllocation) {
-  const long before = test::allocation_count();
-  // volatile: the compiler may not elide the new-expression of an object
-  // whose address escapes.
-  std::vector<double>* volatile block = new std::vector<double>(16);
-  const long after = test::allocation_count();
-  delete block;
-  EXPECT_GE(after - before, 2);  // the vector object and its buffer
+  EXPECT_GE(test::allocations_of_a_vector(), 2);
 }
 
 TEST(ForwardKinematicsHeap, NoAllocationPerCall) {

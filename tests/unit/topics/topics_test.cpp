@@ -35,7 +35,10 @@ TEST(Topics, EachNameOnceAndFound) {
 // The list's type names are those the middleware registers, so that a tool
 // built from the list (vdr-record's schemas, foreign endpoints) matches.
 TEST(Topics, TypeNamesAreTheGeneratedOnes) {
-  const auto type_of = [](const char* topic) { return std::string(find(topic)->type_name); };
+  const auto type_of = [](const char* topic) {
+    const Topic* t = find(topic);
+    return t == nullptr ? std::string("(not in kAll)") : std::string(t->type_name);
+  };
   EXPECT_EQ(type_of(kHandCommand), msg::HandCommandPubSubType().getName());
   EXPECT_EQ(type_of(kHandState), msg::HandStatePubSubType().getName());
   EXPECT_EQ(type_of(kContactSet), msg::ContactSetPubSubType().getName());
