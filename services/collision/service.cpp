@@ -7,7 +7,7 @@
 
 #include <vdr/collision/collision_scene.hpp>
 #include <vdr/collision/object_placement.hpp>
-#include <vdr/dds/topics.hpp>
+#include <vdr/topics/topics.hpp>
 #include <vdr/scene/scene.hpp>
 #include <vdr/service/service.hpp>
 
@@ -50,7 +50,7 @@ int run(int argc, char** argv) {
     std::uint64_t processed = 0, rejected = 0, with_contact = 0, truncated = 0;
 
     service::Listener<msg::ObjectState> object_states(
-        svc, dds::topics::kObjectState, dds::QosClass::kState,
+        svc, topics::kObjectState, dds::QosClass::kState,
         [&](const msg::ObjectState& s, const dds::SampleInfo&) {
           for (std::size_t i = 0; i < bodies.num_objects; ++i) {
             if (s.object_id() != bodies.names[i]) continue;
@@ -59,9 +59,9 @@ int run(int argc, char** argv) {
                         service::from_msg(s.T_parent_object()));
           }
         });
-    service::Output<msg::ContactSet> writer(svc, dds::topics::kContactSet, svc.stream_class());
+    service::Output<msg::ContactSet> writer(svc, topics::kContactSet, svc.stream_class());
     service::Input<msg::HandState> states(
-        svc, dds::topics::kHandState, svc.stream_class(), [&](const msg::HandState& s) {
+        svc, topics::kHandState, svc.stream_class(), [&](const msg::HandState& s) {
           if (auto error = hand_reader.read(s, ws)) {
             ++rejected;
             svc.log("HandState " + std::to_string(s.header().sequence_number()) +

@@ -3,7 +3,7 @@
 
 #include "conversions.hpp"
 
-#include <vdr/dds/topics.hpp>
+#include <vdr/topics/topics.hpp>
 #include <vdr/force/force_model.hpp>
 #include <vdr/force/parameters.hpp>
 #include <vdr/service/service.hpp>
@@ -50,10 +50,10 @@ int run(int argc, char** argv) {
     std::vector<force::ContactForceResult> results;
     std::uint64_t processed = 0, stale = 0, invalid = 0;
 
-    service::Output<msg::ContactForces> writer(svc, dds::topics::kContactForces,
+    service::Output<msg::ContactForces> writer(svc, topics::kContactForces,
                                                svc.stream_class());
     service::Input<msg::ContactSet> sets(
-        svc, dds::topics::kContactSet, svc.stream_class(), [&](const msg::ContactSet& s) {
+        svc, topics::kContactSet, svc.stream_class(), [&](const msg::ContactSet& s) {
           try {
             to_samples(s, surface_distances, samples);
             const double time_s = static_cast<double>(s.header().source_stamp_ns()) * 1e-9;

@@ -7,7 +7,7 @@
 #include "conversions.hpp"
 
 #include <vdr/dds/shutdown.hpp>
-#include <vdr/dds/topics.hpp>
+#include <vdr/topics/topics.hpp>
 #include <vdr/glove/error.hpp>
 #include <vdr/glove/operator_source.hpp>
 #include <vdr/glove/perception_inbox.hpp>
@@ -166,20 +166,20 @@ int run(int argc, char** argv) {
     };
     svc.log(source->describe());
 
-    service::Output<msg::HandCommand> writer(svc, dds::topics::kHandCommand, svc.stream_class());
+    service::Output<msg::HandCommand> writer(svc, topics::kHandCommand, svc.stream_class());
     glove::PerceptionInbox inbox;
     std::unique_ptr<service::Listener<msg::ContactForces>> forces_reader;
     std::unique_ptr<service::Listener<msg::GraspStatus>> status_reader;
     if (operator_model) {
       const glove::OperatorConfig& config = operator_model->config();
       forces_reader = std::make_unique<service::Listener<msg::ContactForces>>(
-          svc, dds::topics::kContactForces, svc.stream_class(),
+          svc, topics::kContactForces, svc.stream_class(),
           [&inbox, &config](const msg::ContactForces& s, const dds::SampleInfo&) {
             inbox.add(s.header().source_stamp_ns(),
                       fingertip_force_n(s, config.object, config.fingertip_links), std::nullopt);
           });
       status_reader = std::make_unique<service::Listener<msg::GraspStatus>>(
-          svc, dds::topics::kGraspStatus, svc.stream_class(),
+          svc, topics::kGraspStatus, svc.stream_class(),
           [&inbox, &config](const msg::GraspStatus& s, const dds::SampleInfo&) {
             if (s.object() != config.object) return;
             inbox.add(s.header().source_stamp_ns(), std::nullopt, s.attached());
@@ -199,14 +199,14 @@ int run(int argc, char** argv) {
       if (!status_up) {
         throw glove::GloveError(
             std::string("no ") +
-            (forces_up ? dds::topics::kGraspStatus : dds::topics::kContactForces) +
+            (forces_up ? topics::kGraspStatus : topics::kContactForces) +
             " writer matched within " + std::to_string(o.wait_timeout_s) +
             " s: the operator would perceive nothing");
       }
     }
     {
       std::ostringstream line;
-      line << "publishing " << dds::topics::kHandCommand << " at " << o.rate_hz << " Hz on domain "
+      line << "publishing " << topics::kHandCommand << " at " << o.rate_hz << " Hz on domain "
            << svc.participant().domain_id();
       svc.log(line.str());
     }

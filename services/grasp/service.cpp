@@ -6,7 +6,7 @@
 #include "conversions.hpp"
 #include "world.hpp"
 
-#include <vdr/dds/topics.hpp>
+#include <vdr/topics/topics.hpp>
 #include <vdr/grasp/parameters.hpp>
 #include <vdr/model/model.hpp>
 #include <vdr/scene/scene.hpp>
@@ -84,7 +84,7 @@ int run(int argc, char** argv) {
     std::optional<std::uint64_t> first_stamp_ns;
 
     service::Listener<msg::HandState> hand_states(
-        svc, dds::topics::kHandState, svc.stream_class(),
+        svc, topics::kHandState, svc.stream_class(),
         [&](const msg::HandState& s, const dds::SampleInfo&) {
           for (const auto& l : s.links()) {
             if (l.link() == parameters.palm_link) {
@@ -92,14 +92,14 @@ int run(int argc, char** argv) {
             }
           }
         });
-    service::Output<msg::GraspStatus> status_writer(svc, dds::topics::kGraspStatus,
+    service::Output<msg::GraspStatus> status_writer(svc, topics::kGraspStatus,
                                                     svc.stream_class());
-    service::Output<msg::GraspEvent> event_writer(svc, dds::topics::kGraspEvent,
+    service::Output<msg::GraspEvent> event_writer(svc, topics::kGraspEvent,
                                                   dds::QosClass::kEvent);
-    service::Output<msg::ObjectState> object_writer(svc, dds::topics::kObjectState,
+    service::Output<msg::ObjectState> object_writer(svc, topics::kObjectState,
                                                     dds::QosClass::kState);
     service::Input<msg::ContactForces> forces(
-        svc, dds::topics::kContactForces, svc.stream_class(), [&](const msg::ContactForces& f) {
+        svc, topics::kContactForces, svc.stream_class(), [&](const msg::ContactForces& f) {
           const auto T_world_palm = palms.palm_for(f.header().sequence_number(), palm_wait);
           if (!T_world_palm) return;  // no HandState yet: nothing to attach to
           to_contact_inputs(f, contacts);

@@ -3,7 +3,7 @@
 
 #include "conversions.hpp"
 
-#include <vdr/dds/topics.hpp>
+#include <vdr/topics/topics.hpp>
 #include <vdr/service/service.hpp>
 
 #include <sstream>
@@ -31,9 +31,9 @@ int run(int argc, char** argv) {
     msg::HandState state;
     std::uint64_t processed = 0, rejected = 0, clamped_samples = 0;
 
-    service::Output<msg::HandState> states(svc, dds::topics::kHandState, svc.stream_class());
+    service::Output<msg::HandState> states(svc, topics::kHandState, svc.stream_class());
     service::Input<msg::HandCommand> commands(
-        svc, dds::topics::kHandCommand, svc.stream_class(), [&](const msg::HandCommand& cmd) {
+        svc, topics::kHandCommand, svc.stream_class(), [&](const msg::HandCommand& cmd) {
           if (auto error = stage.process(cmd, svc.source_id(), state)) {
             ++rejected;
             svc.log("command " + std::to_string(cmd.header().sequence_number()) + " from '" +

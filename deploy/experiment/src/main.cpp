@@ -6,13 +6,14 @@
 
 #include "recorder.hpp"
 
-#include <vdr/dds/link.hpp>
 #include <vdr/dds/shutdown.hpp>
 #include <vdr/experiment/metrics.hpp>
 #include <vdr/experiment/sweep.hpp>
 #include <vdr/experiment/topology.hpp>
 #include <vdr/launcher/deployment.hpp>
 #include <vdr/launcher/process.hpp>
+#include <vdr/link/link.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -69,7 +70,7 @@ double uplink_latency_s(experiment::Recorder& recorder, const experiment::Topolo
   if (!fs::exists(json)) return std::nan("");
   try {
     const auto j = nlohmann::json::parse(read_text(json));
-    return j.at("vdr/HandCommand").at("e2e_latency_ms").at("p50").get<double>() * 1e-3;
+    return j.at(topics::kHandCommand).at("e2e_latency_ms").at("p50").get<double>() * 1e-3;
   } catch (const std::exception&) {
     return std::nan("");
   }
@@ -93,7 +94,7 @@ experiment::RunResult run_one(const experiment::PlannedRun& run, const experimen
   experiment::RecorderConfig rc;
   rc.domain = run.domain;
   rc.segment = t.recorder_segment;
-  rc.link = dds::parse_link_config(link);
+  rc.link = link::parse_link_config(link);
   rc.object = t.op.object;
   rc.fingertip_links = t.op.fingertip_links;
   experiment::Recorder recorder(rc);
@@ -232,7 +233,7 @@ int main(int argc, char** argv) {
           n, experiment::load_topology(n, folders_of(o, bin_dir), launcher::current_environment()));
     }
     runs = experiment::plan_runs(names, delays, o.repeats, o.jitter_s, o.loss, o.domain_base);
-    for (const auto& r : runs) dds::parse_link_config(experiment::link_string(r));
+    for (const auto& r : runs) link::parse_link_config(experiment::link_string(r));
     fs::create_directories(o.out);
   } catch (const std::exception& e) {
     std::cerr << kProgram << ": " << e.what() << "\n";

@@ -61,7 +61,7 @@ Topology load_topology(const std::string& name, const Folders& folders,
                       " must end the deployment (exit_ends_deployment: true)");
   }
   if (!grasp->segment) throw OptionError(where + "service " + grasp->name + " has no segment");
-  t.recorder_segment = std::string(launcher::to_string(*grasp->segment));
+  t.recorder_segment = std::string(link::to_string(*grasp->segment));
   for (std::size_t i = 0; i + 1 < glove->argv.size(); ++i) {
     if (glove->argv[i] == "--operator") t.operator_file = glove->argv[i + 1];
   }

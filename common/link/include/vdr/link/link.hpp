@@ -2,8 +2,9 @@
 // The space link between the ground (operator) segment and the space (robot)
 // segment: its parameters, the presets, parsing from text, and the model that
 // decides the fate of each datagram. docs/space_link.md describes the whole.
-// No middleware types here: the DDS layer applies the model in its transport,
-// and anything else (an in-memory bus in tests) can apply the same model.
+// No middleware here (library vdr_link): the DDS layer (vdr_dds) applies the
+// model in its transport, the launcher names the segments with it, and anything
+// else (an in-memory bus in tests) can apply the same model.
 
 #include <chrono>
 #include <cstddef>
@@ -15,7 +16,7 @@
 #include <string_view>
 #include <vector>
 
-namespace vdr::dds {
+namespace vdr::link {
 
 // A link description or segment that cannot be used. what() names the text or
 // variable it came from and what is wrong with it.
@@ -146,4 +147,4 @@ class LinkModel {
   LinkStats stats_;
 };
 
-}  // namespace vdr::dds
+}  // namespace vdr::link
