@@ -13,6 +13,7 @@ set(VDR_TEST_DOMAIN_TABLE
   mcap_grasp_replay_test 133 2
   monitor_verbs_test 140 8
   dds_test 151 1
+  service_skeleton_test 152 1
   pipeline_test 161 1
   glove_udp_test 162 1
   grasp_pipeline_test 171 3

@@ -1,7 +1,7 @@
 # The service skeleton (services/service) in one process: inputs handled on the
 # service's thread, the shutdown guard, a listener's exception as a message,
 # the drain at the end. One ctest per test case, so that each has its own
-# process (a shutdown request is process-wide); DDS domain 152.
+# process (a shutdown request is process-wide).
 vdr_add_unit_test(service_skeleton_test SOURCES service_skeleton_test.cpp LIBS vdr_service
                   LABEL integration)
-target_compile_definitions(service_skeleton_test PRIVATE VDR_TEST_DOMAIN=152)
+vdr_test_domains(service_skeleton_test TARGET service_skeleton_test)
