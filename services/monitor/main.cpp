@@ -332,15 +332,6 @@ void run_stats(const vdr::dds::ParticipantConfig& config, const StatsOptions& op
 }
 
 // --domain and --qos-file for the verbs (their --source-id is a filter).
-void add_domain_options(CLI::App& app, vdr::service::DdsOptions& options) {
-  app.add_option("--domain", options.domain_id,
-                 "DDS domain id, 0..232 (default: $VDR_DOMAIN, else 0)")
-      ->check(CLI::Range(0, 232));
-  app.add_option("--qos-file", options.profiles_file,
-                 "Fast DDS XML profiles (default: $VDR_QOS_FILE, $FASTRTPS_DEFAULT_PROFILES_FILE, "
-                 "else deploy/qos/vdr_profiles.xml)");
-}
-
 constexpr std::array<const char*, 7> kVerbs{"stats", "list", "info", "echo", "hz", "delay", "bw"};
 }  // namespace
 
@@ -369,7 +360,7 @@ int main(int argc, char** argv) {
       "Rates while running; at the end, per topic: samples, sequence gaps, latency end "
       "to end and of the last hop (the same as no verb)");
   add_stats_options(*stats_cmd, stats);
-  add_domain_options(*stats_cmd, dds_options);
+  service::add_domain_options(*stats_cmd, dds_options);
 
   monitor::DiscoveryOptions discovery;
   auto add_discovery = [&](CLI::App* cmd) {
@@ -377,7 +368,7 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
     cmd->add_flag("--json", discovery.json, "JSON instead of text");
-    add_domain_options(*cmd, dds_options);
+    service::add_domain_options(*cmd, dds_options);
   };
   auto* list_cmd = app.add_subcommand(
       "list",
@@ -404,7 +395,7 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     cmd->add_option("--duration", stream.duration_s, "Exit after S seconds")
         ->check(CLI::PositiveNumber);
-    add_domain_options(*cmd, dds_options);
+    service::add_domain_options(*cmd, dds_options);
     if (!reports) return;
     cmd->add_option("--interval", stream.interval_s, "Seconds between reports")
         ->check(CLI::PositiveNumber)

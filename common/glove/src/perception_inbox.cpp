@@ -1,8 +1,9 @@
 #include <vdr/glove/perception_inbox.hpp>
 
+#include <vdr/stats/stats.hpp>
+
 #include <time.h>
 
-#include <algorithm>
 #include <limits>
 
 namespace vdr::glove {
@@ -42,10 +43,8 @@ void PerceptionInbox::add(std::uint64_t source_stamp_ns, std::optional<double> f
 
 double PerceptionInbox::median_delay_s() {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (delays_s_.empty()) return std::numeric_limits<double>::quiet_NaN();
-  auto mid = delays_s_.begin() + static_cast<std::ptrdiff_t>(delays_s_.size() / 2);
-  std::nth_element(delays_s_.begin(), mid, delays_s_.end());
-  return *mid;
+  return stats::percentile_in_place(delays_s_, 0.5)
+      .value_or(std::numeric_limits<double>::quiet_NaN());
 }
 
 void PerceptionInbox::drain_into(OperatorSource& model) {

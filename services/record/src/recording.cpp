@@ -96,9 +96,10 @@ std::string human_bytes(double bytes) {
 }
 
 void add_dds_options(CLI::App& app, service::DdsOptions& options, const std::string& qos_help) {
-  service::add_dds_options(app, options, "");
-  app.remove_option(app.get_option("--source-id"));
-  app.get_option("--qos")->description(qos_help);
+  service::add_domain_options(app, options);
+  app.add_option("--qos", options.stream_qos, qos_help)
+      ->check(CLI::IsMember({"stream", "lockstep"}))
+      ->capture_default_str();
 }
 
 }  // namespace vdr::record

@@ -17,14 +17,18 @@ dds::QosClass DdsOptions::stream_class() const {
   return *dds::qos_class_from_string(stream_qos);  // validated by add_dds_options
 }
 
-void add_dds_options(CLI::App& app, DdsOptions& options, const std::string& default_source_id) {
-  options.source_id = default_source_id;
+void add_domain_options(CLI::App& app, DdsOptions& options) {
   app.add_option("--domain", options.domain_id,
                  "DDS domain id, 0..232 (default: $VDR_DOMAIN, else 0)")
       ->check(CLI::Range(0, 232));
   app.add_option("--qos-file", options.profiles_file,
                  "Fast DDS XML profiles (default: $VDR_QOS_FILE, $FASTRTPS_DEFAULT_PROFILES_FILE, "
                  "else deploy/qos/vdr_profiles.xml)");
+}
+
+void add_dds_options(CLI::App& app, DdsOptions& options, const std::string& default_source_id) {
+  options.source_id = default_source_id;
+  add_domain_options(app, options);
   app.add_option("--qos", options.stream_qos,
                  "QoS class of the stream topics: stream (best effort, newest only) or lockstep "
                  "(reliable, every sample in order)")

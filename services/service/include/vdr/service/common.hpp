@@ -30,6 +30,9 @@ struct DdsOptions {
 
 // Adds the shared options to `app`; `default_source_id` names the service.
 void add_dds_options(CLI::App& app, DdsOptions& options, const std::string& default_source_id);
+// Only --domain and --qos-file, for tools that choose their QoS per topic
+// and write nothing of their own (vdr-monitor).
+void add_domain_options(CLI::App& app, DdsOptions& options);
 
 // Runs CLI11's parser; on --help or an error prints and returns the exit code
 // to use (0 or 2), else returns -1.
