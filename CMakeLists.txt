@@ -27,6 +27,7 @@ endif()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(VdrWarnings)
 include(VdrDependencies)
+include(VdrSubdirectories)
 
 # Every program lands in one folder, where the launcher looks for services.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -1,9 +1,3 @@
 # Each subdirectory is one library, vdr_<name>, namespace vdr::<name>.
 # Only dds/ includes Fast DDS.
-file(GLOB children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
-list(SORT children)
-foreach(child IN LISTS children)
-  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${child} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
-    add_subdirectory(${child})
-  endif()
-endforeach()
+vdr_add_subdirectories()

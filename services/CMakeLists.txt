@@ -19,10 +19,4 @@ function(vdr_add_pipeline_service name)
 endfunction()
 
 # Each subdirectory is one program (a service or a tool).
-file(GLOB children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
-list(SORT children)
-foreach(child IN LISTS children)
-  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${child} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
-    add_subdirectory(${child})
-  endif()
-endforeach()
+vdr_add_subdirectories()

@@ -51,9 +51,11 @@
       </qos>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
+    <!-- Readers keep the last 4: a stage whose process waited up to 4 periods for a core
+         (1 kHz on 2 cores) still handles every sample, oldest first (docs/qos.md). -->
     <data_reader profile_name="stream.reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>

@@ -7,9 +7,9 @@
 
 #include <vdr/collision/collision_scene.hpp>
 #include <vdr/collision/object_placement.hpp>
-#include <vdr/topics/topics.hpp>
 #include <vdr/scene/scene.hpp>
 #include <vdr/service/service.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <sstream>
 
@@ -19,8 +19,7 @@ namespace vdr::collision_service {
 // beside others (docs/performance.md, "Composition").
 int run(int argc, char** argv) {
   service::Service svc("collision",
-                       "Collision service: HandState + ObjectState -> FCL contacts between hand "
-                       "links, objects and supports -> ContactSet.");
+                       "Collision service: HandState + ObjectState -> FCL contacts -> ContactSet.");
   std::string scene_path;
   std::string models_dir = std::string(VDR_SOURCE_DIR) + "/deploy/models";
   svc.cli()
@@ -50,8 +49,7 @@ int run(int argc, char** argv) {
     std::uint64_t processed = 0, rejected = 0, with_contact = 0, truncated = 0;
 
     service::Listener<msg::ObjectState> object_states(
-        svc, topics::kObjectState, dds::QosClass::kState,
-        [&](const msg::ObjectState& s, const dds::SampleInfo&) {
+        svc, topics::kObjectState, [&](const msg::ObjectState& s, const dds::SampleInfo&) {
           for (std::size_t i = 0; i < bodies.num_objects; ++i) {
             if (s.object_id() != bodies.names[i]) continue;
             objects.set(i, service::from_msg(s.T_world_object()),
@@ -59,32 +57,30 @@ int run(int argc, char** argv) {
                         service::from_msg(s.T_parent_object()));
           }
         });
-    service::Output<msg::ContactSet> writer(svc, topics::kContactSet, svc.stream_class());
-    service::Input<msg::HandState> states(
-        svc, topics::kHandState, svc.stream_class(), [&](const msg::HandState& s) {
-          if (auto error = hand_reader.read(s, ws)) {
-            ++rejected;
-            svc.log("HandState " + std::to_string(s.header().sequence_number()) +
-                    " rejected: " + *error);
-            return;
-          }
-          objects.place(ws, T_world_body);
-          dut.update(ws, T_world_body);
-          dut.find_contacts(contacts);
-          filler.fill(contacts, T_world_body, svc.source_id(), s.header(), out);
-          if (out.dropped_contacts() > 0 && truncated++ % 1000 == 0) {
-            svc.log("HandState " + std::to_string(s.header().sequence_number()) + ": " +
-                    std::to_string(contacts.contacts.size()) +
-                    " contacts, above the IDL bound of " + std::to_string(msg::kMaxContacts) +
-                    "; " + std::to_string(out.dropped_contacts()) +
-                    " object-support contacts not carried (ContactSet.dropped_contacts; logged "
-                    "once per 1000 such cycles)");
-          }
-          out.header().stages().collision_ns(service::now_ns());
-          writer.write(out);
-          ++processed;
-          if (!contacts.links_in_contact.empty()) ++with_contact;
-        });
+    service::Output<msg::ContactSet> writer(svc, topics::kContactSet);
+    service::Input<msg::HandState> states(svc, topics::kHandState, [&](const msg::HandState& s) {
+      if (auto error = hand_reader.read(s, ws)) {
+        ++rejected;
+        svc.log("HandState " + std::to_string(s.header().sequence_number()) +
+                " rejected: " + *error);
+        return;
+      }
+      objects.place(ws, T_world_body);
+      dut.update(ws, T_world_body);
+      dut.find_contacts(contacts);
+      filler.fill(contacts, T_world_body, svc.source_id(), s.header(), out);
+      if (out.dropped_contacts() > 0 && truncated++ % 1000 == 0) {
+        svc.log("HandState " + std::to_string(s.header().sequence_number()) + ": " +
+                std::to_string(contacts.contacts.size()) + " contacts, above the IDL bound of " +
+                std::to_string(msg::kMaxContacts) + "; " + std::to_string(out.dropped_contacts()) +
+                " object-support contacts not carried (ContactSet.dropped_contacts; logged "
+                "once per 1000 such cycles)");
+      }
+      out.header().stages().collision_ns(service::now_ns());
+      writer.write(out);
+      ++processed;
+      if (!contacts.links_in_contact.empty()) ++with_contact;
+    });
     svc.log("scene " + scene_path + ": " + std::to_string(world.objects.size()) + " objects, " +
             std::to_string(world.supports.size()) + " supports, " +
             std::to_string(dut.num_elements()) + " collision elements; domain " +

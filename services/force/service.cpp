@@ -3,10 +3,10 @@
 
 #include "conversions.hpp"
 
-#include <vdr/topics/topics.hpp>
 #include <vdr/force/force_model.hpp>
 #include <vdr/force/parameters.hpp>
 #include <vdr/service/service.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <sstream>
 
@@ -15,9 +15,8 @@ namespace vdr::force_service {
 // The whole service; main.cpp calls it, and vdr-compose runs it in a thread
 // beside others (docs/performance.md, "Composition").
 int run(int argc, char** argv) {
-  service::Service svc("force",
-                       "Force service: ContactSet -> virtual contact force, friction angle and "
-                       "friction cone per contact (paper eq. 1-8) -> ContactForces.");
+  service::Service svc(
+      "force", "Force service: ContactSet -> contact forces, friction (eq. 1-8) -> ContactForces.");
   std::string config_path;
   std::string mode;
   std::vector<std::string> object_paths;
@@ -50,28 +49,26 @@ int run(int argc, char** argv) {
     std::vector<force::ContactForceResult> results;
     std::uint64_t processed = 0, stale = 0, invalid = 0;
 
-    service::Output<msg::ContactForces> writer(svc, topics::kContactForces,
-                                               svc.stream_class());
-    service::Input<msg::ContactSet> sets(
-        svc, topics::kContactSet, svc.stream_class(), [&](const msg::ContactSet& s) {
-          try {
-            to_samples(s, surface_distances, samples);
-            const double time_s = static_cast<double>(s.header().source_stamp_ns()) * 1e-9;
-            if (!dut.update(time_s, samples, results)) {
-              ++stale;
-              return;
-            }
-          } catch (const force::SampleError& e) {
-            ++invalid;
-            svc.log("ContactSet " + std::to_string(s.header().sequence_number()) +
-                    " rejected: " + e.what());
-            return;
-          }
-          to_contact_forces(s, samples, results, svc.source_id(), out);
-          out.header().stages().force_ns(service::now_ns());
-          writer.write(out);
-          ++processed;
-        });
+    service::Output<msg::ContactForces> writer(svc, topics::kContactForces);
+    service::Input<msg::ContactSet> sets(svc, topics::kContactSet, [&](const msg::ContactSet& s) {
+      try {
+        to_samples(s, surface_distances, samples);
+        const double time_s = static_cast<double>(s.header().source_stamp_ns()) * 1e-9;
+        if (!dut.update(time_s, samples, results)) {
+          ++stale;
+          return;
+        }
+      } catch (const force::SampleError& e) {
+        ++invalid;
+        svc.log("ContactSet " + std::to_string(s.header().sequence_number()) +
+                " rejected: " + e.what());
+        return;
+      }
+      to_contact_forces(s, samples, results, svc.source_id(), out);
+      out.header().stages().force_ns(service::now_ns());
+      writer.write(out);
+      ++processed;
+    });
     svc.log("mode " + std::string(force::to_string(parameters.mode)) + ", " +
             std::to_string(surface_distances.size()) + " objects, domain " +
             std::to_string(svc.participant().domain_id()));

@@ -7,7 +7,6 @@
 #include "conversions.hpp"
 
 #include <vdr/dds/shutdown.hpp>
-#include <vdr/topics/topics.hpp>
 #include <vdr/glove/error.hpp>
 #include <vdr/glove/operator_source.hpp>
 #include <vdr/glove/perception_inbox.hpp>
@@ -15,6 +14,7 @@
 #include <vdr/glove/scenario_source.hpp>
 #include <vdr/glove/udp_source.hpp>
 #include <vdr/service/service.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <vdr_idl/force.h>
 #include <vdr_idl/grasp.h>
@@ -98,9 +98,7 @@ namespace vdr::glove_service {
 // The whole service; main.cpp calls it, and vdr-compose runs it in a thread
 // beside others (docs/performance.md, "Composition").
 int run(int argc, char** argv) {
-  service::Service svc("glove",
-                       "Glove service: reads a glove source and publishes HandCommand (wrist pose "
-                       "and joint targets) at a fixed rate.");
+  service::Service svc("glove", "Glove service: a glove source -> HandCommand at a fixed rate.");
   CLI::App& app = svc.cli();
   Options o;
   app.add_option("--source", o.source, "scenario | replay | udp | operator")
@@ -166,20 +164,20 @@ int run(int argc, char** argv) {
     };
     svc.log(source->describe());
 
-    service::Output<msg::HandCommand> writer(svc, topics::kHandCommand, svc.stream_class());
+    service::Output<msg::HandCommand> writer(svc, topics::kHandCommand);
     glove::PerceptionInbox inbox;
     std::unique_ptr<service::Listener<msg::ContactForces>> forces_reader;
     std::unique_ptr<service::Listener<msg::GraspStatus>> status_reader;
     if (operator_model) {
       const glove::OperatorConfig& config = operator_model->config();
       forces_reader = std::make_unique<service::Listener<msg::ContactForces>>(
-          svc, topics::kContactForces, svc.stream_class(),
+          svc, topics::kContactForces,
           [&inbox, &config](const msg::ContactForces& s, const dds::SampleInfo&) {
             inbox.add(s.header().source_stamp_ns(),
                       fingertip_force_n(s, config.object, config.fingertip_links), std::nullopt);
           });
       status_reader = std::make_unique<service::Listener<msg::GraspStatus>>(
-          svc, topics::kGraspStatus, svc.stream_class(),
+          svc, topics::kGraspStatus,
           [&inbox, &config](const msg::GraspStatus& s, const dds::SampleInfo&) {
             if (s.object() != config.object) return;
             inbox.add(s.header().source_stamp_ns(), std::nullopt, s.attached());
@@ -197,11 +195,10 @@ int run(int argc, char** argv) {
       const bool forces_up = forces_reader->reader().wait_for_writers(1, wait_timeout);
       const bool status_up = forces_up && status_reader->reader().wait_for_writers(1, wait_timeout);
       if (!status_up) {
-        throw glove::GloveError(
-            std::string("no ") +
-            (forces_up ? topics::kGraspStatus : topics::kContactForces) +
-            " writer matched within " + std::to_string(o.wait_timeout_s) +
-            " s: the operator would perceive nothing");
+        throw glove::GloveError(std::string("no ") +
+                                (forces_up ? topics::kGraspStatus : topics::kContactForces) +
+                                " writer matched within " + std::to_string(o.wait_timeout_s) +
+                                " s: the operator would perceive nothing");
       }
     }
     {

@@ -6,11 +6,11 @@
 #include "conversions.hpp"
 #include "world.hpp"
 
-#include <vdr/topics/topics.hpp>
 #include <vdr/grasp/parameters.hpp>
 #include <vdr/model/model.hpp>
 #include <vdr/scene/scene.hpp>
 #include <vdr/service/service.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <vdr_idl/hand.h>
 
@@ -24,9 +24,8 @@ namespace vdr::grasp_service {
 // beside others (docs/performance.md, "Composition").
 int run(int argc, char** argv) {
   service::Service svc("grasp",
-                       "Grasp service: ContactForces + HandState -> stable grasping conditions, "
-                       "the grasp cycle and the object's parent frame -> GraspStatus, GraspEvent, "
-                       "ObjectState.");
+                       "Grasp service: ContactForces + HandState -> grasp cycle -> GraspStatus, "
+                       "GraspEvent, ObjectState.");
   std::string scene_path;
   std::string config_path;
   std::string models_dir = std::string(VDR_SOURCE_DIR) + "/deploy/models";
@@ -84,22 +83,18 @@ int run(int argc, char** argv) {
     std::optional<std::uint64_t> first_stamp_ns;
 
     service::Listener<msg::HandState> hand_states(
-        svc, topics::kHandState, svc.stream_class(),
-        [&](const msg::HandState& s, const dds::SampleInfo&) {
+        svc, topics::kHandState, [&](const msg::HandState& s, const dds::SampleInfo&) {
           for (const auto& l : s.links()) {
             if (l.link() == parameters.palm_link) {
               palms.add(s.header().sequence_number(), service::from_msg(l.T_world_link()));
             }
           }
         });
-    service::Output<msg::GraspStatus> status_writer(svc, topics::kGraspStatus,
-                                                    svc.stream_class());
-    service::Output<msg::GraspEvent> event_writer(svc, topics::kGraspEvent,
-                                                  dds::QosClass::kEvent);
-    service::Output<msg::ObjectState> object_writer(svc, topics::kObjectState,
-                                                    dds::QosClass::kState);
+    service::Output<msg::GraspStatus> status_writer(svc, topics::kGraspStatus);
+    service::Output<msg::GraspEvent> event_writer(svc, topics::kGraspEvent);
+    service::Output<msg::ObjectState> object_writer(svc, topics::kObjectState);
     service::Input<msg::ContactForces> forces(
-        svc, topics::kContactForces, svc.stream_class(), [&](const msg::ContactForces& f) {
+        svc, topics::kContactForces, [&](const msg::ContactForces& f) {
           const auto T_world_palm = palms.palm_for(f.header().sequence_number(), palm_wait);
           if (!T_world_palm) return;  // no HandState yet: nothing to attach to
           to_contact_inputs(f, contacts);

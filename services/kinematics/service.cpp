@@ -3,8 +3,8 @@
 
 #include "conversions.hpp"
 
-#include <vdr/topics/topics.hpp>
 #include <vdr/service/service.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <sstream>
 
@@ -14,8 +14,7 @@ namespace vdr::kinematics_service {
 // beside others (docs/performance.md, "Composition").
 int run(int argc, char** argv) {
   service::Service svc("kinematics",
-                       "Kinematics service: HandCommand -> limits, couplings, forward kinematics "
-                       "-> HandState (every link's pose in the world frame).");
+                       "Kinematics service: HandCommand -> forward kinematics -> HandState.");
   std::string model_path;
   double report_period_s = 5.0;
   svc.cli().add_option("--model", model_path, "Hand URDF")->required()->check(CLI::ExistingFile);
@@ -31,9 +30,9 @@ int run(int argc, char** argv) {
     msg::HandState state;
     std::uint64_t processed = 0, rejected = 0, clamped_samples = 0;
 
-    service::Output<msg::HandState> states(svc, topics::kHandState, svc.stream_class());
+    service::Output<msg::HandState> states(svc, topics::kHandState);
     service::Input<msg::HandCommand> commands(
-        svc, topics::kHandCommand, svc.stream_class(), [&](const msg::HandCommand& cmd) {
+        svc, topics::kHandCommand, [&](const msg::HandCommand& cmd) {
           if (auto error = stage.process(cmd, svc.source_id(), state)) {
             ++rejected;
             svc.log("command " + std::to_string(cmd.header().sequence_number()) + " from '" +

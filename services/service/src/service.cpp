@@ -1,6 +1,7 @@
 #include <vdr/service/service.hpp>
 
 #include <vdr/dds/shutdown.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <algorithm>
 #include <stdexcept>
@@ -39,6 +40,15 @@ dds::Participant& Service::participant() {
     participant_ = std::make_unique<dds::Participant>(dds_options_.participant_config(program_));
   }
   return *participant_;
+}
+
+dds::QosClass Service::qos_of(const std::string& topic) const {
+  const topics::Topic* t = topics::find(topic);
+  if (t == nullptr) {
+    throw std::invalid_argument("topic '" + topic +
+                                "' is not in the topic list (vdr/topics/topics.hpp)");
+  }
+  return t->qos == topics::QosClass::kStream ? stream_class() : t->qos;
 }
 
 void Service::log(const std::string& message) const { service::log(program_, message); }

@@ -4,6 +4,7 @@
 #include <vdr/dds/dds.hpp>
 #include <vdr/dds/shutdown.hpp>
 #include <vdr/service/service.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <vdr_idl/glove.h>
 
@@ -18,7 +19,12 @@ namespace vdr {
 namespace {
 
 using namespace std::chrono_literals;
-constexpr const char* kTopic = "test/skeleton";
+// Test cases run as processes of their own, in parallel under ctest -j, on one
+// domain: each has its own topic, so that none receives another's samples.
+std::string topic_of_this_test() {
+  return std::string("test/skeleton/") +
+         testing::UnitTest::GetInstance()->current_test_info()->name();
+}
 
 // argv for Service::parse(), on the test's domain.
 struct Argv {
@@ -45,7 +51,7 @@ msg::HandCommand command(std::uint64_t seq) {
   return c;
 }
 
-// A writer of kTopic in a participant of its own, as another process's would be.
+// A writer of the test's topic in a participant of its own, as another process's would be.
 struct Peer {
   dds::Participant participant{[] {
     dds::ParticipantConfig c;
@@ -53,7 +59,7 @@ struct Peer {
     c.name = "peer";
     return c;
   }()};
-  dds::Writer<msg::HandCommand> writer{participant, kTopic, dds::QosClass::kLockstep};
+  dds::Writer<msg::HandCommand> writer{participant, topic_of_this_test(), dds::QosClass::kLockstep};
 };
 
 TEST(ServiceSkeleton, InputsAreHandledOnTheServiceThreadInOrderAndDrainedAtTheEnd) {
@@ -67,7 +73,7 @@ TEST(ServiceSkeleton, InputsAreHandledOnTheServiceThreadInOrderAndDrainedAtTheEn
   constexpr std::uint64_t kCount = 300;
   Peer peer;
   const int code = svc.run([&] {
-    service::Input<msg::HandCommand> in(svc, kTopic, dds::QosClass::kLockstep,
+    service::Input<msg::HandCommand> in(svc, topic_of_this_test(), dds::QosClass::kLockstep,
                                         [&](const msg::HandCommand& c) {
                                           if (std::this_thread::get_id() != main_thread) {
                                             other_thread = true;
@@ -104,7 +110,7 @@ TEST(ServiceSkeleton, AListenersExceptionStopsTheServiceWithAMessage) {
   Peer peer;
   testing::internal::CaptureStderr();
   const int code = svc.run([&] {
-    service::Listener<msg::HandCommand> l(svc, kTopic, dds::QosClass::kLockstep,
+    service::Listener<msg::HandCommand> l(svc, topic_of_this_test(), dds::QosClass::kLockstep,
                                           [](const msg::HandCommand& c, const dds::SampleInfo&) {
                                             if (c.header().sequence_number() == 3) {
                                               throw std::runtime_error("sample 3 is bad");
@@ -116,8 +122,10 @@ TEST(ServiceSkeleton, AListenersExceptionStopsTheServiceWithAMessage) {
   });
   const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_EQ(code, 1);
-  EXPECT_NE(err.find("[vdr-test] error: handling a sample of test/skeleton: sample 3 is bad"),
-            std::string::npos)
+  EXPECT_NE(
+      err.find("[vdr-test] error: handling a sample of "
+               "test/skeleton/AListenersExceptionStopsTheServiceWithAMessage: sample 3 is bad"),
+      std::string::npos)
       << err;
   EXPECT_FALSE(dds::shutdown_requested());
 }
@@ -130,7 +138,7 @@ TEST(ServiceSkeleton, AnInputHandlersExceptionStopsTheServiceWithAMessage) {
   testing::internal::CaptureStderr();
   const int code = svc.run([&] {
     service::Input<msg::HandCommand> in(
-        svc, kTopic, dds::QosClass::kLockstep,
+        svc, topic_of_this_test(), dds::QosClass::kLockstep,
         [](const msg::HandCommand&) { throw std::invalid_argument("cannot handle this"); });
     ASSERT_TRUE(peer.writer.wait_for_readers(1, 10s));
     ASSERT_TRUE(peer.writer.write(command(1)));
@@ -154,6 +162,16 @@ TEST(ServiceSkeleton, ShutdownWakesAWaitSetWithoutPolling) {
   // Once requested, every later wait returns at once too.
   dds::WaitSet later;
   EXPECT_TRUE(later.wait(std::chrono::minutes(10)));
+}
+
+TEST(ServiceSkeleton, ATopicsClassComesFromTheTopicList) {
+  service::Service svc("test", "test");
+  auto args = service_args();  // --qos lockstep
+  ASSERT_EQ(svc.parse(args.argc(), args.argv()), -1);
+  EXPECT_EQ(svc.qos_of(topics::kHandState), dds::QosClass::kLockstep);
+  EXPECT_EQ(svc.qos_of(topics::kObjectState), dds::QosClass::kState);
+  EXPECT_EQ(svc.qos_of(topics::kGraspEvent), dds::QosClass::kEvent);
+  EXPECT_THROW(svc.qos_of("vdr/NoSuchTopic"), std::invalid_argument);
 }
 
 TEST(ServiceSkeleton, HelpAndBadOptionsGiveTheirExitCodes) {

@@ -286,7 +286,7 @@ TEST(GraspHullReuse, ReadsItsKeys) {
     parse_parameters("wrench: {epsilon_tolerance: -1}\n", "grasp.yaml");
     ADD_FAILURE() << "no error";
   } catch (const ParameterError& e) {
-    EXPECT_NE(std::string{e.what()}.find("grasp.yaml:1: key 'wrench.epsilon_tolerance'"),
+    EXPECT_NE(std::string{e.what()}.find("grasp.yaml:1:29: wrench.epsilon_tolerance: must be >= 0"),
               std::string::npos)
         << e.what();
   }

@@ -12,8 +12,8 @@
 //   if (const int code = svc.parse(argc, argv); code >= 0) return code;
 //   return svc.run([&] {
 //     const model::Model hand = model::Model::from_urdf_file(model_path);
-//     service::Output<msg::HandState> states(svc, topics::kHandState, svc.stream_class());
-//     service::Input<msg::HandCommand> commands(svc, topics::kHandCommand, svc.stream_class(),
+//     service::Output<msg::HandState> states(svc, topics::kHandState);
+//     service::Input<msg::HandCommand> commands(svc, topics::kHandCommand,
 //                                               [&](const msg::HandCommand& c) { ... });
 //     svc.summary([&] { return "processed=" + ...; });
 //     svc.spin();
@@ -80,6 +80,10 @@ class Service {
   const DdsOptions& dds_options() const { return dds_options_; }
   // The class of the stream topics (--qos stream | lockstep).
   dds::QosClass stream_class() const { return dds_options_.stream_class(); }
+  // The class of `topic` from the one topic list (vdr/topics/topics.hpp):
+  // its writers' class, the stream topics following --qos. Throws
+  // std::invalid_argument for a topic the list lacks.
+  dds::QosClass qos_of(const std::string& topic) const;
   // The instance key of the samples this service writes (--source-id).
   const std::string& source_id() const { return dds_options_.source_id; }
   // The participant, created on first use (after parse()).
@@ -142,6 +146,9 @@ class Output final : public detail::OutputBase {
       : service_(service), writer_(service.participant(), topic, qos) {
     service_.add_output(this);
   }
+  // In the topic's own class (Service::qos_of).
+  Output(Service& service, const std::string& topic)
+      : Output(service, topic, service.qos_of(topic)) {}
   ~Output() override { service_.remove_output(this); }
   Output(const Output&) = delete;
   Output& operator=(const Output&) = delete;
@@ -169,6 +176,9 @@ class Input final : public detail::InputBase {
       : service_(service), reader_(service.participant(), topic, qos), handle_(std::move(handle)) {
     service_.add_input(this, reader_.erased());
   }
+  // In the topic's own class (Service::qos_of).
+  Input(Service& service, const std::string& topic, Handler handle)
+      : Input(service, topic, service.qos_of(topic), std::move(handle)) {}
   ~Input() override { service_.remove_input(this, reader_.erased()); }
   Input(const Input&) = delete;
   Input& operator=(const Input&) = delete;
@@ -205,6 +215,9 @@ class Listener {
                 service.fail(topic, std::current_exception());
               }
             }) {}
+  // In the topic's own class (Service::qos_of).
+  Listener(Service& service, const std::string& topic, Handler handle)
+      : Listener(service, topic, service.qos_of(topic), std::move(handle)) {}
   dds::ReaderStats stats() const { return reader_.stats(); }
   dds::Reader<T>& reader() { return reader_; }
 
