@@ -5,6 +5,7 @@ add_library(vdr_launcher STATIC
   src/deployment.cpp
   src/expand.cpp
   src/process.cpp
+  src/restart.cpp
   src/state.cpp
   src/supervisor.cpp)
 target_include_directories(vdr_launcher PUBLIC include)

@@ -354,6 +354,21 @@ std::string describe_end(const ServiceState& s) {
   return text;
 }
 
+// "restarts 2 (on-failure), last exit: killed by signal SIGKILL 3.5 s ago", or empty for a
+// service that may not restart and never did.
+std::string describe_restarts(const ServiceState& s, double now) {
+  if (s.restart == "never" && s.restarts == 0) return {};
+  std::string text = "restarts " + std::to_string(s.restarts) + " (" + s.restart + ")";
+  if (s.last_exit) {
+    text += ", last exit: ";
+    text += s.last_exit->exit_status
+                ? "exited with status " + std::to_string(*s.last_exit->exit_status)
+                : "killed by signal " + s.last_exit->signal.value_or("?");
+    text += " " + format_duration(now - s.last_exit->at_s) + " ago";
+  }
+  return text;
+}
+
 int command_status(const std::string& run_dir_text) {
   RunState state;
   try {
@@ -374,12 +389,16 @@ int command_status(const std::string& run_dir_text) {
   const double now = wall_clock_s();
   bool all_running = supervisor_alive;
   struct Row {
-    std::string name, pid, what, time, log;
+    std::string name, pid, what, time, log, restarts;
   };
   std::vector<Row> rows;
   for (const ServiceState& s : state.services) {
-    Row row{s.name, s.process.pid > 0 ? std::to_string(s.process.pid) : "-", "", "",
-            s.log_path.string()};
+    Row row{s.name,
+            s.process.pid > 0 ? std::to_string(s.process.pid) : "-",
+            "",
+            "",
+            s.log_path.string(),
+            describe_restarts(s, now)};
     switch (s.status) {
       case ServiceStatus::kPending:
         row.what = "pending";
@@ -402,6 +421,10 @@ int command_status(const std::string& run_dir_text) {
       case ServiceStatus::kFailedToStart:
         row.what = "failed to start: " + s.error;
         break;
+      case ServiceStatus::kRestarting:
+        row.what = "restarting";
+        row.time = "in " + format_duration(s.restart_at_s - now);
+        break;
     }
     all_running = all_running && row.what == "running";
     rows.push_back(std::move(row));
@@ -418,6 +441,7 @@ int command_status(const std::string& run_dir_text) {
               << std::setw(static_cast<int>(widths[1])) << r.pid << "  "
               << std::setw(static_cast<int>(widths[2])) << r.what << "  "
               << std::setw(static_cast<int>(widths[3])) << r.time << "  " << r.log << "\n";
+    if (!r.restarts.empty()) std::cout << "    " << r.restarts << "\n";
   }
   std::cout.flush();
   return all_running ? kExitOk : kExitNotRunning;

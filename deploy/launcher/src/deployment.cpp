@@ -19,10 +19,20 @@ namespace fs = std::filesystem;
 
 constexpr std::array<std::string_view, 5> kDeploymentKeys{"name", "domain", "link", "env",
                                                           "services"};
-constexpr std::array<std::string_view, 9> kServiceKeys{
-    "name",       "program",  "args",          "env",
-    "segment",    "critical", "start_after_s", "exit_ends_deployment",
-    "pass_domain"};
+constexpr std::array<std::string_view, 13> kServiceKeys{"name",
+                                                        "program",
+                                                        "args",
+                                                        "env",
+                                                        "segment",
+                                                        "critical",
+                                                        "start_after_s",
+                                                        "exit_ends_deployment",
+                                                        "pass_domain",
+                                                        "restart",
+                                                        "restart_backoff_s",
+                                                        "restart_backoff_max_s",
+                                                        "restart_limit"};
+constexpr std::array<std::string_view, 2> kRestartLimitKeys{"count", "window_s"};
 // Set by the launcher for every service; a file may neither set nor override them.
 constexpr std::array<std::string_view, 7> kReservedEnv{
     "VDR_DEPLOYMENT", "VDR_SERVICE", "VDR_DOMAIN", "VDR_SEGMENT",
@@ -217,6 +227,8 @@ class Parser {
     if (const YAML::Node v = node["start_after_s"]; v)
       service.start_after_s = seconds(v, path + ".start_after_s");
 
+    service.restart = restart_policy(node, path, service.exit_ends_deployment);
+
     if (service.pass_domain) {
       for (const SourceText& arg : service.args) {
         if (arg.text == "--domain" || arg.text.rfind("--domain=", 0) == 0) {
@@ -227,6 +239,73 @@ class Parser {
       }
     }
     return service;
+  }
+
+  RestartPolicy restart_policy(const YAML::Node& service, const std::string& path,
+                               bool exit_ends_deployment) const {
+    RestartPolicy policy;
+    const YAML::Node mode = service["restart"];
+    if (mode) {
+      const auto parsed = mode.IsScalar() ? restart_mode_from_string(mode.Scalar()) : std::nullopt;
+      if (!parsed) {
+        r_.fail(mode, path + ".restart",
+                "expected never, on-failure or always, got " + describe(mode));
+      }
+      policy.mode = *parsed;
+      if (policy.mode == RestartMode::kAlways && exit_ends_deployment) {
+        r_.fail(mode, path + ".restart",
+                "always contradicts exit_ends_deployment: true (its clean exit ends the "
+                "deployment); use on-failure");
+      }
+    }
+    // Settings that only a restarting service uses are refused elsewhere, lest a file look as if
+    // it restarted a service that it does not.
+    for (const std::string_view key :
+         {"restart_backoff_s", "restart_backoff_max_s", "restart_limit"}) {
+      const YAML::Node v = service[std::string(key)];
+      if (v && policy.mode == RestartMode::kNever) {
+        r_.fail(v, path + "." + std::string(key),
+                "has no effect without restart: on-failure or always");
+      }
+    }
+    if (const YAML::Node v = service["restart_backoff_s"]; v) {
+      policy.backoff_s = seconds(v, path + ".restart_backoff_s");
+      policy.backoff_max_s = std::max(policy.backoff_max_s, policy.backoff_s);
+    }
+    if (const YAML::Node v = service["restart_backoff_max_s"]; v) {
+      policy.backoff_max_s = seconds(v, path + ".restart_backoff_max_s");
+      if (policy.backoff_max_s < policy.backoff_s) {
+        r_.fail(v, path + ".restart_backoff_max_s",
+                "must not be less than restart_backoff_s (" +
+                    yaml::format_number(policy.backoff_s) + "), got " + describe(v));
+      }
+    }
+    if (const YAML::Node limit = service["restart_limit"]; limit) {
+      const std::string limit_path = path + ".restart_limit";
+      if (!limit.IsMap()) {
+        r_.fail(limit, limit_path,
+                "expected a map with keys count and window_s, got " + describe(limit));
+      }
+      r_.check_keys(limit, limit_path, kRestartLimitKeys);
+      if (const YAML::Node count = limit["count"]; count) {
+        int value = 0;
+        if (!count.IsScalar() || !YAML::convert<int>::decode(count, value) || value < 1) {
+          r_.fail(count, limit_path + ".count",
+                  "expected an integer >= 1 (restarts), got " + describe(count));
+        }
+        policy.limit_count = value;
+      }
+      if (const YAML::Node window = limit["window_s"]; window) {
+        double value = 0.0;
+        if (!window.IsScalar() || !YAML::convert<double>::decode(window, value) ||
+            !std::isfinite(value) || value <= 0.0) {
+          r_.fail(window, limit_path + ".window_s",
+                  "expected a finite number of seconds > 0, got " + describe(window));
+        }
+        policy.limit_window_s = value;
+      }
+    }
+    return policy;
   }
 
   yaml::Reader r_;
@@ -329,6 +408,7 @@ DeploymentPlan plan_deployment(const DeploymentSpec& spec, const LaunchSettings&
     out.critical = service.critical;
     out.exit_ends_deployment = service.exit_ends_deployment;
     out.start_after_s = service.start_after_s;
+    out.restart = service.restart;
     out.log_path = settings.run_dir / (service.name + ".log");
 
     const std::string program = expand_variables(service.program, lookup_in(full));

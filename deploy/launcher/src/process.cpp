@@ -272,7 +272,8 @@ Spawned spawn_process(const SpawnRequest& request) {
   const std::vector<char*> argv = pointers(request.argv);
   const std::vector<char*> envp = pointers(request.environment);
   const int log_fd =
-      ::open(request.log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+      ::open(request.log_path.c_str(),
+             O_WRONLY | O_CREAT | O_CLOEXEC | (request.append_log ? O_APPEND : O_TRUNC), 0644);
   if (log_fd < 0)
     return {-1, "cannot open its log " + request.log_path.string() + ": " + errno_text(errno)};
   const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);

@@ -20,8 +20,8 @@ using nlohmann::json;
 
 constexpr std::array<std::string_view, 5> kSupervisorNames{"starting", "running", "stopping",
                                                            "stopped", "failed"};
-constexpr std::array<std::string_view, 5> kServiceNames{"pending", "running", "exited",
-                                                        "not_started", "failed_to_start"};
+constexpr std::array<std::string_view, 6> kServiceNames{
+    "pending", "running", "exited", "not_started", "failed_to_start", "restarting"};
 
 template <typename Enum, std::size_t N>
 Enum enum_from(const std::array<std::string_view, N>& names, const std::string& text,
@@ -63,6 +63,12 @@ class Reader {
     if (at(object, key, path).is_null()) return std::nullopt;
     return get<T>(object, key, path);
   }
+  // For keys added later: state files of an older supervisor lack them.
+  template <typename T>
+  T get_or(const json& object, const std::string& key, const std::string& path, T fallback) const {
+    if (!object.is_object() || object.find(key) == object.end()) return fallback;
+    return get<T>(object, key, path);
+  }
   const std::string& label() const { return label_; }
 
  private:
@@ -100,6 +106,13 @@ std::string format_state(const RunState& state) {
         {"killed_after_grace", s.killed_after_grace},
         {"critical", s.critical},
         {"exit_ends_deployment", s.exit_ends_deployment},
+        {"restart", s.restart},
+        {"restarts", s.restarts},
+        {"last_exit", s.last_exit ? json{{"exit_status", optional_json(s.last_exit->exit_status)},
+                                         {"signal", optional_json(s.last_exit->signal)},
+                                         {"at_s", s.last_exit->at_s}}
+                                  : json(nullptr)},
+        {"restart_at_s", s.restart_at_s},
         {"segment", s.segment},
         {"log", s.log_path.string()},
         {"executable", s.executable.string()},
@@ -164,6 +177,18 @@ RunState parse_state(const std::string& json_text, const std::string& label) {
     out.killed_after_grace = r.get<bool>(s, "killed_after_grace", path);
     out.critical = r.get<bool>(s, "critical", path);
     out.exit_ends_deployment = r.get<bool>(s, "exit_ends_deployment", path);
+    out.restart = r.get_or<std::string>(s, "restart", path, "never");
+    out.restarts = r.get_or<int>(s, "restarts", path, 0);
+    if (s.find("last_exit") != s.end() && !s.at("last_exit").is_null()) {
+      const json& last = s.at("last_exit");
+      const std::string last_path = path + ".last_exit";
+      ExitRecord record;
+      record.exit_status = r.get_optional<int>(last, "exit_status", last_path);
+      record.signal = r.get_optional<std::string>(last, "signal", last_path);
+      record.at_s = r.get<double>(last, "at_s", last_path);
+      out.last_exit = record;
+    }
+    out.restart_at_s = r.get_or<double>(s, "restart_at_s", path, 0.0);
     out.segment = r.get<std::string>(s, "segment", path);
     out.log_path = r.get<std::string>(s, "log", path);
     out.executable = r.get<std::string>(s, "executable", path);

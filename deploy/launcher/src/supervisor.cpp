@@ -22,6 +22,7 @@
 
 #include <vdr/launcher/exit_codes.hpp>
 #include <vdr/launcher/process.hpp>
+#include <vdr/launcher/restart.hpp>
 #include <vdr/launcher/state.hpp>
 
 namespace vdr::launcher {
@@ -155,8 +156,10 @@ class SignalChannel {
   int fd_ = -1;  // signalfd for handled_, non-blocking
 };
 
-Spawned spawn(const ServicePlan& service) {
-  return spawn_process({service.executable, service.argv, service.environment, service.log_path});
+Spawned spawn(const ServicePlan& service, bool append_log) {
+  SpawnRequest request{service.executable, service.argv, service.environment, service.log_path};
+  request.append_log = append_log;
+  return spawn_process(request);
 }
 
 enum class Phase { kRunning, kStopping, kKilling };
@@ -170,7 +173,8 @@ class Supervision {
       : plan_(plan),
         options_(options),
         out_(output_fd, readiness_fd, options.quiet),
-        pids_(plan.services.size(), 0) {
+        pids_(plan.services.size(), 0),
+        restart_due_(plan.services.size()) {
     state_.deployment = plan.name;
     state_.file = plan.file;
     state_.domain = plan.domain;
@@ -182,11 +186,13 @@ class Supervision {
       service.name = s.name;
       service.critical = s.critical;
       service.exit_ends_deployment = s.exit_ends_deployment;
+      service.restart = std::string(to_string(s.restart.mode));
       service.segment = s.segment ? std::string(to_string(*s.segment)) : std::string();
       service.log_path = s.log_path;
       service.executable = s.executable;
       service.argv = s.argv;
       state_.services.push_back(std::move(service));
+      budgets_.emplace_back(s.restart);
     }
   }
 
@@ -206,6 +212,7 @@ class Supervision {
       const Clock::time_point now = Clock::now();
       if (phase_ == Phase::kRunning) {
         start_due_services();
+        restart_due_services();
         if (options_.timeout_s && now - launch_time_ >= seconds(*options_.timeout_s)) {
           out_.problem("timeout: the deployment ran for " + format_seconds(*options_.timeout_s) +
                        " s");
@@ -213,7 +220,7 @@ class Supervision {
                      Outcome::kTimeout);
         }
       }
-      if (phase_ == Phase::kRunning && !any_running() && !any_pending()) {
+      if (phase_ == Phase::kRunning && !any_running() && !any_pending() && !any_restarting()) {
         begin_stop("every service has exited", Outcome::kNone);
       }
       if (phase_ == Phase::kStopping && now >= grace_deadline_) {
@@ -251,6 +258,15 @@ class Supervision {
     return std::any_of(state_.services.begin(), state_.services.end(),
                        [](const ServiceState& s) { return s.status == ServiceStatus::kPending; });
   }
+  bool any_restarting() const {
+    return std::any_of(state_.services.begin(), state_.services.end(), [](const ServiceState& s) {
+      return s.status == ServiceStatus::kRestarting;
+    });
+  }
+  // Seconds on the steady clock since the launch, the time base of the restart budgets.
+  double since_launch(Clock::time_point t) const {
+    return std::chrono::duration<double>(t - launch_time_).count();
+  }
 
   void save_state() {
     try {
@@ -266,14 +282,37 @@ class Supervision {
       if (state_.services[i].status != ServiceStatus::kPending) continue;
       if (Clock::now() < launch_time_ + seconds(plan_.services[i].start_after_s))
         break;  // sorted by delay
-      start_service(i);
+      start_service(i, false);
     }
   }
 
-  void start_service(std::size_t index) {
+  void restart_due_services() {
+    for (std::size_t i = 0; i < plan_.services.size() && phase_ == Phase::kRunning; ++i) {
+      if (state_.services[i].status != ServiceStatus::kRestarting) continue;
+      if (Clock::now() < restart_due_[i]) continue;
+      start_service(i, true);
+    }
+  }
+
+  void start_service(std::size_t index, bool restart) {
     const ServicePlan& plan = plan_.services[index];
     ServiceState& state = state_.services[index];
-    const Spawned spawned = spawn(plan);
+    if (restart) {
+      // What the dead run left in its process group must not meet the new run (ports, files).
+      if (group_alive(index)) {
+        out_.problem("service " + plan.name +
+                     " left processes in its process group: killing them before the restart");
+        ::kill(-state.process.pid, SIGKILL);
+      }
+      budgets_[index].record_restart(since_launch(Clock::now()));
+      state.restarts = budgets_[index].total();
+      state.restart_at_s = 0.0;
+      state.exited_at_s = 0.0;
+      state.exit_status.reset();
+      state.signal.reset();
+    }
+    // A restart appends, so that the log still shows why the previous run died.
+    const Spawned spawned = spawn(plan, restart);
     if (spawned.pid < 0) {
       state.status = ServiceStatus::kFailedToStart;
       state.error = spawned.error;
@@ -292,13 +331,18 @@ class Supervision {
     last_start_time_ = Clock::now();
     std::string command;
     for (std::size_t a = 1; a < plan.argv.size(); ++a) command += " " + shell_quote(plan.argv[a]);
-    out_.info("started " + plan.name + " (pid " + std::to_string(spawned.pid) +
-              "): " + shell_quote(plan.executable.string()) + command);
+    if (restart) {
+      out_.problem("restarted " + plan.name + " (pid " + std::to_string(spawned.pid) +
+                   "), restart " + std::to_string(state.restarts));
+    } else {
+      out_.info("started " + plan.name + " (pid " + std::to_string(spawned.pid) +
+                "): " + shell_quote(plan.executable.string()) + command);
+    }
     save_state();
   }
 
   void check_readiness(Clock::time_point now) {
-    if (ready_ || phase_ != Phase::kRunning || any_pending()) return;
+    if (ready_ || phase_ != Phase::kRunning || any_pending() || any_restarting()) return;
     if (now < last_start_time_ + seconds(options_.startup_window_s)) return;
     ready_ = true;
     state_.status = SupervisorStatus::kRunning;
@@ -316,6 +360,9 @@ class Supervision {
           consider(launch_time_ + seconds(plan_.services[i].start_after_s));
           break;
         }
+      }
+      for (std::size_t i = 0; i < plan_.services.size(); ++i) {
+        if (state_.services[i].status == ServiceStatus::kRestarting) consider(restart_due_[i]);
       }
       if (options_.timeout_s) consider(launch_time_ + seconds(*options_.timeout_s));
       if (!ready_) consider(last_start_time_ + seconds(options_.startup_window_s));
@@ -347,33 +394,66 @@ class Supervision {
     state.exited_at_s = wall_clock_s();
     if (WIFEXITED(wait_status)) state.exit_status = WEXITSTATUS(wait_status);
     if (WIFSIGNALED(wait_status)) state.signal = signal_name(WTERMSIG(wait_status));
+    state.last_exit = ExitRecord{state.exit_status, state.signal, state.exited_at_s};
     const std::string what = describe_wait_status(wait_status);
+    const bool clean = state.exit_status == 0;
 
     if (phase_ != Phase::kRunning) {
       out_.info("service " + plan.name + " stopped: " + what);
-    } else if (plan.exit_ends_deployment && state.exit_status == 0) {
+    } else if (plan.exit_ends_deployment && clean) {
       out_.info("service " + plan.name + " " + what + ": its exit ends the deployment");
       begin_stop("service " + plan.name + " finished", Outcome::kFinished);
     } else {
-      any_failure_ = true;
-      out_.problem("service " + plan.name + " " + what);
-      const std::vector<std::string> tail = tail_lines(plan.log_path, options_.log_tail_lines);
-      if (tail.empty()) {
-        out_.problem("its log " + plan.log_path.string() + " is empty");
+      const bool restart = wants_restart(plan.restart.mode, clean);
+      if (clean && restart) {
+        out_.info("service " + plan.name + " " + what);  // restart: always; not a failure
       } else {
-        const std::string lines =
-            tail.size() == 1 ? "line" : std::to_string(tail.size()) + " lines";
-        out_.problem("last " + lines + " of " + plan.log_path.string() + ":");
-        for (const std::string& line : tail) out_.quote(line);
+        any_failure_ = true;
+        report_failure(plan, what);
+      }
+      std::string ending = "service " + plan.name + " " + what;
+      if (restart) {
+        const Clock::time_point now = Clock::now();
+        RestartBudget& budget = budgets_[index];
+        if (const std::optional<double> delay = budget.next_delay(since_launch(now))) {
+          restart_due_[index] = now + seconds(*delay);
+          state.status = ServiceStatus::kRestarting;
+          state.restart_at_s = state.exited_at_s + *delay;
+          out_.problem("restarting service " + plan.name + " in " + format_seconds(*delay) +
+                       " s (restart " + std::to_string(budget.total() + 1) + "; limit " +
+                       std::to_string(plan.restart.limit_count) + " within " +
+                       format_seconds(plan.restart.limit_window_s) + " s)");
+          save_state();
+          return;
+        }
+        const std::string spent =
+            "restart limit spent (" + std::to_string(budget.in_window(since_launch(now))) +
+            " restarts within " + format_seconds(plan.restart.limit_window_s) + " s)";
+        out_.problem("service " + plan.name + ": " + spent);
+        ending += ": " + spent;
+        any_failure_ = true;
       }
       if (plan.critical || plan.exit_ends_deployment) {
         out_.problem("critical service " + plan.name + " failed: stopping the deployment");
-        begin_stop("service " + plan.name + " " + what, Outcome::kFailed);
+        begin_stop(ending, Outcome::kFailed);
       } else {
         out_.problem("service " + plan.name + " is not critical: the deployment goes on");
       }
     }
     save_state();
+  }
+
+  // The exit and the tail of the service's log.
+  void report_failure(const ServicePlan& plan, const std::string& what) {
+    out_.problem("service " + plan.name + " " + what);
+    const std::vector<std::string> tail = tail_lines(plan.log_path, options_.log_tail_lines);
+    if (tail.empty()) {
+      out_.problem("its log " + plan.log_path.string() + " is empty");
+    } else {
+      const std::string lines = tail.size() == 1 ? "line" : std::to_string(tail.size()) + " lines";
+      out_.problem("last " + lines + " of " + plan.log_path.string() + ":");
+      for (const std::string& line : tail) out_.quote(line);
+    }
   }
 
   void on_signal(int signal_number) {
@@ -401,6 +481,11 @@ class Supervision {
     state_.status = SupervisorStatus::kStopping;
     for (ServiceState& s : state_.services) {
       if (s.status == ServiceStatus::kPending) s.status = ServiceStatus::kNotStarted;
+      // A restart that has not happened yet does not happen: the exit is the service's last.
+      if (s.status == ServiceStatus::kRestarting) {
+        s.status = ServiceStatus::kExited;
+        s.restart_at_s = 0.0;
+      }
     }
     const auto running =
         std::count_if(pids_.begin(), pids_.end(), [](pid_t pid) { return pid != 0; });
@@ -471,6 +556,8 @@ class Supervision {
   Output out_;
   RunState state_;           // services in the order of plan_.services
   std::vector<pid_t> pids_;  // per service: its pid while it is an unreaped child, else 0
+  std::vector<RestartBudget> budgets_;          // per service
+  std::vector<Clock::time_point> restart_due_;  // per service, valid while restarting
   Phase phase_ = Phase::kRunning;
   Outcome outcome_ = Outcome::kNone;
   bool any_failure_ = false;   // some service failed, critical or not

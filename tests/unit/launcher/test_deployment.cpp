@@ -154,7 +154,8 @@ TEST(LauncherParseDeployment, RejectsUnknownServiceKeysNamingTheService) {
       parse_error(one_service("    argz: []\n")),
       "test.yaml:5:5: services[0] (a): unknown key 'argz' (expected one of: name, program, args, "
       "env, segment, "
-      "critical, start_after_s, exit_ends_deployment, pass_domain)");
+      "critical, start_after_s, exit_ends_deployment, pass_domain, restart, restart_backoff_s, "
+      "restart_backoff_max_s, restart_limit)");
 }
 
 TEST(LauncherParseDeployment, RejectsDuplicateKeys) {

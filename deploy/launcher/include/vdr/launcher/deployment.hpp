@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include <vdr/launcher/restart.hpp>
 #include <vdr/link/link.hpp>
 
 namespace vdr::launcher {
@@ -45,6 +46,7 @@ struct ServiceSpec {
   // Append "--domain <id>" to the arguments (off for programs that do not speak DDS).
   bool pass_domain = true;
   double start_after_s = 0.0;  // >= 0, counted from the start of the deployment
+  RestartPolicy restart;       // restart, restart_backoff_s, restart_backoff_max_s, restart_limit
   std::string location;        // of the service's mapping
 };
 
@@ -98,6 +100,7 @@ struct ServicePlan {
   bool critical = true;
   bool exit_ends_deployment = false;
   double start_after_s = 0.0;
+  RestartPolicy restart;
   std::filesystem::path log_path;  // <run_dir>/<name>.log
 };
 

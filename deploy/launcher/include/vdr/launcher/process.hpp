@@ -58,12 +58,14 @@ std::vector<std::string> environment_entries(const std::map<std::string, std::st
 int exit_code(int wait_status);
 
 // A program to start: `argv` includes argv[0]; `environment` is the complete "NAME=value" list;
-// stdin reads /dev/null, stdout and stderr go to `log_path` (truncated).
+// stdin reads /dev/null, stdout and stderr go to `log_path` (truncated, or appended to when
+// `append_log`: a restarted service keeps the log of the run that died).
 struct SpawnRequest {
   std::filesystem::path executable;
   std::vector<std::string> argv;
   std::vector<std::string> environment;
   std::filesystem::path log_path;
+  bool append_log = false;
 };
 
 struct Spawned {

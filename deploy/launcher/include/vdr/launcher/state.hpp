@@ -15,17 +15,26 @@ namespace vdr::launcher {
 // Life of the supervisor: starting -> running -> stopping -> stopped | failed.
 enum class SupervisorStatus { kStarting, kRunning, kStopping, kStopped, kFailed };
 // Life of a service: pending -> running -> exited; not_started if the deployment ended first,
-// failed_to_start if the program could not be executed.
-enum class ServiceStatus { kPending, kRunning, kExited, kNotStarted, kFailedToStart };
+// failed_to_start if the program could not be executed; restarting between an exit and the
+// restart its policy asked for (then running again).
+enum class ServiceStatus { kPending, kRunning, kExited, kNotStarted, kFailedToStart, kRestarting };
 
 std::string_view to_string(SupervisorStatus status);
 std::string_view to_string(ServiceStatus status);
 
+// How a run of a service ended.
+struct ExitRecord {
+  std::optional<int> exit_status;     // set when it exited normally
+  std::optional<std::string> signal;  // "SIGKILL" etc. when a signal ended it
+  double at_s = 0.0;                  // wall clock (Unix epoch)
+};
+
 struct ServiceState {
   std::string name;
   ServiceStatus status = ServiceStatus::kPending;
-  ProcessIdentity process;            // pid 0 until started
-  double started_at_s = 0.0;          // wall clock (Unix epoch), 0 until started
+  ProcessIdentity process;    // pid 0 until started
+  double started_at_s = 0.0;  // wall clock (Unix epoch), 0 until started
+  // The current run: cleared by a restart.
   double exited_at_s = 0.0;           // wall clock, 0 until exited
   std::optional<int> exit_status;     // set when it exited normally
   std::optional<std::string> signal;  // "SIGTERM" etc. when a signal ended it
@@ -34,7 +43,11 @@ struct ServiceState {
   bool killed_after_grace = false;    // ... and SIGKILL when the grace period ran out
   bool critical = true;
   bool exit_ends_deployment = false;
-  std::string segment;  // "ground", "space" or empty
+  std::string restart = "never";        // its policy: never, on-failure, always
+  int restarts = 0;                     // restarts performed so far
+  std::optional<ExitRecord> last_exit;  // of its latest run that ended, kept across restarts
+  double restart_at_s = 0.0;            // wall clock of the planned restart while restarting
+  std::string segment;                  // "ground", "space" or empty
   std::filesystem::path log_path;
   std::filesystem::path executable;
   std::vector<std::string> argv;

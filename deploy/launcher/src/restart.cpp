@@ -1,0 +1,57 @@
+#include <vdr/launcher/restart.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace vdr::launcher {
+namespace {
+
+constexpr std::array<std::string_view, 3> kModeNames{"never", "on-failure", "always"};
+
+}  // namespace
+
+std::string_view to_string(RestartMode mode) { return kModeNames[static_cast<std::size_t>(mode)]; }
+
+std::optional<RestartMode> restart_mode_from_string(std::string_view text) {
+  for (std::size_t i = 0; i < kModeNames.size(); ++i) {
+    if (kModeNames[i] == text) return static_cast<RestartMode>(i);
+  }
+  return std::nullopt;
+}
+
+bool wants_restart(RestartMode mode, bool clean) {
+  switch (mode) {
+    case RestartMode::kNever:
+      return false;
+    case RestartMode::kOnFailure:
+      return !clean;
+    case RestartMode::kAlways:
+      return true;
+  }
+  return false;
+}
+
+void RestartBudget::forget_before(double now) {
+  while (!recent_.empty() && recent_.front() <= now - policy_.limit_window_s) recent_.pop_front();
+}
+
+int RestartBudget::in_window(double now) {
+  forget_before(now);
+  return static_cast<int>(recent_.size());
+}
+
+std::optional<double> RestartBudget::next_delay(double now) {
+  const int recent = in_window(now);
+  if (recent >= policy_.limit_count) return std::nullopt;
+  // A service that stayed up for a whole window starts again from the first delay. The exponent
+  // is bounded by limit_count, but ldexp of a large one is only inf, which min() caps anyway.
+  return std::min(policy_.backoff_max_s, std::ldexp(policy_.backoff_s, recent));
+}
+
+void RestartBudget::record_restart(double at) {
+  recent_.push_back(at);
+  ++total_;
+}
+
+}  // namespace vdr::launcher
