@@ -214,6 +214,82 @@ TEST(LauncherParseDeployment, RejectsBadTypesOfFlagsAndDelays) {
   EXPECT_THAT(parse_error(one_service("    start_after_s: soon\n")), HasSubstr("got 'soon'"));
 }
 
+TEST(LauncherParseDeployment, RestartDefaultsToNever) {
+  const DeploymentSpec dut = parse_deployment(one_service(""), "test.yaml");
+  const RestartPolicy& policy = dut.services.at(0).restart;
+  EXPECT_EQ(policy.mode, RestartMode::kNever);
+  EXPECT_DOUBLE_EQ(policy.backoff_s, 0.1);
+  EXPECT_DOUBLE_EQ(policy.backoff_max_s, 5.0);
+  EXPECT_EQ(policy.limit_count, 5);
+  EXPECT_DOUBLE_EQ(policy.limit_window_s, 60.0);
+}
+
+TEST(LauncherParseDeployment, ReadsRestartPolicies) {
+  const DeploymentSpec dut =
+      parse_deployment(one_service("    restart: on-failure\n"
+                                   "    restart_backoff_s: 0.25\n"
+                                   "    restart_backoff_max_s: 2\n"
+                                   "    restart_limit: {count: 3, window_s: 10}\n"
+                                   "  - name: b\n"
+                                   "    program: /bin/true\n"
+                                   "    restart: always\n"
+                                   "    restart_backoff_s: 8\n"),
+                       "test.yaml");
+  const RestartPolicy& a = dut.services.at(0).restart;
+  EXPECT_EQ(a.mode, RestartMode::kOnFailure);
+  EXPECT_DOUBLE_EQ(a.backoff_s, 0.25);
+  EXPECT_DOUBLE_EQ(a.backoff_max_s, 2.0);
+  EXPECT_EQ(a.limit_count, 3);
+  EXPECT_DOUBLE_EQ(a.limit_window_s, 10.0);
+  const RestartPolicy& b = dut.services.at(1).restart;
+  EXPECT_EQ(b.mode, RestartMode::kAlways);
+  EXPECT_DOUBLE_EQ(b.backoff_s, 8.0);
+  EXPECT_DOUBLE_EQ(b.backoff_max_s, 8.0) << "the default cap never undercuts the first delay";
+  EXPECT_EQ(b.limit_count, 5);
+}
+
+TEST(LauncherParseDeployment, RejectsBadRestartPolicies) {
+  EXPECT_EQ(parse_error(one_service("    restart: sometimes\n")),
+            "test.yaml:5:14: services[0] (a).restart: expected never, on-failure or always, got "
+            "'sometimes'");
+  EXPECT_EQ(parse_error(one_service("    restart: [always]\n")),
+            "test.yaml:5:14: services[0] (a).restart: expected never, on-failure or always, got a "
+            "list");
+  EXPECT_EQ(parse_error(one_service("    restart: always\n    exit_ends_deployment: true\n")),
+            "test.yaml:5:14: services[0] (a).restart: always contradicts exit_ends_deployment: "
+            "true (its clean exit ends the deployment); use on-failure");
+  EXPECT_EQ(parse_error(one_service("    restart_backoff_s: 1\n")),
+            "test.yaml:5:24: services[0] (a).restart_backoff_s: has no effect without restart: "
+            "on-failure or always");
+  EXPECT_EQ(parse_error(one_service("    restart: never\n    restart_limit: {count: 2}\n")),
+            "test.yaml:6:20: services[0] (a).restart_limit: has no effect without restart: "
+            "on-failure or always");
+  EXPECT_EQ(parse_error(one_service("    restart: on-failure\n    restart_backoff_s: -1\n")),
+            "test.yaml:6:24: services[0] (a).restart_backoff_s: expected a finite number of "
+            "seconds >= 0, got '-1'");
+  EXPECT_THAT(parse_error(one_service("    restart: on-failure\n    restart_backoff_s: .inf\n")),
+              HasSubstr("restart_backoff_s: expected a finite number of seconds >= 0, got '.inf'"));
+  EXPECT_EQ(parse_error(one_service("    restart: on-failure\n    restart_backoff_s: 1\n"
+                                    "    restart_backoff_max_s: 0.5\n")),
+            "test.yaml:7:28: services[0] (a).restart_backoff_max_s: must not be less than "
+            "restart_backoff_s (1), got '0.5'");
+  EXPECT_EQ(parse_error(one_service("    restart: always\n    restart_limit: 3\n")),
+            "test.yaml:6:20: services[0] (a).restart_limit: expected a map with keys count and "
+            "window_s, got '3'");
+  EXPECT_EQ(parse_error(one_service("    restart: always\n    restart_limit: {count: 0}\n")),
+            "test.yaml:6:28: services[0] (a).restart_limit.count: expected an integer >= 1 "
+            "(restarts), got '0'");
+  EXPECT_THAT(parse_error(one_service("    restart: always\n    restart_limit: {count: 2.5}\n")),
+              HasSubstr("restart_limit.count: expected an integer >= 1 (restarts), got '2.5'"));
+  EXPECT_EQ(parse_error(one_service("    restart: always\n    restart_limit: {window_s: 0}\n")),
+            "test.yaml:6:31: services[0] (a).restart_limit.window_s: expected a finite number of "
+            "seconds > 0, got '0'");
+  EXPECT_THAT(
+      parse_error(one_service("    restart: always\n    restart_limit: {count: 2, per: 10}\n")),
+      HasSubstr("test.yaml:6:31: services[0] (a).restart_limit: unknown key 'per' (expected one "
+                "of: count, window_s)"));
+}
+
 TEST(LauncherParseDeployment, RejectsBadSegments) {
   EXPECT_EQ(parse_error(one_service("    segment: orbit\n")),
             "test.yaml:5:14: services[0] (a).segment: expected ground or space, got 'orbit'");

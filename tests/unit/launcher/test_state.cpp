@@ -47,7 +47,14 @@ RunState sample_state(const fs::path& run_dir) {
   b.critical = false;
   b.exit_ends_deployment = true;
   b.killed_after_grace = true;
-  state.services = {a, b};
+  ServiceState c;
+  c.name = "grasp";
+  c.status = ServiceStatus::kRestarting;
+  c.restart = "on-failure";
+  c.restarts = 3;
+  c.last_exit = ExitRecord{std::nullopt, "SIGKILL", 1700000011.125};
+  c.restart_at_s = 1700000011.5;
+  state.services = {a, b, c};
   return state;
 }
 
@@ -80,6 +87,15 @@ void expect_same(const RunState& a, const RunState& b) {
     EXPECT_EQ(x.killed_after_grace, y.killed_after_grace);
     EXPECT_EQ(x.critical, y.critical);
     EXPECT_EQ(x.exit_ends_deployment, y.exit_ends_deployment);
+    EXPECT_EQ(x.restart, y.restart);
+    EXPECT_EQ(x.restarts, y.restarts);
+    ASSERT_EQ(x.last_exit.has_value(), y.last_exit.has_value());
+    if (x.last_exit) {
+      EXPECT_EQ(x.last_exit->exit_status, y.last_exit->exit_status);
+      EXPECT_EQ(x.last_exit->signal, y.last_exit->signal);
+      EXPECT_DOUBLE_EQ(x.last_exit->at_s, y.last_exit->at_s);
+    }
+    EXPECT_DOUBLE_EQ(x.restart_at_s, y.restart_at_s);
     EXPECT_EQ(x.segment, y.segment);
     EXPECT_EQ(x.log_path, y.log_path);
     EXPECT_EQ(x.executable, y.executable);
@@ -94,6 +110,34 @@ TEST(LauncherRunStateJson, RoundTrips) {
   finished.status = SupervisorStatus::kFailed;
   finished.exit_code = 1;
   expect_same(parse_state(format_state(finished), "state.json"), finished);
+}
+
+TEST(LauncherRunStateJson, RestartFieldsAreWrittenAsDocumented) {
+  const nlohmann::json dut = nlohmann::json::parse(format_state(sample_state("/tmp/run")));
+  const nlohmann::json& grasp = dut["services"][2];
+  EXPECT_EQ(grasp["status"], "restarting");
+  EXPECT_EQ(grasp["restart"], "on-failure");
+  EXPECT_EQ(grasp["restarts"], 3);
+  EXPECT_TRUE(grasp["last_exit"]["exit_status"].is_null());
+  EXPECT_EQ(grasp["last_exit"]["signal"], "SIGKILL");
+  EXPECT_DOUBLE_EQ(grasp["last_exit"]["at_s"].get<double>(), 1700000011.125);
+  EXPECT_TRUE(dut["services"][0]["last_exit"].is_null());
+  EXPECT_EQ(dut["services"][0]["restarts"], 0);
+  EXPECT_EQ(dut["services"][0]["restart"], "never");
+}
+
+// A state file of a supervisor from before restart policies is still read.
+TEST(LauncherRunStateJson, ReadsStateFilesWithoutRestartFields) {
+  nlohmann::json old = nlohmann::json::parse(format_state(sample_state("/tmp/run")));
+  for (nlohmann::json& service : old["services"]) {
+    for (const char* key : {"restart", "restarts", "last_exit", "restart_at_s"}) service.erase(key);
+  }
+  old["services"][2]["status"] = "exited";
+  const RunState dut = parse_state(old.dump(), "state.json");
+  ASSERT_EQ(dut.services.size(), 3U);
+  EXPECT_EQ(dut.services[2].restart, "never");
+  EXPECT_EQ(dut.services[2].restarts, 0);
+  EXPECT_FALSE(dut.services[2].last_exit.has_value());
 }
 
 TEST(LauncherRunStateJson, NamesTheInputAndTheKey) {
