@@ -341,6 +341,136 @@ TEST_F(LauncherVdrLaunch, ServicesIgnoringSigtermAreKilledAfterTheGrace) {
   EXPECT_EQ(s.signal, "SIGKILL");
 }
 
+std::size_t count_of(const std::string& text, const std::string& word) {
+  std::size_t count = 0;
+  for (std::size_t at = text.find(word); at != std::string::npos; at = text.find(word, at + 1))
+    ++count;
+  return count;
+}
+
+TEST_F(LauncherVdrLaunch, ServiceKilledWithSigkillIsRestartedAndCounted) {
+  const std::string file =
+      deployment(worker("alpha", "    restart: on-failure\n") + worker("beta"));
+  const fs::path output = dir_ / "output.txt";
+  const int out_fd = ::open(output.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  ASSERT_GE(out_fd, 0);
+  const pid_t pid =
+      spawn_launch({"run", file, "--run-dir", run_dir_.string(), "--timeout", "30"}, out_fd);
+  ::close(out_fd);
+  ASSERT_TRUE(eventually([&] {
+    return log_of("alpha").find("ready") != std::string::npos &&
+           log_of("beta").find("ready") != std::string::npos;
+  }));
+  const ProcessIdentity first = service_in(state(), "alpha").process;
+  const ProcessIdentity beta = service_in(state(), "beta").process;
+  ASSERT_TRUE(process_alive(first));
+  ASSERT_EQ(::kill(first.pid, SIGKILL), 0);
+
+  // The restarted run appends to the log, so "ready" appears once per run.
+  ServiceState alpha;
+  ASSERT_TRUE(eventually([&] {
+    alpha = service_in(state(), "alpha");
+    return alpha.status == ServiceStatus::kRunning && alpha.restarts == 1 &&
+           count_of(log_of("alpha"), "alpha ready") == 2;
+  })) << read_text(output);
+  EXPECT_NE(alpha.process.pid, first.pid);
+  EXPECT_TRUE(process_alive(alpha.process));
+  EXPECT_FALSE(process_alive(first));
+  ASSERT_TRUE(alpha.last_exit.has_value());
+  EXPECT_EQ(alpha.last_exit->signal, "SIGKILL");
+  EXPECT_FALSE(alpha.last_exit->exit_status.has_value());
+  EXPECT_GT(alpha.last_exit->at_s, 0.0);
+  EXPECT_FALSE(alpha.exit_status.has_value()) << "the exit fields describe the current run";
+  EXPECT_EQ(alpha.restart, "on-failure");
+  // Nothing else was touched.
+  const ServiceState beta_now = service_in(state(), "beta");
+  EXPECT_EQ(beta_now.restarts, 0);
+  EXPECT_EQ(beta_now.process.pid, beta.pid);
+  EXPECT_TRUE(process_alive(beta));
+
+  const Finished status = launch({"status", run_dir_.string()});
+  EXPECT_EQ(status.exit_code, 0) << status.output;
+  EXPECT_THAT(status.output,
+              HasSubstr("restarts 1 (on-failure), last exit: killed by signal SIGKILL "));
+
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  EXPECT_EQ(wait_exit_code(pid), 0) << read_text(output);
+  const std::string text = read_text(output);
+  EXPECT_THAT(text, HasSubstr("service alpha killed by signal SIGKILL"));
+  EXPECT_THAT(text,
+              HasSubstr("restarting service alpha in 0.1 s (restart 1; limit 5 within 60 s)"));
+  EXPECT_THAT(text, HasSubstr("restarted alpha (pid " + std::to_string(alpha.process.pid) +
+                              "), restart 1"));
+  EXPECT_THAT(text, Not(HasSubstr("critical service alpha failed")));
+  EXPECT_THAT(log_of("alpha"), HasSubstr("alpha got SIGTERM"));
+  EXPECT_EQ(state().status, SupervisorStatus::kStopped);
+  EXPECT_EQ(service_in(state(), "alpha").restarts, 1);
+}
+
+TEST_F(LauncherVdrLaunch, ServiceThatKeepsFailingSpendsItsBudgetAndTheDeploymentFails) {
+  const std::string file =
+      deployment(worker("alpha") + scripted("crasher", "alpha", "echo crash run; exit 3",
+                                            "    restart: on-failure\n"
+                                            "    restart_backoff_s: 0.05\n"
+                                            "    restart_limit: {count: 2, window_s: 60}\n"));
+  const Finished dut = run(file);
+  EXPECT_EQ(dut.exit_code, 1) << dut.output;
+  EXPECT_THAT(dut.output,
+              HasSubstr("restarting service crasher in 0.05 s (restart 1; limit 2 within 60 s)"));
+  EXPECT_THAT(dut.output,
+              HasSubstr("restarting service crasher in 0.1 s (restart 2; limit 2 within 60 s)"));
+  EXPECT_THAT(dut.output,
+              HasSubstr("service crasher: restart limit spent (2 restarts within 60 s)"));
+  EXPECT_THAT(dut.output, HasSubstr("critical service crasher failed: stopping the deployment"));
+  EXPECT_EQ(count_of(dut.output, "service crasher exited with status 3\n"), 3U) << dut.output;
+  EXPECT_EQ(count_of(log_of("crasher"), "crash run"), 3U);
+  EXPECT_THAT(log_of("alpha"), HasSubstr("alpha got SIGTERM"));
+
+  const RunState final_state = state();
+  EXPECT_EQ(final_state.status, SupervisorStatus::kFailed);
+  EXPECT_EQ(final_state.exit_code, 1);
+  EXPECT_EQ(final_state.reason,
+            "service crasher exited with status 3: restart limit spent (2 restarts within 60 s)");
+  const ServiceState crasher = service_in(final_state, "crasher");
+  EXPECT_EQ(crasher.status, ServiceStatus::kExited);
+  EXPECT_EQ(crasher.restarts, 2);
+  EXPECT_EQ(crasher.exit_status, 3);
+  ASSERT_TRUE(crasher.last_exit.has_value());
+  EXPECT_EQ(crasher.last_exit->exit_status, 3);
+}
+
+// on-failure leaves a clean exit alone; always restarts it. Both services are non-critical, so
+// the deployment ends when neither is left, with nothing timed.
+TEST_F(LauncherVdrLaunch, OnFailureLeavesACleanExitAloneAndAlwaysRestartsIt) {
+  const std::string file = deployment(
+      "  - name: oneshot\n"
+      "    program: /bin/sh\n"
+      "    args: [-c, 'echo oneshot done; exit 0']\n"
+      "    critical: false\n"
+      "    restart: on-failure\n"
+      "  - name: looper\n"
+      "    program: /bin/sh\n"
+      "    args: [-c, 'echo looper run; exit 0']\n"
+      "    critical: false\n"
+      "    restart: always\n"
+      "    restart_backoff_s: 0.05\n"
+      "    restart_limit: {count: 2, window_s: 60}\n");
+  const Finished dut = run(file);
+  EXPECT_EQ(dut.exit_code, 1) << dut.output;
+  EXPECT_THAT(dut.output,
+              HasSubstr("service looper: restart limit spent (2 restarts within 60 s)"));
+  EXPECT_THAT(dut.output, HasSubstr("service looper is not critical: the deployment goes on"));
+  EXPECT_THAT(dut.output, Not(HasSubstr("restarting service oneshot")));
+  EXPECT_EQ(count_of(log_of("oneshot"), "oneshot done"), 1U);
+  EXPECT_EQ(count_of(log_of("looper"), "looper run"), 3U);
+  const RunState final_state = state();
+  EXPECT_EQ(final_state.reason, "every service has exited");
+  EXPECT_EQ(service_in(final_state, "oneshot").restarts, 0);
+  EXPECT_EQ(service_in(final_state, "oneshot").exit_status, 0);
+  EXPECT_EQ(service_in(final_state, "looper").restarts, 2);
+  EXPECT_EQ(service_in(final_state, "looper").exit_status, 0);
+}
+
 TEST_F(LauncherVdrLaunch, TimeoutStopsEverythingWithExitCode5) {
   const std::string file = deployment(worker("alpha"));
   const Finished dut = launch({"run", file, "--run-dir", run_dir_.string(), "--timeout", "0.3"});
