@@ -41,17 +41,17 @@ int RestartBudget::in_window(double now) {
   return static_cast<int>(recent_.size());
 }
 
-std::optional<double> RestartBudget::next_delay(double now) {
-  const int recent = in_window(now);
-  if (recent >= policy_.limit_count) return std::nullopt;
-  // A service that stayed up for a whole window starts again from the first delay. The exponent
-  // is bounded by limit_count, but ldexp of a large one is only inf, which min() caps anyway.
-  return std::min(policy_.backoff_max_s, std::ldexp(policy_.backoff_s, recent));
+std::optional<double> RestartBudget::next_delay(double now, double lived_s) {
+  if (in_window(now) >= policy_.limit_count) return std::nullopt;
+  if (lived_s >= policy_.backoff_max_s) streak_ = 0;
+  // ldexp of a long streak is only inf, which min() caps.
+  return std::min(policy_.backoff_max_s, std::ldexp(policy_.backoff_s, streak_));
 }
 
 void RestartBudget::record_restart(double at) {
   recent_.push_back(at);
   ++total_;
+  ++streak_;
 }
 
 }  // namespace vdr::launcher

@@ -174,7 +174,8 @@ class Supervision {
         options_(options),
         out_(output_fd, readiness_fd, options.quiet),
         pids_(plan.services.size(), 0),
-        restart_due_(plan.services.size()) {
+        restart_due_(plan.services.size()),
+        run_started_(plan.services.size()) {
     state_.deployment = plan.name;
     state_.file = plan.file;
     state_.domain = plan.domain;
@@ -329,6 +330,7 @@ class Supervision {
     state.status = ServiceStatus::kRunning;
     state.started_at_s = wall_clock_s();
     last_start_time_ = Clock::now();
+    run_started_[index] = last_start_time_;
     std::string command;
     for (std::size_t a = 1; a < plan.argv.size(); ++a) command += " " + shell_quote(plan.argv[a]);
     if (restart) {
@@ -415,7 +417,8 @@ class Supervision {
       if (restart) {
         const Clock::time_point now = Clock::now();
         RestartBudget& budget = budgets_[index];
-        if (const std::optional<double> delay = budget.next_delay(since_launch(now))) {
+        const double lived = std::chrono::duration<double>(now - run_started_[index]).count();
+        if (const std::optional<double> delay = budget.next_delay(since_launch(now), lived)) {
           restart_due_[index] = now + seconds(*delay);
           state.status = ServiceStatus::kRestarting;
           state.restart_at_s = state.exited_at_s + *delay;
@@ -558,6 +561,7 @@ class Supervision {
   std::vector<pid_t> pids_;  // per service: its pid while it is an unreaped child, else 0
   std::vector<RestartBudget> budgets_;          // per service
   std::vector<Clock::time_point> restart_due_;  // per service, valid while restarting
+  std::vector<Clock::time_point> run_started_;  // per service, start of its current run
   Phase phase_ = Phase::kRunning;
   Outcome outcome_ = Outcome::kNone;
   bool any_failure_ = false;   // some service failed, critical or not

@@ -19,8 +19,10 @@ std::optional<RestartMode> restart_mode_from_string(std::string_view text);
 
 struct RestartPolicy {
   RestartMode mode = RestartMode::kNever;
-  // Delay before the first restart; it doubles with every restart still inside the window, up to
-  // backoff_max_s. The default brings a killed service back well within a second.
+  // Delay before the first restart; it doubles with every further restart of a run that died
+  // young, up to backoff_max_s. A run that lived at least backoff_max_s was no crash loop: the
+  // delay starts again from backoff_s. The default brings a killed service back well within a
+  // second.
   double backoff_s = 0.1;
   double backoff_max_s = 5.0;
   // At most limit_count restarts within any limit_window_s seconds; one more exit is final.
@@ -37,9 +39,10 @@ class RestartBudget {
  public:
   explicit RestartBudget(const RestartPolicy& policy) : policy_(policy) {}
 
-  // The delay before the next restart, for an exit at `now`; nullopt when limit_count restarts
-  // already happened within (now - limit_window_s, now]: the budget is spent.
-  std::optional<double> next_delay(double now);
+  // The delay before the next restart, for an exit at `now` of a run that lived `lived_s`;
+  // nullopt when limit_count restarts already happened within (now - limit_window_s, now]: the
+  // budget is spent.
+  std::optional<double> next_delay(double now, double lived_s);
   // Records a restart performed at `at` (not earlier than the previous one).
   void record_restart(double at);
   // Restarts recorded so far, in all.
@@ -53,6 +56,7 @@ class RestartBudget {
   RestartPolicy policy_;
   std::deque<double> recent_;  // restart times inside the window, oldest first
   int total_ = 0;
+  int streak_ = 0;  // restarts since the last run that lived at least backoff_max_s
 };
 
 }  // namespace vdr::launcher
