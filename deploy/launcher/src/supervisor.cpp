@@ -299,12 +299,7 @@ class Supervision {
     const ServicePlan& plan = plan_.services[index];
     ServiceState& state = state_.services[index];
     if (restart) {
-      // What the dead run left in its process group must not meet the new run (ports, files).
-      if (group_alive(index)) {
-        out_.problem("service " + plan.name +
-                     " left processes in its process group: killing them before the restart");
-        ::kill(-state.process.pid, SIGKILL);
-      }
+      kill_leftovers(index);  // should the ones killed at the exit still be there
       budgets_[index].record_restart(since_launch(Clock::now()));
       state.restarts = budgets_[index].total();
       state.restart_at_s = 0.0;
@@ -419,6 +414,7 @@ class Supervision {
         RestartBudget& budget = budgets_[index];
         const double lived = std::chrono::duration<double>(now - run_started_[index]).count();
         if (const std::optional<double> delay = budget.next_delay(since_launch(now), lived)) {
+          kill_leftovers(index);
           restart_due_[index] = now + seconds(*delay);
           state.status = ServiceStatus::kRestarting;
           state.restart_at_s = state.exited_at_s + *delay;
@@ -444,6 +440,15 @@ class Supervision {
       }
     }
     save_state();
+  }
+
+  // What a dead run left in its process group must not meet the next run (ports, files): it is
+  // killed when the restart is scheduled, so that it is gone by the time the restart comes.
+  void kill_leftovers(std::size_t index) {
+    if (!group_alive(index)) return;
+    out_.problem("service " + plan_.services[index].name +
+                 " left processes in its process group: killing them before the restart");
+    ::kill(-state_.services[index].process.pid, SIGKILL);
   }
 
   // The exit and the tail of the service's log.

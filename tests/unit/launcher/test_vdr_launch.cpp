@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -405,6 +406,35 @@ TEST_F(LauncherVdrLaunch, ServiceKilledWithSigkillIsRestartedAndCounted) {
   EXPECT_THAT(log_of("alpha"), HasSubstr("alpha got SIGTERM"));
   EXPECT_EQ(state().status, SupervisorStatus::kStopped);
   EXPECT_EQ(service_in(state(), "alpha").restarts, 1);
+}
+
+TEST_F(LauncherVdrLaunch, WhatAKilledRunLeftInItsGroupIsKilledBeforeTheRestart) {
+  const std::string file = deployment(
+      "  - name: parent\n"
+      "    program: /bin/sh\n"
+      "    args: [-c, 'sleep 300 & echo \"child=$!\"; while :; do sleep 0.05; done']\n"
+      "    restart: on-failure\n");
+  const fs::path output = dir_ / "output.txt";
+  const int out_fd = ::open(output.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  ASSERT_GE(out_fd, 0);
+  const pid_t pid =
+      spawn_launch({"run", file, "--run-dir", run_dir_.string(), "--timeout", "30"}, out_fd);
+  ::close(out_fd);
+  ASSERT_TRUE(eventually([&] { return log_of("parent").find("child=") != std::string::npos; }));
+  const std::string log = log_of("parent");
+  const pid_t child_pid = std::stoi(log.substr(log.find("child=") + 6));
+  const std::optional<ProcessIdentity> child = identify_process(child_pid);
+  ASSERT_TRUE(child.has_value());
+  ASSERT_EQ(::kill(service_in(state(), "parent").process.pid, SIGKILL), 0);
+  EXPECT_TRUE(eventually([&] {
+    return service_in(state(), "parent").restarts == 1 && count_of(log_of("parent"), "child=") == 2;
+  })) << read_text(output);
+  EXPECT_TRUE(eventually([&] { return !process_alive(*child); }));
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  EXPECT_EQ(wait_exit_code(pid), 0) << read_text(output);
+  EXPECT_THAT(read_text(output),
+              HasSubstr("service parent left processes in its process group: killing them "
+                        "before the restart"));
 }
 
 TEST_F(LauncherVdrLaunch, ServiceThatKeepsFailingSpendsItsBudgetAndTheDeploymentFails) {
