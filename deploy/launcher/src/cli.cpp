@@ -423,6 +423,7 @@ int command_status(const std::string& run_dir_text) {
         break;
       case ServiceStatus::kRestarting:
         row.what = "restarting";
+        row.pid = "-";  // the recorded one is the dead run's
         row.time = "in " + format_duration(s.restart_at_s - now);
         break;
     }
