@@ -402,8 +402,10 @@ class Supervision {
       begin_stop("service " + plan.name + " finished", Outcome::kFinished);
     } else {
       const bool restart = wants_restart(plan.restart.mode, clean);
-      if (clean && restart) {
-        out_.info("service " + plan.name + " " + what);  // restart: always; not a failure
+      // A clean exit is a failure only for a critical service, which was meant
+      // to run (docs/launcher.md); restart: always restarts it instead.
+      if (clean && (restart || !plan.critical)) {
+        out_.info("service " + plan.name + " " + what);
       } else {
         any_failure_ = true;
         report_failure(plan, what);

@@ -307,6 +307,24 @@ TEST_F(LauncherVdrLaunch, NonCriticalFailureIsReportedAndTheDeploymentGoesOn) {
               HasSubstr("service ender exited with status 0: its exit ends the deployment"));
 }
 
+// docs/launcher.md: when every service has exited and all are non-critical, the
+// launcher exits 0 if all exited with status 0, else 1.
+TEST_F(LauncherVdrLaunch, NonCriticalServicesThatAllExitCleanlyEndTheDeploymentWithZero) {
+  const std::string clean = deployment(
+      "  - name: one\n"
+      "    program: /bin/sh\n"
+      "    args: [-c, 'exit 0']\n"
+      "    critical: false\n"
+      "  - name: two\n"
+      "    program: /bin/sh\n"
+      "    args: [-c, 'sleep 0.2; exit 0']\n"
+      "    critical: false\n");
+  const Finished ok = run(clean);
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_EQ(state().reason, "every service has exited");
+  EXPECT_THAT(ok.output, Not(HasSubstr("last line of")));  // no failure report
+}
+
 TEST_F(LauncherVdrLaunch, SigtermToTheLauncherStopsEveryServiceCleanly) {
   const std::string file = deployment(worker("alpha") + worker("beta"));
   const fs::path output = dir_ / "output.txt";
