@@ -6,6 +6,7 @@
 
 #include "conversions.hpp"
 
+#include <vdr/cli/checks.hpp>
 #include <vdr/dds/shutdown.hpp>
 #include <vdr/glove/error.hpp>
 #include <vdr/glove/operator_source.hpp>
@@ -121,16 +122,16 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(0, 65535))
       ->capture_default_str();
   app.add_option("--rate", o.rate_hz, "Publish rate, Hz (the paper's t = 0.01 s is 100 Hz)")
-      ->check(CLI::Range(1.0, 5000.0))
+      ->check(cli::finite_range(1.0, 5000.0))
       ->capture_default_str();
   app.add_option("--duration", o.duration_s,
                  "Stop after this many seconds (0: the end of a scenario or recording; a live "
                  "source runs until SIGINT/SIGTERM)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::finite_range(0.0, cli::kMaxSeconds));
   app.add_option("--time-scale", o.time_scale,
                  "Play a scenario or recording this many times slower (2: half speed), e.g. to "
                  "hold a grasp at a high rate for a long run; not for live or closed-loop sources")
-      ->check(CLI::Range(0.01, 1000.0))
+      ->check(cli::finite_range(0.01, 1000.0))
       ->capture_default_str();
   app.add_option(
          "--wait-readers", o.wait_readers,
@@ -140,14 +141,14 @@ int run(int argc, char** argv) {
          "(docs/glove.md)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--wait-timeout", o.wait_timeout_s, "Seconds to wait for --wait-readers")
-      ->check(CLI::PositiveNumber)
+      ->check(cli::finite_positive(cli::kMaxSeconds))
       ->capture_default_str();
   app.add_option("--report-period", o.report_period_s, "Seconds between status lines (0: none)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(cli::finite_range(0.0, cli::kMaxSeconds))
       ->capture_default_str();
   app.add_option("--linger", o.linger_s,
                  "At the end, seconds to wait for readers to acknowledge (reliable QoS)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(cli::finite_range(0.0, cli::kMaxSeconds))
       ->capture_default_str();
   if (const int code = svc.parse(argc, argv); code >= 0) return code;
 

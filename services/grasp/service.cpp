@@ -6,6 +6,7 @@
 #include "conversions.hpp"
 #include "world.hpp"
 
+#include <vdr/cli/checks.hpp>
 #include <vdr/grasp/parameters.hpp>
 #include <vdr/model/model.hpp>
 #include <vdr/scene/scene.hpp>
@@ -43,10 +44,11 @@ int run(int argc, char** argv) {
       ->capture_default_str();
   svc.cli()
       .add_option("--floor-z", floor_z_m, "Height of the floor where no support is below, m")
+      ->check(cli::finite_range(-1000.0, 1000.0))
       ->capture_default_str();
   svc.cli()
       .add_option("--mu", mu, "Friction coefficient for every contact, overrides the force stage's")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::finite_range(0.0, 10.0));
   if (const int code = svc.parse(argc, argv); code >= 0) return code;
 
   return svc.run([&] {

@@ -3,6 +3,7 @@
 
 #include "conversions.hpp"
 
+#include <vdr/cli/checks.hpp>
 #include <vdr/service/service.hpp>
 #include <vdr/topics/topics.hpp>
 
@@ -20,7 +21,7 @@ int run(int argc, char** argv) {
   svc.cli().add_option("--model", model_path, "Hand URDF")->required()->check(CLI::ExistingFile);
   svc.cli()
       .add_option("--report-period", report_period_s, "Seconds between status lines (0: none)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(cli::finite_range(0.0, cli::kMaxSeconds))
       ->capture_default_str();
   if (const int code = svc.parse(argc, argv); code >= 0) return code;
 

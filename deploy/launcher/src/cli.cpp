@@ -18,6 +18,7 @@
 #include <thread>
 
 #include <CLI/CLI.hpp>
+#include <vdr/cli/checks.hpp>
 
 #include <vdr/launcher/deployment.hpp>
 #include <vdr/launcher/exit_codes.hpp>
@@ -90,10 +91,10 @@ void add_launch_options(CLI::App& command, LaunchOptions& o) {
       "Value of ${VDR_DEPLOY} (default: $VDR_DEPLOY, else the source tree's deploy/)");
   command
       .add_option("--timeout", o.timeout_s, "Stop everything after this many seconds and exit 5")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::finite_positive(cli::kMaxSeconds));
   command
       .add_option("--grace", o.grace_s, "Seconds from SIGTERM to SIGKILL when stopping (default 5)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::finite_range(0.0, 3600.0));
   command.add_flag("--quiet,-q", o.quiet, "Print only failures (and, for start, the run dir)");
   command
       .add_option("--set", o.sets,

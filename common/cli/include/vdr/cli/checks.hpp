@@ -1,0 +1,49 @@
+#pragma once
+// Checks of numeric options. CLI11's NonNegativeNumber, PositiveNumber and
+// Range let "nan" through (every comparison with NaN is false) and accept
+// "inf" and 1e300 where a program then overflows a duration or a tick count:
+// these refuse anything that is not a finite number within its bounds, with
+// CLI11's usual message naming the option.
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <string>
+
+namespace vdr::cli {
+
+// A finite number in [lo, hi].
+inline CLI::Validator finite_range(double lo, double hi) {
+  const std::string bounds =
+      "[" + CLI::detail::to_string(lo) + " - " + CLI::detail::to_string(hi) + "]";
+  return CLI::Validator(
+      [lo, hi, bounds](std::string& input) -> std::string {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(input, v)) return "not a number: " + input;
+        if (!std::isfinite(v)) return "not a finite number: " + input;
+        if (v < lo || v > hi) return "value " + input + " not in range " + bounds;
+        return {};
+      },
+      "FINITE in " + bounds);
+}
+
+// A finite number > 0 and <= hi.
+inline CLI::Validator finite_positive(double hi) {
+  return CLI::Validator(
+      [hi](std::string& input) -> std::string {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(input, v)) return "not a number: " + input;
+        if (!std::isfinite(v)) return "not a finite number: " + input;
+        if (v <= 0.0 || v > hi) {
+          return "value " + input + " not in range (0 - " + CLI::detail::to_string(hi) + "]";
+        }
+        return {};
+      },
+      "FINITE > 0");
+}
+
+// Seconds a program may be told to run, wait or linger: 0 .. 10^7 s (116
+// days), beyond which tick counts and timeouts would overflow.
+inline constexpr double kMaxSeconds = 1e7;
+
+}  // namespace vdr::cli
