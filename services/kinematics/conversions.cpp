@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace vdr::kinematics_service {
 
@@ -84,8 +86,32 @@ void to_hand_state(const model::Model& model, const kinematics::Workspace& ws,
   }
 }
 
+void check_fits_hand_state(const model::Model& hand) {
+  const std::string where = hand.source() + ": ";
+  if (hand.links().size() > msg::kMaxLinks) {
+    throw std::invalid_argument(where + std::to_string(hand.links().size()) +
+                                " links; a HandState carries at most " +
+                                std::to_string(msg::kMaxLinks) + " (idl/common.idl kMaxLinks)");
+  }
+  if (hand.actuated_joints().size() > msg::kMaxJoints) {
+    throw std::invalid_argument(where + std::to_string(hand.actuated_joints().size()) +
+                                " actuated joints; a HandCommand carries at most " +
+                                std::to_string(msg::kMaxJoints) + " (idl/common.idl kMaxJoints)");
+  }
+  const auto check_name = [&](const std::string& kind, const std::string& name) {
+    if (name.size() > msg::kNameLength) {
+      throw std::invalid_argument(where + kind + " '" + name + "' has " +
+                                  std::to_string(name.size()) + " characters; names on the wire " +
+                                  "have at most " + std::to_string(msg::kNameLength) +
+                                  " (idl/common.idl kNameLength)");
+    }
+  };
+  for (const auto& link : hand.links()) check_name("link", link.name);
+  for (const auto& joint : hand.joints()) check_name("joint", joint.name);
+}
+
 Stage::Stage(const model::Model& hand)
-    : hand_(hand),
+    : hand_((check_fits_hand_state(hand), hand)),
       ws_(hand),
       mapper_(hand),
       q_(Eigen::VectorXd::Zero(hand.num_positions())),

@@ -36,7 +36,14 @@ class CommandMapper {
   std::vector<int> cached_q_index_;        // q index of cached_names_[i]
 };
 
-// The stage, one sample at a time: command -> limits and couplings -> forward
+// Throws std::invalid_argument, naming the model file and what is too large,
+// for a hand whose links, actuated joints or names exceed what HandState and
+// HandCommand carry (idl/common.idl): cut on the wire, they would make every
+// later stage reject every sample.
+void check_fits_hand_state(const model::Model& hand);
+
+// The stage, one sample at a time (its constructor checks the hand as
+// check_fits_hand_state does): command -> limits and couplings -> forward
 // kinematics -> HandState, every buffer kept between samples.
 class Stage {
  public:

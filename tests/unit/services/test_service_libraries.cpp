@@ -79,6 +79,48 @@ TEST(KinematicsStage, ARejectedCommandLeavesTheStateAsItWas) {
   EXPECT_EQ(out.header().sequence_number(), 1u);
 }
 
+// A URDF chain of `links` links (revolute joints), the last named `last_name`.
+std::string chain_urdf(int links, const std::string& last_name) {
+  std::string urdf = "<robot name=\"chain\">\n";
+  for (int i = 0; i < links; ++i) {
+    const std::string name = i + 1 == links ? last_name : "l" + std::to_string(i);
+    urdf += "<link name=\"" + name + "\"/>\n";
+    if (i == 0) continue;
+    const std::string parent = "l" + std::to_string(i - 1);
+    urdf += "<joint name=\"j" + std::to_string(i) + "\" type=\"revolute\"><parent link=\"" +
+            parent + "\"/><child link=\"" + name +
+            "\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" "
+            "velocity=\"1\"/></joint>\n";
+  }
+  return urdf + "</robot>\n";
+}
+
+TEST(KinematicsStage, RefusesAHandThatDoesNotFitHandState) {
+  const model::Model fits = model::Model::from_urdf_string(chain_urdf(40, "tip"), "fits.urdf");
+  EXPECT_NO_THROW(kinematics_service::Stage{fits});
+  const std::string long_name(49, 'n');
+  const model::Model long_link =
+      model::Model::from_urdf_string(chain_urdf(3, long_name), "long.urdf");
+  try {
+    kinematics_service::Stage stage(long_link);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("long.urdf"), std::string::npos) << what;
+    EXPECT_NE(what.find("link '" + long_name + "' has 49 characters"), std::string::npos) << what;
+  }
+  // 70 links: more than a HandState carries (and 69 actuated joints, more than a HandCommand).
+  const model::Model big = model::Model::from_urdf_string(chain_urdf(70, "tip"), "big.urdf");
+  try {
+    kinematics_service::Stage stage(big);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("big.urdf: 70 links; a HandState carries at most 64"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(CollisionBodies, TheSceneGivesObjectsThenSupports) {
   const scene::Scene world = scene::load_scene(kScene, kModels);
   const collision_service::SceneBodies bodies = collision_service::load_bodies(world);
