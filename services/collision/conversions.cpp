@@ -1,5 +1,7 @@
 #include "conversions.hpp"
 
+#include <vdr/core/workspace.hpp>
+
 #include <vdr/service/common.hpp>
 
 #include <algorithm>
@@ -38,6 +40,10 @@ std::optional<std::string> HandStateReader::read(const msg::HandState& state,
          {p.position_m().x(), p.position_m().y(), p.position_m().z(), p.orientation().x(),
           p.orientation().y(), p.orientation().z(), p.orientation().w()}) {
       if (!std::isfinite(v)) return "link '" + l.link().to_string() + "': pose is not finite";
+    }
+    if (!core::within_workspace(p.position_m().x(), p.position_m().y(), p.position_m().z())) {
+      return "link '" + l.link().to_string() + "': position is outside the workspace (|x|, |y|, " +
+             "|z| <= " + std::to_string(core::kWorkspaceHalfExtentM) + " m)";
     }
   }
   for (std::size_t i = 0; i < links.size(); ++i) {
@@ -127,6 +133,23 @@ void ContactSetFiller::fill(const collision::ContactSet& contacts,
   // Elements past the end were dropped by the resize: a later one at that
   // index is new, whatever it held before.
   for (std::size_t i = carried; i < valid_.size(); ++i) valid_[i] = false;
+}
+
+std::optional<std::string> check_object_state(const msg::ObjectState& state) {
+  for (const auto* pose : {&state.T_world_object(), &state.T_parent_object()}) {
+    const auto& p = *pose;
+    for (double v :
+         {p.position_m().x(), p.position_m().y(), p.position_m().z(), p.orientation().x(),
+          p.orientation().y(), p.orientation().z(), p.orientation().w()}) {
+      if (!std::isfinite(v)) return std::string("pose is not finite");
+    }
+  }
+  const auto& w = state.T_world_object().position_m();
+  if (!core::within_workspace(w.x(), w.y(), w.z())) {
+    return "position is outside the workspace (|x|, |y|, |z| <= " +
+           std::to_string(core::kWorkspaceHalfExtentM) + " m)";
+  }
+  return std::nullopt;
 }
 
 }  // namespace vdr::collision_service

@@ -31,6 +31,11 @@ class HandStateReader {
   std::vector<int> cached_index_;          // model link index of cached_names_[i], -1 if unknown
 };
 
+// Why an ObjectState must not move an object, or nullopt: a pose that is not
+// finite, or a world position outside the workspace (vdr/core/workspace.hpp).
+// Such a state is ignored and counted, never acted on.
+std::optional<std::string> check_object_state(const msg::ObjectState& state);
+
 // `T_world_body[i]` is the pose of scene object i (graspable objects, then
 // supports). Above msg::kMaxContacts, the first kMaxContacts contacts (hand
 // contacts are sorted first) are carried and `dropped_contacts` says how many

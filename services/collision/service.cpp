@@ -11,6 +11,7 @@
 #include <vdr/service/service.hpp>
 #include <vdr/topics/topics.hpp>
 
+#include <atomic>
 #include <sstream>
 
 namespace vdr::collision_service {
@@ -47,9 +48,18 @@ int run(int argc, char** argv) {
     ContactSetFiller filler;
     collision::ContactSet contacts;
     std::uint64_t processed = 0, rejected = 0, with_contact = 0, truncated = 0;
+    std::atomic<std::uint64_t> ignored_states{0};  // written by the ObjectState listener
 
     service::Listener<msg::ObjectState> object_states(
         svc, topics::kObjectState, [&](const msg::ObjectState& s, const dds::SampleInfo&) {
+          if (const auto problem = check_object_state(s)) {
+            if (ignored_states++ % 100 == 0) {
+              svc.log("ObjectState of '" + s.object_id().to_string() + "' from '" +
+                      s.source_id().to_string() + "' ignored: " + *problem +
+                      " (logged once per 100 such states)");
+            }
+            return;
+          }
           for (std::size_t i = 0; i < bodies.num_objects; ++i) {
             if (s.object_id() != bodies.names[i]) continue;
             objects.set(i, service::from_msg(s.T_world_object()),
@@ -88,7 +98,8 @@ int run(int argc, char** argv) {
     svc.summary([&] {
       std::ostringstream line;
       line << "processed=" << processed << " rejected=" << rejected
-           << " with_contact=" << with_contact << " truncated=" << truncated;
+           << " with_contact=" << with_contact << " truncated=" << truncated
+           << " ignored_object_states=" << ignored_states.load();
       return line.str();
     });
     svc.spin();

@@ -1,5 +1,7 @@
 #include "conversions.hpp"
 
+#include <vdr/core/workspace.hpp>
+
 #include <vdr/service/common.hpp>
 
 #include <algorithm>
@@ -50,6 +52,12 @@ std::optional<CommandError> CommandMapper::apply(const msg::HandCommand& command
   }
   if (std::abs(norm2 - 1.0) > 1e-6)
     return CommandError{"wrist orientation is not a unit quaternion"};
+  if (!core::within_workspace(values[0], values[1], values[2])) {
+    return CommandError{"wrist position (" + std::to_string(values[0]) + ", " +
+                        std::to_string(values[1]) + ", " + std::to_string(values[2]) +
+                        ") m is outside the workspace (|x|, |y|, |z| <= " +
+                        std::to_string(core::kWorkspaceHalfExtentM) + " m)"};
+  }
   for (std::size_t i = 0; i < joints.size(); ++i) {
     q[cached_q_index_[i]] = joints[i].position_rad();
   }

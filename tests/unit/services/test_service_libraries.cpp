@@ -4,6 +4,7 @@
 // palm history, and the glove's perception inbox.
 
 #include "collision/bodies.hpp"
+#include "collision/conversions.hpp"
 #include "force/conversions.hpp"
 #include "glove/conversions.hpp"
 #include "grasp/world.hpp"
@@ -14,11 +15,14 @@
 #include <vdr/scene/scene.hpp>
 #include <vdr/service/common.hpp>
 
+#include <vdr_idl/grasp.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <thread>
 
 #include "conversion_inputs.hpp"
@@ -119,6 +123,50 @@ TEST(KinematicsStage, RefusesAHandThatDoesNotFitHandState) {
               std::string::npos)
         << e.what();
   }
+}
+
+TEST(Workspace, AWristOrLinkOutsideIsRejectedWhereItEnters) {
+  const model::Model hand = test::shipped_hand();
+  kinematics_service::Stage stage(hand);
+  msg::HandCommand cmd;
+  glove_service::to_hand_command(test::glove_sample(hand, 0.2, 0.0), "glove", 1, 1, 1, cmd);
+  msg::HandState state;
+  ASSERT_FALSE(stage.process(cmd, "kinematics", state));
+  // Found by a hostile probe: a finite but huge wrist crashed FCL in vdr-collision.
+  for (double x : {1e30, 1.7e308, -101.0}) {
+    cmd.T_world_wrist().position_m().x(x);
+    const auto error = stage.process(cmd, "kinematics", state);
+    ASSERT_TRUE(error) << x;
+    EXPECT_NE(error->what.find("outside the workspace"), std::string::npos) << error->what;
+  }
+  cmd.T_world_wrist().position_m().x(99.0);
+  EXPECT_FALSE(stage.process(cmd, "kinematics", state));
+
+  // The collision stage refuses such a HandState too (another writer's).
+  collision_service::HandStateReader reader(hand);
+  kinematics::Workspace ws(hand);
+  cmd.T_world_wrist().position_m().x(0.0);
+  ASSERT_FALSE(stage.process(cmd, "kinematics", state));
+  ASSERT_FALSE(reader.read(state, ws));
+  state.links()[3].T_world_link().position_m().z(1e30);
+  const auto error = reader.read(state, ws);
+  ASSERT_TRUE(error);
+  EXPECT_NE(error->find("outside the workspace"), std::string::npos) << *error;
+}
+
+TEST(Workspace, AnObjectStateThatIsNotFiniteOrOutsideIsIgnored) {
+  msg::ObjectState s;
+  service::to_msg(pose(0.1, 0.0, 0.06), s.T_world_object());
+  service::to_msg(Eigen::Isometry3d::Identity(), s.T_parent_object());
+  EXPECT_FALSE(collision_service::check_object_state(s));
+  s.T_world_object().position_m().y(std::nan(""));
+  EXPECT_TRUE(collision_service::check_object_state(s));
+  s.T_world_object().position_m().y(0.0);
+  s.T_world_object().position_m().x(1e30);  // a teleported object
+  EXPECT_TRUE(collision_service::check_object_state(s));
+  s.T_world_object().position_m().x(0.1);
+  s.T_parent_object().orientation().w(std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(collision_service::check_object_state(s));
 }
 
 TEST(CollisionBodies, TheSceneGivesObjectsThenSupports) {
