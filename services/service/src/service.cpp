@@ -12,6 +12,8 @@ namespace {
 // wake-up the middleware might miss, not a polling period (data and
 // shutdown wake it at once).
 constexpr std::chrono::seconds kMaxWait{1};
+// Passes over the inputs between two looks at the report clock and failures.
+constexpr int kMaxPasses = 64;
 }  // namespace
 
 Service::Service(const std::string& name, std::string description)
@@ -116,12 +118,17 @@ void Service::spin() {
       std::chrono::duration<double>(report_period_s_));
   auto next_report = std::chrono::steady_clock::now() + period;
   while (!stopping()) {
-    // Round robin, one sample per input per pass, until every input is empty.
-    for (bool any = true; any && !dds::shutdown_requested();) {
-      any = false;
-      for (auto* input : inputs_) any = input->handle_one() || any;
+    // Round robin, one sample per input per pass, until every input is empty
+    // or kMaxPasses passes: under a stream that never pauses, the report and
+    // a listener's failure are still seen.
+    bool more = false;
+    for (int pass = 0; pass < kMaxPasses && !dds::shutdown_requested(); ++pass) {
+      more = false;
+      for (auto* input : inputs_) more = input->handle_one() || more;
+      if (!more) break;
     }
-    auto timeout = std::chrono::steady_clock::duration(kMaxWait);
+    auto timeout = more ? std::chrono::steady_clock::duration::zero()
+                        : std::chrono::steady_clock::duration(kMaxWait);
     if (report_ && report_period_s_ > 0) {
       const auto now = std::chrono::steady_clock::now();
       if (now >= next_report) {
@@ -131,7 +138,7 @@ void Service::spin() {
       timeout = std::min(timeout, next_report - now);
     }
     if (dds::shutdown_requested()) break;
-    waitset_->wait(timeout);
+    if (timeout > std::chrono::steady_clock::duration::zero()) waitset_->wait(timeout);
   }
   finish();
 }
