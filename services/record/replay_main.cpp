@@ -2,6 +2,7 @@
 // the payloads as they were recorded, at the recorded pace or --rate times
 // it, with the recorded topic names and types (docs/recording.md).
 
+#include <vdr/cli/checks.hpp>
 #include <vdr/dds/raw.hpp>
 #include <vdr/dds/shutdown.hpp>
 #include <vdr/mcap/mcap.hpp>
@@ -45,43 +46,45 @@ int main(int argc, char** argv) {
       "original pace (or --rate times it), with the same topic names, types and payloads, so "
       "that services and the viewer can be driven from it. Every CRC of the file is checked "
       "before anything is published. docs/recording.md"};
-  std::string file;
-  std::string topics_list;
-  double rate = 1.0;
-  int wait_readers = 0;
-  double wait_timeout_s = 30.0;
-  double progress_s = 1.0;
-  bool list = false;
+  struct {
+    std::string file;
+    std::string topics_list;
+    double rate = 1.0;
+    int wait_readers = 0;
+    double wait_timeout_s = 30.0;
+    double progress_s = 1.0;
+    bool list = false;
+  } o;
   service::DdsOptions dds_options;
-  app.add_option("file", file, "MCAP file written by vdr-record")->required();
-  app.add_option("--rate", rate,
+  app.add_option("file", o.file, "MCAP file written by vdr-record")->required();
+  app.add_option("--rate", o.rate,
                  "Pace relative to the recording: 2 = twice as fast, 0.5 = half; 0 = as fast as "
                  "the writers go")
-      ->check(CLI::NonNegativeNumber)
+      ->check(cli::finite_range(0.0, 1000.0))
       ->capture_default_str();
-  app.add_option("--topics", topics_list,
+  app.add_option("--topics", o.topics_list,
                  "Comma-separated topics to publish (default: every topic of the recording)");
   record::add_dds_options(
       app, dds_options,
       "QoS class of the stream topics' writers: stream or lockstep (as the services' "
       "--qos); events and object state always use their own classes");
-  app.add_option("--wait-readers", wait_readers,
+  app.add_option("--wait-readers", o.wait_readers,
                  "Before publishing, wait until every writer has matched this many readers")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
-  app.add_option("--wait-timeout", wait_timeout_s, "Seconds --wait-readers waits at most")
-      ->check(CLI::PositiveNumber)
+  app.add_option("--wait-timeout", o.wait_timeout_s, "Seconds --wait-readers waits at most")
+      ->check(cli::finite_positive(cli::kMaxSeconds))
       ->capture_default_str();
-  app.add_option("--progress-period", progress_s, "Seconds between progress lines (0: none)")
-      ->check(CLI::NonNegativeNumber)
+  app.add_option("--progress-period", o.progress_s, "Seconds between progress lines (0: none)")
+      ->check(cli::finite_range(0.0, cli::kMaxSeconds))
       ->capture_default_str();
-  app.add_flag("--list", list, "Print the recording's topics and counts, publish nothing");
+  app.add_flag("--list", o.list, "Print the recording's topics and counts, publish nothing");
   if (const int code = service::parse_command_line(app, argc, argv); code >= 0) return code;
   const dds::QosClass stream_class = dds_options.stream_class();
 
   dds::install_shutdown_handlers();
   try {
-    mcap::Reader reader(file);
+    mcap::Reader reader(o.file);
     // Every CRC first: a corrupt file is refused before anything is published.
     std::map<std::uint16_t, std::uint64_t> counts;
     std::uint64_t first_ns = 0, last_ns = 0, total = 0;
@@ -94,8 +97,8 @@ int main(int argc, char** argv) {
     });
 
     std::set<std::string> wanted;
-    if (!topics_list.empty()) {
-      std::stringstream in(topics_list);
+    if (!o.topics_list.empty()) {
+      std::stringstream in(o.topics_list);
       std::string name;
       while (std::getline(in, name, ',')) {
         if (name.empty()) continue;
@@ -108,7 +111,7 @@ int main(int argc, char** argv) {
           std::string have;
           for (const auto& [id, c] : reader.channels())
             have += (have.empty() ? "" : ", ") + c.topic;
-          std::cerr << kProgram << ": --topics: '" << name << "' is not in " << file
+          std::cerr << kProgram << ": --topics: '" << name << "' is not in " << o.file
                     << " (it has: " << (have.empty() ? "no topic" : have) << ")\n";
           return 2;
         }
@@ -123,7 +126,7 @@ int main(int argc, char** argv) {
       if (!wanted.empty() && wanted.count(c.topic) == 0) continue;
       const auto schema = reader.schemas().find(c.schema_id);
       if (schema == reader.schemas().end() || c.message_encoding != "cdr") {
-        throw std::runtime_error(file + ": channel '" + c.topic +
+        throw std::runtime_error(o.file + ": channel '" + c.topic +
                                  "' has no schema or is not CDR: not a recording of vdr-record");
       }
       Track track;
@@ -131,8 +134,8 @@ int main(int argc, char** argv) {
       track.type_name = schema->second.name;
       const auto& types = dds::raw_type_names();
       if (std::find(types.begin(), types.end(), track.type_name) == types.end()) {
-        throw std::runtime_error(file + ": channel '" + c.topic + "' has type '" + track.type_name +
-                                 "', which is not a type of idl/*.idl");
+        throw std::runtime_error(o.file + ": channel '" + c.topic + "' has type '" +
+                                 track.type_name + "', which is not a type of idl/*.idl");
       }
       // The system's class for its topics; the recorded class for others.
       if (const record::TopicInfo* t = record::find_topic(c.topic)) {
@@ -152,7 +155,7 @@ int main(int argc, char** argv) {
       std::ostringstream line;
       line.setf(std::ios::fixed);
       line.precision(1);
-      line << file << ": " << total << " messages over " << span_s << " s, "
+      line << o.file << ": " << total << " messages over " << span_s << " s, "
            << reader.channels().size() << " topics";
       service::log(kProgram, line.str());
       for (const auto& [id, c] : reader.channels()) {
@@ -162,7 +165,7 @@ int main(int argc, char** argv) {
         service::log(kProgram, t.str());
       }
     }
-    if (list) return 0;
+    if (o.list) return 0;
     if (tracks.empty()) {
       service::log(kProgram, "nothing to publish");
       return 0;
@@ -176,16 +179,16 @@ int main(int argc, char** argv) {
     for (auto& [id, t] : tracks) {
       t.writer = std::make_unique<dds::RawWriter>(*participant, t.topic, t.type_name, t.qos);
     }
-    if (wait_readers > 0) {
+    if (o.wait_readers > 0) {
       const auto deadline =
           std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::milliseconds>(
-                                                 std::chrono::duration<double>(wait_timeout_s));
+                                                 std::chrono::duration<double>(o.wait_timeout_s));
       for (auto& [id, t] : tracks) {
-        while (!t.writer->wait_for_readers(wait_readers, std::chrono::milliseconds(100))) {
+        while (!t.writer->wait_for_readers(o.wait_readers, std::chrono::milliseconds(100))) {
           if (dds::shutdown_requested()) return 0;
           if (std::chrono::steady_clock::now() >= deadline) {
             std::cerr << kProgram << ": " << t.topic << ": " << t.writer->stats().matched_readers
-                      << " of " << wait_readers << " readers matched after " << wait_timeout_s
+                      << " of " << o.wait_readers << " readers matched after " << o.wait_timeout_s
                       << " s (--wait-readers)\n";
             return 1;
           }
@@ -197,24 +200,24 @@ int main(int argc, char** argv) {
     {
       std::ostringstream line;
       line << "publishing " << selected << " messages on domain " << participant->domain_id()
-           << (rate > 0 ? " at rate x" : " as fast as the writers go");
-      if (rate > 0) line << rate;
+           << (o.rate > 0 ? " at rate x" : " as fast as the writers go");
+      if (o.rate > 0) line << o.rate;
       service::log(kProgram, line.str());
     }
 
     const auto start = std::chrono::steady_clock::now();
-    auto next_progress = start + std::chrono::duration<double>(progress_s);
+    auto next_progress = start + std::chrono::duration<double>(o.progress_s);
     std::uint64_t published = 0;
     std::optional<std::uint64_t> t0_ns;
     reader.messages([&](const mcap::MessageView& m) {
       auto it = tracks.find(m.channel_id);
       if (it == tracks.end()) return true;
       if (!t0_ns) t0_ns = m.log_time_ns;
-      if (rate > 0 && m.log_time_ns > *t0_ns) {
+      if (o.rate > 0 && m.log_time_ns > *t0_ns) {
         const auto due =
             start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                         std::chrono::duration<double>(static_cast<double>(m.log_time_ns - *t0_ns) *
-                                                      1e-9 / rate));
+                                                      1e-9 / o.rate));
         const auto wait = due - std::chrono::steady_clock::now();
         if (wait > std::chrono::steady_clock::duration::zero() && dds::sleep_or_shutdown(wait)) {
           return false;
@@ -229,14 +232,14 @@ int main(int argc, char** argv) {
         ++t.failed;
       }
       const auto now = std::chrono::steady_clock::now();
-      if (progress_s > 0 && now >= next_progress) {
+      if (o.progress_s > 0 && now >= next_progress) {
         std::ostringstream line;
         line.setf(std::ios::fixed);
         line.precision(1);
         line << std::chrono::duration<double>(now - start).count() << " s  " << published << " of "
              << selected << " published";
         service::log(kProgram, line.str());
-        next_progress += std::chrono::duration<double>(progress_s);
+        next_progress += std::chrono::duration<double>(o.progress_s);
       }
       return true;
     });

@@ -68,6 +68,15 @@ namespace {
 
 constexpr bool kTypeIntrospection = VDR_TYPE_INTROSPECTION != 0;
 
+// A communication status of a reader or writer, read with its getter
+// (`&DataReader::get_sample_lost_status`, ...).
+template <class Status, class Entity, class Getter>
+Status status_of(const Entity* entity, Getter getter) {
+  Status status;
+  (const_cast<Entity*>(entity)->*getter)(status);
+  return status;
+}
+
 std::int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
   return static_cast<std::int64_t>(t.seconds()) * 1'000'000'000LL + t.nanosec();
 }
@@ -339,13 +348,15 @@ bool WriterBase::write_erased(const void* sample) {
 }
 
 WriterStats WriterBase::stats() const {
+  const auto* w = impl_->writer;
   WriterStats s;
-  fdds::PublicationMatchedStatus matched;
-  impl_->writer->get_publication_matched_status(matched);
-  s.matched_readers = matched.current_count;
-  fdds::OfferedDeadlineMissedStatus deadline;
-  impl_->writer->get_offered_deadline_missed_status(deadline);
-  s.offered_deadline_missed = static_cast<std::uint64_t>(deadline.total_count);
+  s.matched_readers = status_of<fdds::PublicationMatchedStatus>(
+                          w, &fdds::DataWriter::get_publication_matched_status)
+                          .current_count;
+  s.offered_deadline_missed =
+      static_cast<std::uint64_t>(status_of<fdds::OfferedDeadlineMissedStatus>(
+                                     w, &fdds::DataWriter::get_offered_deadline_missed_status)
+                                     .total_count);
   s.written = impl_->written.load();
   s.write_failures = impl_->failures.load();
   return s;
@@ -453,16 +464,17 @@ bool ReaderBase::take_erased(void* sample, SampleInfo* info, std::chrono::nanose
 }
 
 ReaderStats ReaderBase::stats() const {
+  const auto* r = impl_->reader;
   ReaderStats s;
-  fdds::SubscriptionMatchedStatus matched;
-  impl_->reader->get_subscription_matched_status(matched);
-  s.matched_writers = matched.current_count;
-  fdds::SampleLostStatus lost;
-  impl_->reader->get_sample_lost_status(lost);
-  s.lost = static_cast<std::uint64_t>(lost.total_count);
-  fdds::RequestedDeadlineMissedStatus deadline;
-  impl_->reader->get_requested_deadline_missed_status(deadline);
-  s.requested_deadline_missed = static_cast<std::uint64_t>(deadline.total_count);
+  s.matched_writers = status_of<fdds::SubscriptionMatchedStatus>(
+                          r, &fdds::DataReader::get_subscription_matched_status)
+                          .current_count;
+  s.lost = static_cast<std::uint64_t>(
+      status_of<fdds::SampleLostStatus>(r, &fdds::DataReader::get_sample_lost_status).total_count);
+  s.requested_deadline_missed =
+      static_cast<std::uint64_t>(status_of<fdds::RequestedDeadlineMissedStatus>(
+                                     r, &fdds::DataReader::get_requested_deadline_missed_status)
+                                     .total_count);
   s.received = impl_->received.load();
   return s;
 }
