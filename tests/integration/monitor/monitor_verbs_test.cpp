@@ -160,6 +160,18 @@ TEST(MonitorVerbs, EchoGivesTheSamplesAReaderReceives) {
                                          got[s.header().sequence_number()] = s;
                                        });
   Deployment d(domain);
+  // The glove starts once one reader matched (kinematics, most often): the
+  // test's reader may join a few samples later. Echo only once it receives,
+  // so that both see the same samples.
+  const auto receiving_by = std::chrono::steady_clock::now() + 20s;
+  for (;;) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!got.empty()) break;
+    }
+    ASSERT_LT(std::chrono::steady_clock::now(), receiving_by) << "the test's reader got nothing";
+    std::this_thread::sleep_for(10ms);
+  }
   const auto [code, out] = d.monitor({"echo", "HandCommand", "--count", "20"});
   ASSERT_EQ(code, 0) << out;
   const auto samples = json_lines(out);
