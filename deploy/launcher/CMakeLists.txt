@@ -9,7 +9,7 @@ add_library(vdr_launcher STATIC
   src/state.cpp
   src/supervisor.cpp)
 target_include_directories(vdr_launcher PUBLIC include)
-target_link_libraries(vdr_launcher PUBLIC vdr_link PRIVATE vdr_yaml vdr_cli CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(vdr_launcher PUBLIC vdr_link PRIVATE vdr_core vdr_yaml vdr_cli CLI11::CLI11 nlohmann_json::nlohmann_json)
 # ${VDR_DEPLOY} when neither --deploy-dir nor $VDR_DEPLOY is given.
 target_compile_definitions(vdr_launcher PRIVATE VDR_LAUNCHER_DEFAULT_DEPLOY_DIR="${VDR_SOURCE_DIR}/deploy")
 

@@ -1,1 +1,1 @@
-vdr_add_pipeline_service(collision LIBRARY conversions.cpp bodies.cpp LIBS vdr_collision vdr_scene vdr_model vdr_kinematics vdr_core)
+vdr_add_pipeline_service(collision LIBRARY conversions.cpp bodies.cpp LIBS vdr_collision vdr_scene vdr_model vdr_kinematics)

@@ -1,7 +1,5 @@
 #include "conversions.hpp"
 
-#include <vdr/core/workspace.hpp>
-
 #include <vdr/service/common.hpp>
 
 #include <algorithm>
@@ -36,14 +34,9 @@ std::optional<std::string> HandStateReader::read(const msg::HandState& state,
   }
   for (const auto& l : links) {
     const auto& p = l.T_world_link();
-    for (double v :
-         {p.position_m().x(), p.position_m().y(), p.position_m().z(), p.orientation().x(),
-          p.orientation().y(), p.orientation().z(), p.orientation().w()}) {
-      if (!std::isfinite(v)) return "link '" + l.link().to_string() + "': pose is not finite";
-    }
-    if (!core::within_workspace(p.position_m().x(), p.position_m().y(), p.position_m().z())) {
-      return "link '" + l.link().to_string() + "': position is outside the workspace (|x|, |y|, " +
-             "|z| <= " + std::to_string(core::kWorkspaceHalfExtentM) + " m)";
+    if (!service::is_finite(p)) return "link '" + l.link().to_string() + "': pose is not finite";
+    if (auto problem = service::workspace_problem(p.position_m())) {
+      return "link '" + l.link().to_string() + "': " + *problem;
     }
   }
   for (std::size_t i = 0; i < links.size(); ++i) {
@@ -136,20 +129,10 @@ void ContactSetFiller::fill(const collision::ContactSet& contacts,
 }
 
 std::optional<std::string> check_object_state(const msg::ObjectState& state) {
-  for (const auto* pose : {&state.T_world_object(), &state.T_parent_object()}) {
-    const auto& p = *pose;
-    for (double v :
-         {p.position_m().x(), p.position_m().y(), p.position_m().z(), p.orientation().x(),
-          p.orientation().y(), p.orientation().z(), p.orientation().w()}) {
-      if (!std::isfinite(v)) return std::string("pose is not finite");
-    }
+  if (!service::is_finite(state.T_world_object()) || !service::is_finite(state.T_parent_object())) {
+    return std::string("pose is not finite");
   }
-  const auto& w = state.T_world_object().position_m();
-  if (!core::within_workspace(w.x(), w.y(), w.z())) {
-    return "position is outside the workspace (|x|, |y|, |z| <= " +
-           std::to_string(core::kWorkspaceHalfExtentM) + " m)";
-  }
-  return std::nullopt;
+  return service::workspace_problem(state.T_world_object().position_m());
 }
 
 }  // namespace vdr::collision_service

@@ -1,1 +1,1 @@
-vdr_add_pipeline_service(kinematics LIBRARY conversions.cpp LIBS vdr_kinematics vdr_model vdr_core)
+vdr_add_pipeline_service(kinematics LIBRARY conversions.cpp LIBS vdr_kinematics vdr_model)

@@ -1,7 +1,5 @@
 #include "conversions.hpp"
 
-#include <vdr/core/workspace.hpp>
-
 #include <vdr/service/common.hpp>
 
 #include <algorithm>
@@ -42,21 +40,13 @@ std::optional<CommandError> CommandMapper::apply(const msg::HandCommand& command
     }
   }
   const auto& p = command.T_world_wrist();
-  const double values[] = {p.position_m().x(),  p.position_m().y(),  p.position_m().z(),
-                           p.orientation().x(), p.orientation().y(), p.orientation().z(),
-                           p.orientation().w()};
-  double norm2 = 0.0;
-  for (int i = 0; i < 7; ++i) {
-    if (!std::isfinite(values[i])) return CommandError{"wrist pose is not finite"};
-    if (i >= 3) norm2 += values[i] * values[i];
-  }
+  if (!service::is_finite(p)) return CommandError{"wrist pose is not finite"};
+  const auto& o = p.orientation();
+  const double norm2 = o.x() * o.x() + o.y() * o.y() + o.z() * o.z() + o.w() * o.w();
   if (std::abs(norm2 - 1.0) > 1e-6)
     return CommandError{"wrist orientation is not a unit quaternion"};
-  if (!core::within_workspace(values[0], values[1], values[2])) {
-    return CommandError{"wrist position (" + std::to_string(values[0]) + ", " +
-                        std::to_string(values[1]) + ", " + std::to_string(values[2]) +
-                        ") m is outside the workspace (|x|, |y|, |z| <= " +
-                        std::to_string(core::kWorkspaceHalfExtentM) + " m)"};
+  if (auto problem = service::workspace_problem(p.position_m())) {
+    return CommandError{"wrist " + *problem};
   }
   for (std::size_t i = 0; i < joints.size(); ++i) {
     q[cached_q_index_[i]] = joints[i].position_rad();

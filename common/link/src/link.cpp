@@ -1,5 +1,7 @@
 #include <vdr/link/link.hpp>
 
+#include <vdr/core/enum_names.hpp>
+
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -12,21 +14,23 @@ namespace vdr::link {
 
 // ------------------------------------------------------------ segments
 
-std::string_view to_string(LinkSegment segment) {
-  return segment == LinkSegment::kGround ? "ground" : "space";
-}
+namespace {
+constexpr auto kSegmentNames = core::enum_names<LinkSegment>("ground", "space");
+static_assert(kSegmentNames.size() == static_cast<std::size_t>(LinkSegment::kSpace) + 1);
+}  // namespace
+
+std::string_view to_string(LinkSegment segment) { return kSegmentNames(segment); }
 
 std::optional<LinkSegment> link_segment_from_string(std::string_view text) {
-  if (text == "ground") return LinkSegment::kGround;
-  if (text == "space") return LinkSegment::kSpace;
-  return std::nullopt;
+  return kSegmentNames.parse(text);
 }
 
 // ------------------------------------------------------------ config
 
 namespace {
 
-constexpr std::array<std::string_view, 5> kPresetNames{"none", "geo", "iss", "moon", "etsvii"};
+constexpr auto kPresetNames = core::enum_names<LinkPreset>("none", "geo", "iss", "moon", "etsvii");
+static_assert(kPresetNames.size() == static_cast<std::size_t>(LinkPreset::kEtsvii) + 1);
 
 std::string in_quotes(std::string_view text) { return "'" + std::string(text) + "'"; }
 
@@ -107,15 +111,10 @@ void validate(const LinkConfig& config, std::string_view origin) {
   }
 }
 
-std::string_view to_string(LinkPreset preset) {
-  return kPresetNames[static_cast<std::size_t>(preset)];
-}
+std::string_view to_string(LinkPreset preset) { return kPresetNames(preset); }
 
 std::optional<LinkPreset> link_preset_from_string(std::string_view text) {
-  for (std::size_t i = 0; i < kPresetNames.size(); ++i) {
-    if (kPresetNames[i] == text) return static_cast<LinkPreset>(i);
-  }
-  return std::nullopt;
+  return kPresetNames.parse(text);
 }
 
 LinkConfig link_preset(LinkPreset preset) {

@@ -1,21 +1,21 @@
 #include <vdr/topics/topics.hpp>
 
+#include <vdr/core/enum_names.hpp>
+
 #include <cstddef>
 
 namespace vdr::topics {
 
 namespace {
-constexpr std::array<std::string_view, 5> kQosNames{"stream", "state", "event", "lockstep",
-                                                    "monitor"};
+constexpr auto kQosNames =
+    core::enum_names<QosClass>("stream", "state", "event", "lockstep", "monitor");
+static_assert(kQosNames.size() == static_cast<std::size_t>(QosClass::kMonitor) + 1);
 }  // namespace
 
-std::string_view to_string(QosClass qos) { return kQosNames[static_cast<std::size_t>(qos)]; }
+std::string_view to_string(QosClass qos) { return kQosNames(qos); }
 
 std::optional<QosClass> qos_class_from_string(std::string_view text) {
-  for (std::size_t i = 0; i < kQosNames.size(); ++i) {
-    if (kQosNames[i] == text) return static_cast<QosClass>(i);
-  }
-  return std::nullopt;
+  return kQosNames.parse(text);
 }
 
 const Topic* find(std::string_view name) {

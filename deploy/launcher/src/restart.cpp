@@ -1,5 +1,7 @@
 #include <vdr/launcher/restart.hpp>
 
+#include <vdr/core/enum_names.hpp>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -7,17 +9,15 @@
 namespace vdr::launcher {
 namespace {
 
-constexpr std::array<std::string_view, 3> kModeNames{"never", "on-failure", "always"};
+constexpr auto kModeNames = core::enum_names<RestartMode>("never", "on-failure", "always");
+static_assert(kModeNames.size() == static_cast<std::size_t>(RestartMode::kAlways) + 1);
 
 }  // namespace
 
-std::string_view to_string(RestartMode mode) { return kModeNames[static_cast<std::size_t>(mode)]; }
+std::string_view to_string(RestartMode mode) { return kModeNames(mode); }
 
 std::optional<RestartMode> restart_mode_from_string(std::string_view text) {
-  for (std::size_t i = 0; i < kModeNames.size(); ++i) {
-    if (kModeNames[i] == text) return static_cast<RestartMode>(i);
-  }
-  return std::nullopt;
+  return kModeNames.parse(text);
 }
 
 bool wants_restart(RestartMode mode, bool clean) {

@@ -1,5 +1,7 @@
 #include <vdr/launcher/state.hpp>
 
+#include <vdr/core/enum_names.hpp>
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -18,17 +20,16 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr std::array<std::string_view, 5> kSupervisorNames{"starting", "running", "stopping",
-                                                           "stopped", "failed"};
-constexpr std::array<std::string_view, 6> kServiceNames{
-    "pending", "running", "exited", "not_started", "failed_to_start", "restarting"};
+constexpr auto kSupervisorNames =
+    core::enum_names<SupervisorStatus>("starting", "running", "stopping", "stopped", "failed");
+static_assert(kSupervisorNames.size() == static_cast<std::size_t>(SupervisorStatus::kFailed) + 1);
+constexpr auto kServiceNames = core::enum_names<ServiceStatus>(
+    "pending", "running", "exited", "not_started", "failed_to_start", "restarting");
+static_assert(kServiceNames.size() == static_cast<std::size_t>(ServiceStatus::kRestarting) + 1);
 
-template <typename Enum, std::size_t N>
-Enum enum_from(const std::array<std::string_view, N>& names, const std::string& text,
-               const std::string& what) {
-  for (std::size_t i = 0; i < N; ++i) {
-    if (names[i] == text) return static_cast<Enum>(i);
-  }
+template <typename Names>
+auto enum_from(const Names& names, const std::string& text, const std::string& what) {
+  if (const auto value = names.parse(text)) return *value;
   throw std::runtime_error(what + ": unknown status '" + text + "'");
 }
 
@@ -80,12 +81,8 @@ class Reader {
 
 }  // namespace
 
-std::string_view to_string(SupervisorStatus status) {
-  return kSupervisorNames[static_cast<std::size_t>(status)];
-}
-std::string_view to_string(ServiceStatus status) {
-  return kServiceNames[static_cast<std::size_t>(status)];
-}
+std::string_view to_string(SupervisorStatus status) { return kSupervisorNames(status); }
+std::string_view to_string(ServiceStatus status) { return kServiceNames(status); }
 
 fs::path state_file_path(const fs::path& run_dir) { return run_dir / "state.json"; }
 
@@ -149,8 +146,8 @@ RunState parse_state(const std::string& json_text, const std::string& label) {
   state.file = r.get<std::string>(root, "file", "");
   state.domain = r.get<int>(root, "domain", "");
   state.run_dir = r.get<std::string>(root, "run_dir", "");
-  state.status = enum_from<SupervisorStatus>(
-      kSupervisorNames, r.get<std::string>(root, "status", ""), label + ": status");
+  state.status =
+      enum_from(kSupervisorNames, r.get<std::string>(root, "status", ""), label + ": status");
   state.supervisor.pid = r.get<pid_t>(root, "supervisor_pid", "");
   state.supervisor.start_ticks = r.get<std::uint64_t>(root, "supervisor_start_ticks", "");
   state.started_at_s = r.get<double>(root, "started_at_s", "");
@@ -164,8 +161,8 @@ RunState parse_state(const std::string& json_text, const std::string& label) {
     const std::string path = "services[" + std::to_string(i) + "]";
     ServiceState out;
     out.name = r.get<std::string>(s, "name", path);
-    out.status = enum_from<ServiceStatus>(kServiceNames, r.get<std::string>(s, "status", path),
-                                          label + ": " + path + ".status");
+    out.status = enum_from(kServiceNames, r.get<std::string>(s, "status", path),
+                           label + ": " + path + ".status");
     out.process.pid = r.get<pid_t>(s, "pid", path);
     out.process.start_ticks = r.get<std::uint64_t>(s, "start_ticks", path);
     out.started_at_s = r.get<double>(s, "started_at_s", path);

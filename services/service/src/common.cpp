@@ -1,6 +1,9 @@
 #include <vdr/service/common.hpp>
 
+#include <vdr/core/workspace.hpp>
+
 #include <chrono>
+#include <cmath>
 #include <iostream>
 
 namespace vdr::service {
@@ -46,6 +49,22 @@ int parse_command_line(CLI::App& app, int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   return -1;
+}
+
+bool is_finite(const msg::Pose& pose) {
+  const auto& p = pose.position_m();
+  const auto& q = pose.orientation();
+  for (double v : {p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w()}) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+std::optional<std::string> workspace_problem(const msg::Vector3& p) {
+  if (core::within_workspace(p.x(), p.y(), p.z())) return std::nullopt;
+  return "position (" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " +
+         std::to_string(p.z()) + ") m is outside the workspace (|x|, |y|, |z| <= " +
+         std::to_string(core::kWorkspaceHalfExtentM) + " m)";
 }
 
 std::uint64_t now_ns() {

@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -56,6 +57,12 @@ void assign_name(eprosima::fastrtps::fixed_string<N>& out, std::string_view text
   buffer[n] = '\0';
   out = static_cast<const char*>(buffer);
 }
+
+// The checks of a pose where it enters a service: every component finite;
+// the position inside the workspace (vdr/core/workspace.hpp), else why not:
+// "position (x, y, z) m is outside the workspace (|x|, |y|, |z| <= 100 m)".
+bool is_finite(const msg::Pose& pose);
+std::optional<std::string> workspace_problem(const msg::Vector3& position_m);
 
 msg::Pose to_msg(const Eigen::Isometry3d& T);
 Eigen::Isometry3d from_msg(const msg::Pose& pose);
