@@ -107,6 +107,12 @@ void Service::rethrow_failure() {
   }
 }
 
+bool Service::handle_each_once() {
+  bool any = false;
+  for (auto* input : inputs_) any = input->handle_one() || any;
+  return any;
+}
+
 bool Service::stopping() {
   rethrow_failure();
   return dds::shutdown_requested();
@@ -123,9 +129,7 @@ void Service::spin() {
     // a listener's failure are still seen.
     bool more = false;
     for (int pass = 0; pass < kMaxPasses && !dds::shutdown_requested(); ++pass) {
-      more = false;
-      for (auto* input : inputs_) more = input->handle_one() || more;
-      if (!more) break;
+      if (!(more = handle_each_once())) break;
     }
     auto timeout = more ? std::chrono::steady_clock::duration::zero()
                         : std::chrono::steady_clock::duration(kMaxWait);
@@ -146,12 +150,10 @@ void Service::spin() {
 void Service::finish(std::optional<std::chrono::milliseconds> ack_wait) {
   if (finished_) return;
   finished_ = true;
-  for (bool any = true; any && dds::exit_ack_budget_left().count() > 0;) {
-    any = false;
-    for (auto* input : inputs_) any = input->handle_one() || any;
+  while (dds::exit_ack_budget_left().count() > 0 && handle_each_once()) {
   }
   // A reader that never acknowledges is the exit budget's case, not an error.
-  const auto deadline = std::chrono::steady_clock::now() + ack_wait.value_or(kMaxWait);
+  const auto deadline = std::chrono::steady_clock::now() + ack_wait.value_or(std::chrono::milliseconds::zero());
   for (const auto* output : outputs_) {
     if (ack_wait) {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(

@@ -121,6 +121,8 @@ class Service {
 
  private:
   void rethrow_failure();
+  // One sample of each input that has one; false when none had.
+  bool handle_each_once();
 
   std::string program_;
   CLI::App app_;
