@@ -146,6 +146,18 @@ class LauncherVdrLaunch : public ::testing::Test {
     return launch(args);
   }
 
+  // `vdr-launch run FILE` in the background, its output into output(); its pid, -1 if the output
+  // file cannot be opened.
+  pid_t run_in_background(const std::string& file, const std::string& timeout_s) {
+    const int out_fd = ::open(output().c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (out_fd < 0) return -1;
+    const pid_t pid =
+        spawn_launch({"run", file, "--run-dir", run_dir_.string(), "--timeout", timeout_s}, out_fd);
+    ::close(out_fd);
+    return pid;
+  }
+  fs::path output() const { return dir_ / "output.txt"; }
+
   std::string log_of(const std::string& service) const {
     return read_text(run_dir_ / (service + ".log"));
   }
@@ -327,12 +339,9 @@ TEST_F(LauncherVdrLaunch, NonCriticalServicesThatAllExitCleanlyEndTheDeploymentW
 
 TEST_F(LauncherVdrLaunch, SigtermToTheLauncherStopsEveryServiceCleanly) {
   const std::string file = deployment(worker("alpha") + worker("beta"));
-  const fs::path output = dir_ / "output.txt";
-  const int out_fd = ::open(output.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  ASSERT_GE(out_fd, 0);
-  const pid_t pid =
-      spawn_launch({"run", file, "--run-dir", run_dir_.string(), "--timeout", "20"}, out_fd);
-  ::close(out_fd);
+  const fs::path output = this->output();
+  const pid_t pid = run_in_background(file, "20");
+  ASSERT_GT(pid, 0);
   ASSERT_TRUE(eventually([&] {
     return log_of("alpha").find("ready") != std::string::npos &&
            log_of("beta").find("ready") != std::string::npos;
@@ -370,12 +379,9 @@ std::size_t count_of(const std::string& text, const std::string& word) {
 TEST_F(LauncherVdrLaunch, ServiceKilledWithSigkillIsRestartedAndCounted) {
   const std::string file =
       deployment(worker("alpha", "    restart: on-failure\n") + worker("beta"));
-  const fs::path output = dir_ / "output.txt";
-  const int out_fd = ::open(output.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  ASSERT_GE(out_fd, 0);
-  const pid_t pid =
-      spawn_launch({"run", file, "--run-dir", run_dir_.string(), "--timeout", "30"}, out_fd);
-  ::close(out_fd);
+  const fs::path output = this->output();
+  const pid_t pid = run_in_background(file, "30");
+  ASSERT_GT(pid, 0);
   ASSERT_TRUE(eventually([&] {
     return log_of("alpha").find("ready") != std::string::npos &&
            log_of("beta").find("ready") != std::string::npos;
@@ -432,12 +438,9 @@ TEST_F(LauncherVdrLaunch, WhatAKilledRunLeftInItsGroupIsKilledBeforeTheRestart) 
       "    program: /bin/sh\n"
       "    args: [-c, 'sleep 300 & echo \"child=$!\"; while :; do sleep 0.05; done']\n"
       "    restart: on-failure\n");
-  const fs::path output = dir_ / "output.txt";
-  const int out_fd = ::open(output.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  ASSERT_GE(out_fd, 0);
-  const pid_t pid =
-      spawn_launch({"run", file, "--run-dir", run_dir_.string(), "--timeout", "30"}, out_fd);
-  ::close(out_fd);
+  const fs::path output = this->output();
+  const pid_t pid = run_in_background(file, "30");
+  ASSERT_GT(pid, 0);
   ASSERT_TRUE(eventually([&] { return log_of("parent").find("child=") != std::string::npos; }));
   const std::string log = log_of("parent");
   const pid_t child_pid = std::stoi(log.substr(log.find("child=") + 6));
