@@ -73,6 +73,50 @@ void GraspController::reset(const Eigen::Isometry3d& T_world_object) {
   output_ = GraspOutput{};
 }
 
+GraspController::Checkpoint GraspController::checkpoint() const {
+  Checkpoint c;
+  c.segment = segment_;
+  c.last_time_s = last_time_s_;
+  c.last_contact_time_s = last_contact_time_s_;
+  c.approach_armed = approach_armed_;
+  c.lifted = lifted_;
+  c.stability = stability_.snapshot();
+  c.frame = frame_.snapshot();
+  return c;
+}
+
+void GraspController::resume(const Checkpoint& c) {
+  if (static_cast<int>(c.segment) < 0 || c.segment > core::Segment::kRelease) {
+    throw InputError("segment: " + std::to_string(static_cast<int>(c.segment)) +
+                     " is not a segment");
+  }
+  if (!std::isfinite(c.last_time_s) || !std::isfinite(c.last_contact_time_s) ||
+      !std::isfinite(c.stability.since_s)) {
+    throw InputError("last_time_s, last_contact_time_s, stability.since_s: must be finite");
+  }
+  const bool carrying =
+      c.segment == core::Segment::kTranslate || c.segment == core::Segment::kPlace;
+  if (carrying != c.frame.attached) {
+    throw InputError(std::string("frame.attached: ") + (c.frame.attached ? "true" : "false") +
+                     " in segment " + std::string(core::to_string(c.segment)) +
+                     " (the object is attached exactly in translate and place)");
+  }
+  if (c.frame.attached && c.frame.parent != parameters_.palm_link) {
+    throw InputError("frame.parent: '" + c.frame.parent + "' is not the palm link '" +
+                     parameters_.palm_link + "'");
+  }
+  ObjectFrame frame = frame_;
+  frame.restore(c.frame);  // throws before anything changed
+  frame_ = std::move(frame);
+  segment_ = c.segment;
+  last_time_s_ = c.last_time_s;
+  last_contact_time_s_ = c.last_contact_time_s;
+  approach_armed_ = c.approach_armed;
+  lifted_ = c.lifted;
+  stability_ = StabilityFilter(c.stability);
+  output_ = GraspOutput{};
+}
+
 void GraspController::validate_inputs(double time_s, const std::vector<ContactInput>& contacts,
                                       const Eigen::Isometry3d& T_world_palm,
                                       const SupportState& support) const {

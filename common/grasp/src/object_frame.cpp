@@ -144,6 +144,58 @@ ObjectState ObjectFrame::state(const SupportState& support) const {
   return s;
 }
 
+ObjectFrame::Snapshot ObjectFrame::snapshot() const {
+  Snapshot s;
+  s.parent = parent_;
+  s.T_parent_object = T_parent_object_;
+  s.T_world_object = T_world_object_;
+  s.velocity_world_mps = velocity_world_mps_;
+  s.attached = attached_;
+  s.resting = resting_;
+  s.last_follow_time_s = last_follow_time_s_;
+  s.fall_start_time_s = fall_start_time_s_;
+  s.fall_start_position_world = fall_start_position_world_;
+  s.fall_start_velocity_world_mps = fall_start_velocity_world_mps_;
+  return s;
+}
+
+void ObjectFrame::restore(const Snapshot& s) {
+  check_pose(s.T_parent_object, "T_parent_object");
+  check_pose(s.T_world_object, "T_world_object");
+  const auto finite = [](const Eigen::Vector3d& v, std::string_view name) {
+    if (!v.allFinite()) throw InputError(std::string{name} + ": non-finite entry");
+  };
+  finite(s.velocity_world_mps, "velocity_world_mps");
+  finite(s.fall_start_position_world, "fall_start_position_world");
+  finite(s.fall_start_velocity_world_mps, "fall_start_velocity_world_mps");
+  if (!std::isfinite(s.last_follow_time_s) || !std::isfinite(s.fall_start_time_s)) {
+    throw InputError("last_follow_time_s, fall_start_time_s: must be finite");
+  }
+  if (s.attached) {
+    if (s.parent.empty() || s.parent == kWorldFrame) {
+      throw InputError("parent: attached to '" + s.parent + "', which is not a palm link");
+    }
+    if (s.resting) throw InputError("resting: an attached object cannot be resting");
+  } else if (s.parent != kWorldFrame) {
+    throw InputError("parent: '" + s.parent + "' while not attached (must be world)");
+  }
+  // The world pose is derived from the relative one while attached; they
+  // must agree wherever it is not (under the world both are the same pose).
+  if (!s.attached && !s.T_parent_object.isApprox(s.T_world_object, 1e-12)) {
+    throw InputError("T_parent_object: differs from T_world_object under the world");
+  }
+  parent_ = s.parent;
+  T_parent_object_ = s.T_parent_object;
+  T_world_object_ = s.T_world_object;
+  velocity_world_mps_ = s.velocity_world_mps;
+  attached_ = s.attached;
+  resting_ = s.resting;
+  last_follow_time_s_ = s.last_follow_time_s;
+  fall_start_time_s_ = s.fall_start_time_s;
+  fall_start_position_world_ = s.fall_start_position_world;
+  fall_start_velocity_world_mps_ = s.fall_start_velocity_world_mps;
+}
+
 void ObjectFrame::rest_lifted(double lift_m) {
   T_world_object_.translation().z() += lift_m;
   T_parent_object_ = T_world_object_;

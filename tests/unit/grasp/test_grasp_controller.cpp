@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -92,36 +93,56 @@ double ramp(int k, int k0, int k1) {
   return std::clamp(static_cast<double>(k - k0) / static_cast<double>(k1 - k0), 0.0, 1.0);
 }
 
+// Cycle k (0..kSection72Cycles) of the section 7.2 task: move in, close,
+// lift, carry, lower, open, withdraw.
+constexpr int kSection72Cycles = 420;
+constexpr double kPsiEnd = 30.0 * kPi / 180.0;
+struct Section72Step {
+  Squeeze squeeze;
+  double y{0.07};
+  Eigen::Isometry3d T_carry{Eigen::Isometry3d::Identity()};
+  Eigen::Isometry3d palm() const { return palm_beside(T_carry, y); }
+};
+Section72Step section72_step(int k) {
+  const double psi_end = kPsiEnd;
+  Section72Step step;
+  Squeeze& squeeze = step.squeeze;
+  double& y = step.y;
+  Eigen::Isometry3d& T_carry = step.T_carry;
+  if (k < 100) {  // move in from 0.4 m
+    y = 0.40 - 0.33 * ramp(k, 0, 99);
+  } else if (k < 170) {  // three fingers close, forces grow to 10 N, then hold
+    squeeze = {0.1 + 9.9 * ramp(k, 100, 149), 0.05 + 4.95 * ramp(k, 100, 149)};
+  } else if (k < 220) {  // lift 10 cm
+    squeeze = {10.0, 5.0};
+    T_carry = carry(0.0, 0.10 * ramp(k, 170, 219), 0.0);
+  } else if (k < 270) {  // carry 20 cm along x, turning 30 deg
+    squeeze = {10.0, 5.0};
+    T_carry = carry(0.2 * ramp(k, 220, 269), 0.10, psi_end * ramp(k, 220, 269));
+  } else if (k < 320) {  // lower to 1 mm above the table
+    squeeze = {10.0, 5.0};
+    T_carry = carry(0.2, 0.10 - 0.099 * ramp(k, 270, 319), psi_end);
+  } else if (k < 360) {  // open: forces fall to 0.02 N
+    const double f = 10.0 - 9.98 * ramp(k, 320, 349);
+    squeeze = {f, f / 2.0};
+    T_carry = carry(0.2, 0.001, psi_end);
+  } else {  // fingers gone, the palm withdraws
+    T_carry = carry(0.2, 0.001, psi_end);
+    y = 0.07 + 0.3 * ramp(k, 360, 420);
+  }
+  return step;
+}
+
 TEST(GraspController, Section72SequenceVisitsEverySegmentOnce) {
   Rig run;
-  const double psi_end = 30.0 * kPi / 180.0;
+  const double psi_end = kPsiEnd;
   Eigen::Isometry3d T_palm_object_at_attach = Eigen::Isometry3d::Identity();
   bool seen_attached = false;
-  for (int k = 0; k <= 420; ++k) {
-    Squeeze squeeze;
-    double y = 0.07;
-    Eigen::Isometry3d T_carry = Eigen::Isometry3d::Identity();
-    if (k < 100) {  // move in from 0.4 m
-      y = 0.40 - 0.33 * ramp(k, 0, 99);
-    } else if (k < 170) {  // three fingers close, forces grow to 10 N, then hold
-      squeeze = {0.1 + 9.9 * ramp(k, 100, 149), 0.05 + 4.95 * ramp(k, 100, 149)};
-    } else if (k < 220) {  // lift 10 cm
-      squeeze = {10.0, 5.0};
-      T_carry = carry(0.0, 0.10 * ramp(k, 170, 219), 0.0);
-    } else if (k < 270) {  // carry 20 cm along x, turning 30 deg
-      squeeze = {10.0, 5.0};
-      T_carry = carry(0.2 * ramp(k, 220, 269), 0.10, psi_end * ramp(k, 220, 269));
-    } else if (k < 320) {  // lower to 1 mm above the table
-      squeeze = {10.0, 5.0};
-      T_carry = carry(0.2, 0.10 - 0.099 * ramp(k, 270, 319), psi_end);
-    } else if (k < 360) {  // open: forces fall to 0.02 N
-      const double f = 10.0 - 9.98 * ramp(k, 320, 349);
-      squeeze = {f, f / 2.0};
-      T_carry = carry(0.2, 0.001, psi_end);
-    } else {  // fingers gone, the palm withdraws
-      T_carry = carry(0.2, 0.001, psi_end);
-      y = 0.07 + 0.3 * ramp(k, 360, 420);
-    }
+  for (int k = 0; k <= kSection72Cycles; ++k) {
+    const Section72Step step = section72_step(k);
+    const double y = step.y;
+    const Eigen::Isometry3d T_carry = step.T_carry;
+    const Squeeze squeeze = step.squeeze;
     const GraspOutput& out = run.cycle(squeeze, palm_beside(T_carry, y));
     if (out.attached && !seen_attached) {
       seen_attached = true;
@@ -350,6 +371,105 @@ TEST(GraspController, ResetStartsOverAtTheGivenPose) {
   const GraspOutput& out = rig.dut.update(0.0, {}, test::translation(0.3, 1.0, 0.1), kTable);
   EXPECT_EQ(out.segment, Segment::kMove);
   EXPECT_TRUE(out.object.resting);
+}
+
+// A controller resumed from another's checkpoint after any cycle of the
+// section 7.2 task continues exactly as the original: the same events, the
+// same object poses, bit for bit (what a restarted grasp service relies on).
+TEST(GraspController, ResumedFromACheckpointContinuesExactlyAsTheOriginal) {
+  Rig reference;
+  std::vector<GraspOutput> outputs;
+  std::vector<int> event_cycles;
+  for (int k = 0; k <= kSection72Cycles; ++k) {
+    const Section72Step step = section72_step(k);
+    outputs.push_back(reference.cycle(step.squeeze, step.palm()));
+    if (!outputs.back().events.empty()) event_cycles.push_back(k);
+  }
+  ASSERT_EQ(reference.events.size(), 8u);
+  // Split after every event's cycle, the one before and after it, and along the way.
+  std::vector<int> splits;
+  for (const int k : event_cycles) splits.insert(splits.end(), {k - 1, k, k + 1});
+  for (int k = 0; k < kSection72Cycles; k += 23) splits.push_back(k);
+
+  for (const int split : splits) {
+    if (split < 0 || split >= kSection72Cycles) continue;
+    Rig first;
+    for (int k = 0; k <= split; ++k) {
+      const Section72Step step = section72_step(k);
+      first.cycle(step.squeeze, step.palm());
+    }
+    // The successor starts from the scene's pose elsewhere: everything comes from the checkpoint.
+    Rig resumed;
+    resumed.dut.resume(first.dut.checkpoint());
+    resumed.time_s = first.time_s;
+    resumed.events = first.events;
+    for (int k = split + 1; k <= kSection72Cycles; ++k) {
+      const Section72Step step = section72_step(k);
+      const GraspOutput& out = resumed.cycle(step.squeeze, step.palm());
+      const std::string where =
+          "resumed after cycle " + std::to_string(split) + ", cycle " + std::to_string(k);
+      ASSERT_EQ(out.segment, outputs[k].segment) << where;
+      ASSERT_EQ(out.attached, outputs[k].attached) << where;
+      ASSERT_EQ(out.object.parent, outputs[k].object.parent) << where;
+      ASSERT_TRUE(out.object.T_world_object.matrix() == outputs[k].object.T_world_object.matrix())
+          << where;
+      ASSERT_TRUE(out.object.T_parent_object.matrix() == outputs[k].object.T_parent_object.matrix())
+          << where;
+      ASSERT_EQ(out.stable, outputs[k].stable) << where;
+      ASSERT_EQ(out.events.size(), outputs[k].events.size()) << where;
+    }
+    ASSERT_EQ(resumed.events.size(), reference.events.size()) << "split " << split;
+    for (std::size_t i = 0; i < reference.events.size(); ++i) {
+      EXPECT_EQ(resumed.events[i].kind, reference.events[i].kind) << "split " << split;
+      EXPECT_EQ(resumed.events[i].to, reference.events[i].to) << "split " << split;
+      EXPECT_EQ(resumed.events[i].reason, reference.events[i].reason) << "split " << split;
+    }
+  }
+}
+
+TEST(GraspController, RefusesAnInconsistentCheckpointWithoutChangingState) {
+  Rig carrying;
+  for (int k = 0; k < 30; ++k) carrying.cycle({5.0, 2.5}, palm_beside(kIdentity, 0.07));
+  ASSERT_TRUE(carrying.dut.object_frame().attached());
+  const GraspController::Checkpoint good = carrying.dut.checkpoint();
+
+  Rig dut;
+  for (int k = 0; k < 3; ++k) dut.cycle({}, palm_beside(kIdentity, 0.3));
+  const Segment before = dut.dut.segment();
+  const auto refused = [&](GraspController::Checkpoint c, const std::string& expected) {
+    try {
+      dut.dut.resume(c);
+      ADD_FAILURE() << "accepted a checkpoint that should mention " << expected;
+    } catch (const InputError& error) {
+      EXPECT_NE(std::string{error.what()}.find(expected), std::string::npos) << error.what();
+    }
+    EXPECT_EQ(dut.dut.segment(), before);
+    EXPECT_FALSE(dut.dut.object_frame().attached());
+  };
+  GraspController::Checkpoint c = good;
+  c.segment = Segment::kMove;  // attached outside the carrying segments
+  refused(c, "frame.attached: true in segment move");
+  c = good;
+  c.frame.parent = "thumb_tip";
+  refused(c, "frame.parent: 'thumb_tip' is not the palm link 'palm'");
+  c = good;
+  c.frame.T_parent_object.translation().x() = std::nan("");
+  refused(c, "T_parent_object: non-finite entry");
+  c = good;
+  c.last_time_s = std::numeric_limits<double>::infinity();
+  refused(c, "must be finite");
+  c = good;
+  c.segment = static_cast<Segment>(42);
+  refused(c, "is not a segment");
+  c = good;
+  c.frame.attached = false;
+  c.segment = Segment::kMove;
+  refused(c, "parent: 'palm' while not attached");
+
+  dut.dut.resume(good);
+  EXPECT_EQ(dut.dut.segment(), good.segment);
+  EXPECT_TRUE(dut.dut.object_frame().attached());
+  EXPECT_EQ(dut.dut.object_frame().parent(), "palm");
 }
 
 TEST(StabilityFilter, EntersAboveAndLeavesBelowTheBand) {

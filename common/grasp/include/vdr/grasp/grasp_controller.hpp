@@ -49,6 +49,20 @@ struct GraspOutput {
 
 class GraspController {
  public:
+  // The controller's whole state apart from its parameters and model: taken
+  // after a cycle and given to resume(), the next update() does exactly what
+  // it would have done in the controller it was taken from (docs/grasp.md,
+  // "Surviving a restart").
+  struct Checkpoint {
+    core::Segment segment{core::Segment::kIdle};
+    double last_time_s{0.0};
+    double last_contact_time_s{0.0};
+    bool approach_armed{true};
+    bool lifted{false};
+    StabilityFilter::Snapshot stability;
+    ObjectFrame::Snapshot frame;
+  };
+
   // The object starts resting under the world at T_world_object. Throws
   // ParameterError (source "parameters") or InputError for invalid arguments.
   GraspController(const Parameters& parameters, ObjectModel model,
@@ -68,6 +82,14 @@ class GraspController {
   // (a scene reset): segment idle, nothing attached, no history. Throws
   // InputError for an invalid pose, leaving the state unchanged.
   void reset(const Eigen::Isometry3d& T_world_object);
+
+  Checkpoint checkpoint() const;
+  // Takes over `checkpoint` (from a controller with the same parameters and
+  // model). Throws InputError naming the field when it is inconsistent: an
+  // attached object outside the carrying segments (translate, place) or the
+  // reverse, a parent other than parameters().palm_link, non-finite times;
+  // the state is then unchanged.
+  void resume(const Checkpoint& checkpoint);
 
   core::Segment segment() const { return segment_; }
   const ObjectFrame& object_frame() const { return frame_; }

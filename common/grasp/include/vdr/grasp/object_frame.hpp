@@ -48,6 +48,21 @@ struct ObjectState {
 
 class ObjectFrame {
  public:
+  // Everything the frame holds beyond its model and gravity: what a restarted
+  // or standby controller resumes from (GraspController::Checkpoint).
+  struct Snapshot {
+    std::string parent{kWorldFrame};
+    Eigen::Isometry3d T_parent_object{Eigen::Isometry3d::Identity()};
+    Eigen::Isometry3d T_world_object{Eigen::Isometry3d::Identity()};
+    Eigen::Vector3d velocity_world_mps{Eigen::Vector3d::Zero()};
+    bool attached{false};
+    bool resting{true};
+    double last_follow_time_s{0.0};
+    double fall_start_time_s{0.0};
+    Eigen::Vector3d fall_start_position_world{Eigen::Vector3d::Zero()};
+    Eigen::Vector3d fall_start_velocity_world_mps{Eigen::Vector3d::Zero()};
+  };
+
   // The object starts under the world, resting at T_world_object (the first
   // step() with a support makes it fall if it is above, or lifts it onto the
   // top if it is below). gravity_mps2 > 0 acts along world -z. Throws
@@ -78,6 +93,13 @@ class ObjectFrame {
   // lifted onto it (support higher). Without a change of time or support
   // nothing changes. Throws std::logic_error when attached.
   std::optional<Landing> step(double time_s, const SupportState& support);
+
+  Snapshot snapshot() const;
+  // Takes over `snapshot` whole, or throws InputError naming the field that
+  // is inconsistent (non-finite, a rotation that is not one, a parent that
+  // does not match `attached`, a world pose that is not parent * relative)
+  // and leaves the frame unchanged.
+  void restore(const Snapshot& snapshot);
 
   // Height of the lowest point above support.top_z_m, m.
   double bottom_gap_m(const SupportState& support) const;

@@ -9,13 +9,30 @@
 
 #include <cstddef>
 #include <string>
+#include <utility>
 
 namespace vdr::grasp {
 
 class StabilityFilter {
  public:
+  // Everything the filter holds: what a restarted or standby controller
+  // resumes from (GraspController::Checkpoint).
+  struct Snapshot {
+    bool initialised{false};
+    bool stable{false};
+    double since_s{0.0};
+    std::string reason;
+  };
+
   // Starts not stable.
   StabilityFilter() = default;
+  // Resumes from `snapshot` (checked by GraspController::resume).
+  explicit StabilityFilter(Snapshot snapshot)
+      : initialised_(snapshot.initialised),
+        stable_(snapshot.stable),
+        since_s_(snapshot.since_s),
+        reason_(std::move(snapshot.reason)) {}
+  Snapshot snapshot() const { return {initialised_, stable_, since_s_, reason_}; }
 
   // Applies one cycle's gates; returns true when the verdict changed.
   bool update(double time_s, const ConditionReport& report);
