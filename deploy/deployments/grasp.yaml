@@ -13,31 +13,40 @@
 # and a stage that matches late still gets every sample. Consumers start first; the glove starts
 # publishing only once kinematics and one more reader (the monitor, or the integration test's
 # reader, which waits until every stage's writer is up) have matched HandCommand.
+#
+# A stage that dies is started again within a second (restart: on-failure); the grasp service
+# then resumes the object's parent frame, pose, segment and event count from its checkpoint in
+# the run directory (docs/grasp.md, "Surviving a restart"; docs/reliability.md).
 name: grasp
 domain: 0
 services:
   - name: grasp
     program: vdr-grasp
     args: ["--scene", "${VDR_DEPLOY}/scenes/cylinder_on_table.yaml", "--models-dir", "${VDR_MODELS}",
-           "--config", "${VDR_DEPLOY}/config/grasp.yaml", "--qos", "lockstep"]
+           "--config", "${VDR_DEPLOY}/config/grasp.yaml", "--qos", "lockstep",
+           "--state-file", "${VDR_RUN_DIR}/grasp-state.json"]
     segment: space
+    restart: on-failure
 
   - name: force
     program: vdr-force
     args: ["--object", "${VDR_MODELS}/cylinder.urdf", "--config", "${VDR_DEPLOY}/config/force.yaml",
            "--qos", "lockstep"]
     segment: space
+    restart: on-failure
 
   - name: collision
     program: vdr-collision
     args: ["--scene", "${VDR_DEPLOY}/scenes/cylinder_on_table.yaml", "--models-dir", "${VDR_MODELS}",
            "--qos", "lockstep"]
     segment: space
+    restart: on-failure
 
   - name: kinematics
     program: vdr-kinematics
     args: ["--model", "${VDR_MODELS}/vdr_hand.urdf", "--qos", "lockstep", "--report-period", "0"]
     segment: space
+    restart: on-failure
 
   - name: glove
     program: vdr-glove

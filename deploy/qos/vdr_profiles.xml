@@ -67,7 +67,13 @@
     </data_reader>
 
     <!-- state: the object's parent frame and pose. Reliable, a late joiner gets the current
-         value, one owner (the grasp service, strength 10). -->
+         value, one owner (the grasp service, strength 10). Liveliness by topic with a 250 ms
+         lease: a writer that dies is dead to its readers within the lease, and ownership moves
+         to a restarted or standby grasp service (the participant's 10 s lease would hold it
+         that long); the service skeleton asserts it four times a lease when nothing is
+         written. The readers request the same: Fast DDS 2.9 watches a writer's liveliness at a
+         reader (and moves ownership on when it is lost) only when the reader requests a finite
+         lease. Over a link the lease grows with the jitter (docs/qos.md). -->
     <data_writer profile_name="state.writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
@@ -78,6 +84,10 @@
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <ownershipStrength><value>10</value></ownershipStrength>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><nanosec>250000000</nanosec></lease_duration>
+        </liveliness>
       </qos>
       <times>
         <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
@@ -93,6 +103,10 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><nanosec>250000000</nanosec></lease_duration>
+        </liveliness>
       </qos>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
@@ -111,6 +125,10 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><nanosec>250000000</nanosec></lease_duration>
+        </liveliness>
       </qos>
       <times>
         <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
@@ -130,6 +148,10 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><nanosec>250000000</nanosec></lease_duration>
+        </liveliness>
       </qos>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
@@ -246,6 +268,10 @@
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <ownershipStrength><value>10</value></ownershipStrength>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><nanosec>500000000</nanosec></lease_duration>
+        </liveliness>
       </qos>
       <times>
         <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
@@ -266,6 +292,10 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><nanosec>500000000</nanosec></lease_duration>
+        </liveliness>
       </qos>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
@@ -316,6 +346,10 @@
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <ownershipStrength><value>10</value></ownershipStrength>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+        </liveliness>
       </qos>
       <times>
         <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
@@ -336,6 +370,10 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+        </liveliness>
       </qos>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
@@ -386,6 +424,10 @@
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <ownershipStrength><value>10</value></ownershipStrength>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><nanosec>500000000</nanosec></lease_duration>
+        </liveliness>
       </qos>
       <times>
         <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
@@ -406,6 +448,10 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><nanosec>500000000</nanosec></lease_duration>
+        </liveliness>
       </qos>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
@@ -456,6 +502,10 @@
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <ownershipStrength><value>10</value></ownershipStrength>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>2</sec><nanosec>0</nanosec></lease_duration>
+        </liveliness>
       </qos>
       <times>
         <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
@@ -476,6 +526,10 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>2</sec><nanosec>0</nanosec></lease_duration>
+        </liveliness>
       </qos>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>

@@ -3,7 +3,9 @@
 // object's parent frame and pose. GraspStatus every cycle, GraspEvent on each
 // transition, ObjectState (exclusive owner) every cycle.
 
+#include "checkpoint.hpp"
 #include "conversions.hpp"
+#include "publication.hpp"
 #include "world.hpp"
 
 #include <vdr/cli/checks.hpp>
@@ -16,10 +18,15 @@
 #include <vdr_idl/hand.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <optional>
 #include <sstream>
 
 namespace vdr::grasp_service {
+namespace {
+// Below the primary's 10 (deploy/qos/vdr_profiles.xml, state.writer).
+constexpr std::uint32_t kStandbyOwnershipStrength = 5;
+}  // namespace
 
 // The whole service; main.cpp calls it, and vdr-compose runs it in a thread
 // beside others (docs/performance.md, "Composition").
@@ -49,6 +56,28 @@ int run(int argc, char** argv) {
   svc.cli()
       .add_option("--mu", mu, "Friction coefficient for every contact, overrides the force stage's")
       ->check(cli::finite_range(0.0, 10.0));
+  std::string state_file;
+  double checkpoint_period_s = 0.1;
+  bool standby = false;
+  double primary_wait_s = 5.0;
+  svc.cli().add_flag("--standby", standby,
+                     "Hot standby of another vdr-grasp: compute the same state, write ObjectState "
+                     "with a lower ownership strength, and publish GraspEvent and GraspStatus only "
+                     "once the primary is gone (docs/grasp.md, \"Hot standby\")");
+  svc.cli()
+      .add_option("--primary-wait", primary_wait_s,
+                  "A standby takes over by itself when no primary appeared within this, s")
+      ->check(cli::finite_range(0.0, cli::kMaxSeconds))
+      ->capture_default_str();
+  svc.cli().add_option("--state-file", state_file,
+                       "Checkpoint of the grasp state: resumed from when it exists, kept up to "
+                       "date (docs/grasp.md, \"Surviving a restart\")");
+  svc.cli()
+      .add_option("--checkpoint-period", checkpoint_period_s,
+                  "Longest time between checkpoints while nothing changes, s of sample time "
+                  "(every change of segment, parent or stability is written at once)")
+      ->check(cli::finite_range(0.001, 3600.0))
+      ->capture_default_str();
   if (const int code = svc.parse(argc, argv); code >= 0) return code;
 
   return svc.run([&] {
@@ -74,36 +103,120 @@ int run(int argc, char** argv) {
                                : std::chrono::milliseconds(0);
     PalmHistory palms;
 
+    // What a restarted service resumes from (checkpoint.hpp). `saved` is
+    // what was last written; `pending` what the next write will hold.
+    ServiceCheckpoint saved;
+    const char* run_id = std::getenv("VDR_RUN_ID");
+    saved.run_id = run_id ? run_id : "";
+    saved.object = target.name;
+    saved.palm_link = parameters.palm_link;
+    std::optional<ServiceCheckpoint> resumed;
+    if (!state_file.empty()) resumed = read_checkpoint(state_file);
+    if (resumed && resumed->run_id != saved.run_id) {
+      svc.log("starting afresh: " + state_file + " is the checkpoint of run '" + resumed->run_id +
+              "', this is run '" + saved.run_id + "'");
+      resumed.reset();
+    }
+    if (resumed) {
+      if (resumed->object != target.name || resumed->palm_link != parameters.palm_link) {
+        throw CheckpointError(state_file + ": a checkpoint of object '" + resumed->object +
+                              "' on palm '" + resumed->palm_link + "'; this service grasps '" +
+                              target.name + "' with palm '" + parameters.palm_link +
+                              "' (a file of another run?)");
+      }
+      try {
+        dut.resume(resumed->controller);
+      } catch (const grasp::InputError& e) {
+        throw CheckpointError(state_file + ": controller: " + e.what());
+      }
+      saved = *resumed;
+    }
+    std::uint64_t checkpoints = 0, checkpoint_failures = 0;
+    const auto checkpoint = [&](const msg::Header& header) {
+      ServiceCheckpoint next = saved;
+      next.last_sequence = header.sequence_number();
+      next.last_stamp_ns = header.source_stamp_ns();
+      next.controller = dut.checkpoint();
+      next.written_unix_ns = service::now_ns();
+      try {
+        write_checkpoint(state_file, next);
+        ++checkpoints;
+      } catch (const CheckpointError& e) {
+        // The live state is unaffected; only a restart would resume from an older one.
+        if (checkpoint_failures++ == 0) svc.log(std::string("warning: ") + e.what());
+      }
+      saved = std::move(next);
+    };
+    // A checkpoint is due when anything but the clocks changed since the last one.
+    const auto changed_since_saved = [&] {
+      const auto& k = saved.controller;
+      const auto& frame = dut.object_frame();
+      return k.segment != dut.segment() || k.frame.attached != frame.attached() ||
+             k.frame.resting != frame.resting() || k.frame.parent != frame.parent() ||
+             k.stability.stable != dut.stability().stable() ||
+             k.stability.since_s != dut.stability().since_s() ||
+             k.approach_armed != dut.approach_armed() || k.lifted != dut.lifted();
+    };
+
     msg::ObjectState object_msg;
     msg::GraspStatus status_msg;
     msg::GraspEvent event_msg;
     std::vector<grasp::ContactInput> contacts;
-    std::uint64_t processed = 0, rejected = 0, events = 0;
+    std::uint64_t processed = 0, rejected = 0, repeated = 0, palm_passed = 0, palm_latest = 0;
     // The controller's clock: s since the first sample's source stamp. (Epoch
     // nanoseconds as a double would keep only ~0.24 us at today's epoch, and
-    // the landing event reports times on this clock.)
+    // the landing event reports times on this clock.) A resumed service keeps
+    // the dead one's origin, so the controller's times continue.
     std::optional<std::uint64_t> first_stamp_ns;
+    std::optional<std::uint64_t> last_stamp_ns;
+    if (resumed) {
+      first_stamp_ns = resumed->first_stamp_ns;
+      last_stamp_ns = resumed->last_stamp_ns;
+    }
 
     service::Listener<msg::HandState> hand_states(
         svc, topics::kHandState, [&](const msg::HandState& s, const dds::SampleInfo&) {
           for (const auto& l : s.links()) {
             if (l.link() == parameters.palm_link) {
-              palms.add(s.header().sequence_number(), service::from_msg(l.T_world_link()));
+              palms.add(s.header().sequence_number(), s.header().source_stamp_ns(),
+                        service::from_msg(l.T_world_link()));
             }
           }
         });
-    service::Output<msg::GraspStatus> status_writer(svc, topics::kGraspStatus);
-    service::Output<msg::GraspEvent> event_writer(svc, topics::kGraspEvent);
-    service::Output<msg::ObjectState> object_writer(svc, topics::kObjectState);
+    // A standby's ObjectState loses to the primary's while the primary lives.
+    dds::WriterOptions object_options;
+    if (standby) object_options.ownership_strength = kStandbyOwnershipStrength;
+    service::Output<msg::ObjectState> object_writer(svc, topics::kObjectState, object_options);
+    Publication publication(svc, standby,
+                            std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                std::chrono::duration<double>(primary_wait_s)));
+    if (standby) svc.every(std::chrono::milliseconds(20), [&] { publication.check(); });
     service::Input<msg::ContactForces> forces(
         svc, topics::kContactForces, [&](const msg::ContactForces& f) {
-          const auto T_world_palm = palms.palm_for(f.header().sequence_number(), palm_wait);
-          if (!T_world_palm) return;  // no HandState yet: nothing to attach to
+          const std::uint64_t stamp_ns = f.header().source_stamp_ns();
+          // A sample this state already includes: replayed from a stage's
+          // history to a restarted service, or by a restarted stage.
+          if (last_stamp_ns && stamp_ns <= *last_stamp_ns) {
+            ++repeated;
+            return;
+          }
+          const auto palm = palms.palm_for(f.header().sequence_number(), stamp_ns, palm_wait);
+          using Kind = PalmHistory::Lookup::Kind;
+          if (palm.kind == Kind::kNone) return;  // no HandState yet: nothing to attach to
+          if (palm.kind == Kind::kPassed) {
+            // Its palm is long gone: judging it with a newer palm would move the object wrongly.
+            if (palm_passed++ % 100 == 0) {
+              svc.log("ContactForces " + std::to_string(f.header().sequence_number()) +
+                      " skipped: its HandState was overwritten by newer ones (" +
+                      std::to_string(palm_passed) + " so far)");
+            }
+            return;
+          }
+          if (palm.kind == Kind::kLatest) ++palm_latest;
           to_contact_inputs(f, contacts);
           if (mu) {
             for (auto& c : contacts) c.mu = *mu;
           }
-          const std::uint64_t stamp_ns = f.header().source_stamp_ns();
           if (!first_stamp_ns) first_stamp_ns = stamp_ns;
           // Signed: a sample stamped before the first one is the controller's to refuse.
           const double time_s =
@@ -111,40 +224,78 @@ int run(int argc, char** argv) {
           const auto support = supports.below(dut.object_frame().T_world_object().translation());
           const grasp::GraspOutput* out = nullptr;
           try {
-            out = &dut.update(time_s, contacts, *T_world_palm, support);
+            out = &dut.update(time_s, contacts, palm.T_world_palm, support);
           } catch (const grasp::InputError& e) {
             ++rejected;
             svc.log("ContactForces " + std::to_string(f.header().sequence_number()) +
                     " rejected: " + e.what());
             return;
           }
+          last_stamp_ns = stamp_ns;
           msg::Header header = f.header();
           header.stages().grasp_ns(service::now_ns());
+          // The checkpoint that counts the cycle's events is on disk before
+          // they are published: a restart never publishes one twice.
+          const std::uint64_t first_event = saved.events + 1;
+          saved.events += out->events.size();
+          if (!state_file.empty() &&
+              (!out->events.empty() || changed_since_saved() ||
+               time_s - saved.controller.last_time_s >= checkpoint_period_s)) {
+            saved.first_stamp_ns = *first_stamp_ns;
+            checkpoint(header);
+          }
+          if (standby) publication.check();
+          std::uint64_t number = first_event;
           for (const auto& e : out->events) {
             to_grasp_event(e, svc.source_id(), target.name, header, event_msg);
-            event_writer.write(event_msg);
-            ++events;
-            svc.log(std::string(core::to_string(e.from)) + " -> " +
+            event_msg.event_number(number++);
+            publication.event(event_msg);
+            svc.log(std::string(publication.active() ? "" : "(standby) ") +
+                    std::string(core::to_string(e.from)) + " -> " +
                     std::string(core::to_string(e.to)) + ": " + e.reason);
           }
           to_object_state(out->object, svc.source_id(), target.name, header, object_msg);
           object_writer.write(object_msg);
           to_grasp_status(*out, svc.source_id(), target.name, header, status_msg);
-          status_writer.write(status_msg);
+          publication.status(status_msg);
           ++processed;
         });
 
-    const msg::Header initial;
+    // The current state at once, for a collision service that is waiting for
+    // it (after a restart, the resumed one: nothing moved).
+    msg::Header initial;
+    if (resumed) {
+      initial.sequence_number(resumed->last_sequence);
+      initial.source_stamp_ns(resumed->last_stamp_ns);
+    }
     const auto initial_state =
-        dut.object_frame().state(supports.below(target.T_world_body.translation()));
+        dut.object_frame().state(supports.below(dut.object_frame().T_world_object().translation()));
     to_object_state(initial_state, svc.source_id(), target.name, initial, object_msg);
     object_writer.write(object_msg);
-    svc.log("object '" + target.name + "' at world, domain " +
-            std::to_string(svc.participant().domain_id()));
+    if (resumed) {
+      const double age_s = static_cast<double>(static_cast<std::int64_t>(
+                               service::now_ns() - resumed->written_unix_ns)) *
+                           1e-9;
+      std::ostringstream line;
+      line << "resumed from " << state_file << " (written " << age_s << " s ago): segment "
+           << core::to_string(dut.segment()) << ", object '" << target.name << "' "
+           << (dut.object_frame().attached() ? "attached to " : "under ")
+           << dut.object_frame().parent() << ", " << resumed->events << " events so far, domain "
+           << svc.participant().domain_id();
+      svc.log(line.str());
+    } else {
+      svc.log("object '" + target.name + "' at world, domain " +
+              std::to_string(svc.participant().domain_id()));
+    }
     svc.summary([&] {
       std::ostringstream line;
-      line << "processed=" << processed << " rejected=" << rejected << " events=" << events
-           << " segment=" << core::to_string(dut.segment());
+      line << "processed=" << processed << " rejected=" << rejected << " events=" << saved.events
+           << " segment=" << core::to_string(dut.segment()) << " repeated=" << repeated
+           << " palm_passed=" << palm_passed << " palm_latest=" << palm_latest;
+      if (!state_file.empty()) {
+        line << " checkpoints=" << checkpoints << " checkpoint_failures=" << checkpoint_failures;
+      }
+      if (standby) line << " role=" << (publication.active() ? "primary" : "standby");
       return line.str();
     });
     svc.spin();

@@ -52,25 +52,29 @@ grasp::SupportState Supports::below(const Eigen::Vector3d& p_world) const {
   return {top};
 }
 
-void PalmHistory::add(std::uint64_t sequence, const Eigen::Isometry3d& T_world_palm) {
+void PalmHistory::add(std::uint64_t sequence, std::uint64_t stamp_ns,
+                      const Eigen::Isometry3d& T_world_palm) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     latest_ = T_world_palm;
-    ring_[sequence % kSize] = {sequence, T_world_palm};
+    ring_[sequence % kSize] = {sequence, stamp_ns, T_world_palm};
     have_palm_ = true;
   }
   arrived_.notify_all();
 }
 
-std::optional<Eigen::Isometry3d> PalmHistory::palm_for(std::uint64_t sequence,
-                                                       std::chrono::milliseconds wait) {
+PalmHistory::Lookup PalmHistory::palm_for(std::uint64_t sequence, std::uint64_t stamp_ns,
+                                          std::chrono::milliseconds wait) {
   std::unique_lock<std::mutex> lock(mutex_);
-  if (wait.count() > 0) {
-    arrived_.wait_for(lock, wait, [&] { return ring_[sequence % kSize].first >= sequence; });
-  }
-  if (!have_palm_) return std::nullopt;
-  const auto& slot = ring_[sequence % kSize];
-  return slot.first == sequence ? slot.second : latest_;
+  const Slot& slot = ring_[sequence % kSize];
+  // A slot stamped at or after the sample holds it, or a sample after it.
+  if (wait.count() > 0) arrived_.wait_for(lock, wait, [&] { return slot.stamp_ns >= stamp_ns; });
+  using Kind = Lookup::Kind;
+  if (!have_palm_) return {Kind::kNone, {}};
+  if (slot.sequence == sequence && slot.stamp_ns == stamp_ns)
+    return {Kind::kExact, slot.T_world_palm};
+  if (slot.stamp_ns > stamp_ns) return {Kind::kPassed, {}};
+  return {Kind::kLatest, latest_};
 }
 
 }  // namespace vdr::grasp_service

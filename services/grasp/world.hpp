@@ -41,23 +41,40 @@ class Supports {
   double floor_z_m_;
 };
 
-// Palm poses by sequence number, written by the HandState listener and read
-// by the ContactForces handler: the ContactForces of sample n is judged with
-// the palm of sample n (a ring, so a late stage never reads a newer palm).
+// Palm poses by glove sample, written by the HandState listener and read by
+// the ContactForces handler: the ContactForces of sample n is judged with the
+// palm of sample n (a ring, so a late stage never reads a newer palm). A
+// sample is its sequence number and source stamp together: after a glove
+// restart the numbers start again from 1, the stamps do not.
 class PalmHistory {
  public:
   static constexpr std::size_t kSize = 256;
-  void add(std::uint64_t sequence, const Eigen::Isometry3d& T_world_palm);
-  // The palm of sample `sequence`; if it is not in the ring, the latest palm;
-  // nullopt before any palm arrived. With `wait` > 0, first waits that long
-  // for sample `sequence` (lockstep: it is sure to come; a slot already
-  // holding a later sample means it came and went).
-  std::optional<Eigen::Isometry3d> palm_for(std::uint64_t sequence, std::chrono::milliseconds wait);
+
+  struct Lookup {
+    enum class Kind {
+      kNone,    // no palm has arrived yet
+      kExact,   // the sample's own palm
+      kLatest,  // the sample's palm is not in (lost, or not yet): the latest one
+      kPassed,  // the sample's palm came and was overwritten by one kSize or more samples later
+    };
+    Kind kind{Kind::kNone};
+    Eigen::Isometry3d T_world_palm{Eigen::Isometry3d::Identity()};
+  };
+
+  void add(std::uint64_t sequence, std::uint64_t stamp_ns, const Eigen::Isometry3d& T_world_palm);
+  // The palm of sample (`sequence`, `stamp_ns`). With `wait` > 0, first waits
+  // that long for it (lockstep: it is sure to come).
+  Lookup palm_for(std::uint64_t sequence, std::uint64_t stamp_ns, std::chrono::milliseconds wait);
 
  private:
+  struct Slot {
+    std::uint64_t sequence{0};
+    std::uint64_t stamp_ns{0};
+    Eigen::Isometry3d T_world_palm{Eigen::Isometry3d::Identity()};
+  };
   std::mutex mutex_;  // guards every member below
   std::condition_variable arrived_;
-  std::array<std::pair<std::uint64_t, Eigen::Isometry3d>, kSize> ring_{};
+  std::array<Slot, kSize> ring_{};
   Eigen::Isometry3d latest_{Eigen::Isometry3d::Identity()};
   bool have_palm_{false};
 };

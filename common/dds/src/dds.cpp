@@ -312,10 +312,11 @@ struct WriterBase::Impl {
   std::atomic<std::uint64_t> written{0};
   std::atomic<std::uint64_t> failures{0};
   std::string profile;
+  std::optional<std::chrono::nanoseconds> manual_lease;
 };
 
 WriterBase::WriterBase(Participant& participant, const TypeHandle& type, const std::string& topic,
-                       QosClass qos_class)
+                       QosClass qos_class, const WriterOptions& options)
     : impl_(std::make_unique<Impl>()) {
   auto& p = participant.impl();
   impl_->owner = &p;
@@ -325,6 +326,12 @@ WriterBase::WriterBase(Participant& participant, const TypeHandle& type, const s
       p.qos_for<fdds::DataWriterQos>(p.publisher, &fdds::Publisher::get_datawriter_qos_from_profile,
                                      topic, qos_class, "writer", impl_->profile);
   if (p.link_active) qos.data_sharing().off();
+  if (options.ownership_strength) qos.ownership_strength().value = *options.ownership_strength;
+  if (qos.liveliness().kind == fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS) {
+    const auto& lease = qos.liveliness().lease_duration;
+    impl_->manual_lease =
+        std::chrono::seconds(lease.seconds) + std::chrono::nanoseconds(lease.nanosec);
+  }
   impl_->writer = p.publisher->create_datawriter(t, qos, nullptr, fdds::StatusMask::none());
   if (impl_->writer == nullptr) {
     throw DdsError("cannot create a writer on topic '" + topic + "' with QoS class " +
@@ -345,6 +352,14 @@ bool WriterBase::write_erased(const void* sample) {
   }
   impl_->failures.fetch_add(1, std::memory_order_relaxed);
   return false;
+}
+
+bool WriterBase::assert_liveliness() {
+  return impl_->writer->assert_liveliness() == ReturnCode_t::RETCODE_OK;
+}
+
+std::optional<std::chrono::nanoseconds> WriterBase::manual_liveliness_lease() const {
+  return impl_->manual_lease;
 }
 
 WriterStats WriterBase::stats() const {
@@ -469,6 +484,9 @@ ReaderStats ReaderBase::stats() const {
   s.matched_writers = status_of<fdds::SubscriptionMatchedStatus>(
                           r, &fdds::DataReader::get_subscription_matched_status)
                           .current_count;
+  s.alive_writers =
+      status_of<fdds::LivelinessChangedStatus>(r, &fdds::DataReader::get_liveliness_changed_status)
+          .alive_count;
   s.lost = static_cast<std::uint64_t>(
       status_of<fdds::SampleLostStatus>(r, &fdds::DataReader::get_sample_lost_status).total_count);
   s.requested_deadline_missed =

@@ -183,6 +183,7 @@ Json to_json(const msg::GraspStatus& m, const Options& o) {
 Json to_json(const msg::GraspEvent& m, const Options& o) {
   return {{"source_id", m.source_id().to_string()},
           {"header", to_json(m.header(), o)},
+          {"event_number", u64(m.event_number(), o)},
           {"kind", to_json(m.kind(), o)},
           {"from_segment", to_json(m.from_segment(), o)},
           {"to_segment", to_json(m.to_segment(), o)},

@@ -150,6 +150,11 @@ LaunchSettings make_settings(const LaunchOptions& o, const fs::path& run_dir) {
     settings.models_dir = settings.deploy_dir / "models";
   }
   settings.run_dir = run_dir;
+  // The supervisor's pid and start time: unique on the host for every run.
+  settings.run_id = std::to_string(::getpid()) + "-" +
+                    std::to_string(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                       std::chrono::system_clock::now().time_since_epoch())
+                                       .count());
   return settings;
 }
 

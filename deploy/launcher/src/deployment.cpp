@@ -34,9 +34,9 @@ constexpr std::array<std::string_view, 13> kServiceKeys{"name",
                                                         "restart_limit"};
 constexpr std::array<std::string_view, 2> kRestartLimitKeys{"count", "window_s"};
 // Set by the launcher for every service; a file may neither set nor override them.
-constexpr std::array<std::string_view, 7> kReservedEnv{
-    "VDR_DEPLOYMENT", "VDR_SERVICE", "VDR_DOMAIN", "VDR_SEGMENT",
-    "VDR_MODELS",     "VDR_DEPLOY",  "VDR_RUN_DIR"};
+constexpr std::array<std::string_view, 8> kReservedEnv{
+    "VDR_DEPLOYMENT", "VDR_SERVICE", "VDR_DOMAIN",  "VDR_SEGMENT",
+    "VDR_MODELS",     "VDR_DEPLOY",  "VDR_RUN_DIR", "VDR_RUN_ID"};
 // The supervisor's own log in the run directory is supervisor.log.
 constexpr std::string_view kReservedServiceName = "supervisor";
 
@@ -382,6 +382,7 @@ DeploymentPlan plan_deployment(const DeploymentSpec& spec, const LaunchSettings&
   deployment_scope["VDR_MODELS"] = settings.models_dir.string();
   deployment_scope["VDR_DEPLOY"] = settings.deploy_dir.string();
   deployment_scope["VDR_RUN_DIR"] = settings.run_dir.string();
+  if (!settings.run_id.empty()) deployment_scope["VDR_RUN_ID"] = settings.run_id;
   Scope deployment_env;
   for (const auto& [key, value] : spec.env)
     deployment_env[key] = expand_variables(value, lookup_in(deployment_scope));

@@ -73,7 +73,23 @@ void Service::remove_input(detail::InputBase* input, dds::detail::ReaderBase& re
   inputs_.erase(std::remove(inputs_.begin(), inputs_.end(), input), inputs_.end());
 }
 
+void Service::every(std::chrono::nanoseconds period, std::function<void()> task) {
+  const auto p = std::max(std::chrono::duration_cast<std::chrono::steady_clock::duration>(period),
+                          std::chrono::steady_clock::duration(1));
+  periodic_.push_back({p, std::move(task), std::chrono::steady_clock::now() + p});
+}
+
 void Service::add_output(detail::OutputBase* output) { outputs_.push_back(output); }
+
+std::optional<std::chrono::nanoseconds> Service::shortest_manual_lease() const {
+  std::optional<std::chrono::nanoseconds> shortest;
+  for (const auto* output : outputs_) {
+    if (const auto lease = output->manual_liveliness_lease()) {
+      if (!shortest || *lease < *shortest) shortest = lease;
+    }
+  }
+  return shortest;
+}
 
 void Service::remove_output(detail::OutputBase* output) {
   outputs_.erase(std::remove(outputs_.begin(), outputs_.end(), output), outputs_.end());
@@ -123,6 +139,7 @@ void Service::spin() {
   const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(report_period_s_));
   auto next_report = std::chrono::steady_clock::now() + period;
+  auto next_assert = std::chrono::steady_clock::now();
   while (!stopping()) {
     // Round robin, one sample per input per pass, until every input is empty
     // or kMaxPasses passes: under a stream that never pauses, the report and
@@ -133,6 +150,27 @@ void Service::spin() {
     }
     auto timeout = more ? std::chrono::steady_clock::duration::zero()
                         : std::chrono::steady_clock::duration(kMaxWait);
+    // Every output with manual liveliness, a quarter of the shortest lease
+    // apart (an assertion costs one small message; writes assert it too).
+    if (const auto lease = shortest_manual_lease()) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now >= next_assert) {
+        for (auto* output : outputs_) {
+          if (output->manual_liveliness_lease()) output->assert_liveliness();
+        }
+        next_assert =
+            now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(*lease / 4);
+      }
+      timeout = std::min(timeout, next_assert - now);
+    }
+    for (auto& p : periodic_) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now >= p.next) {
+        p.task();
+        p.next = now + p.period;
+      }
+      timeout = std::min(timeout, p.next - now);
+    }
     if (report_ && report_period_s_ > 0) {
       const auto now = std::chrono::steady_clock::now();
       if (now >= next_report) {
@@ -153,7 +191,8 @@ void Service::finish(std::optional<std::chrono::milliseconds> ack_wait) {
   while (dds::exit_ack_budget_left().count() > 0 && handle_each_once()) {
   }
   // A reader that never acknowledges is the exit budget's case, not an error.
-  const auto deadline = std::chrono::steady_clock::now() + ack_wait.value_or(std::chrono::milliseconds::zero());
+  const auto deadline =
+      std::chrono::steady_clock::now() + ack_wait.value_or(std::chrono::milliseconds::zero());
   for (const auto* output : outputs_) {
     if (ack_wait) {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(

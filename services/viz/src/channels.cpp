@@ -240,6 +240,7 @@ std::string grasp_event_schema() {
   json kind = string();
   kind["enum"] = {"segment_changed", "attached", "detached", "object_resting"};
   return object("vdr.GraspEvent", {{"sequence", integer()},
+                                   {"event_number", integer()},
                                    {"kind", kind},
                                    {"from_segment", string()},
                                    {"to_segment", string()},

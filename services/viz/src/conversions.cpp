@@ -111,7 +111,7 @@ json grasp_status_json(const msg::GraspStatus& s) {
 
 json grasp_event_json(const msg::GraspEvent& s) {
   json out = pick(msg_json::to_json(s, kOptions),
-                  {"kind", "from_segment", "to_segment", "object", "reason"});
+                  {"event_number", "kind", "from_segment", "to_segment", "object", "reason"});
   out["sequence"] = s.header().sequence_number();
   return out;
 }

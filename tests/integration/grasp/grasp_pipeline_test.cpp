@@ -16,6 +16,7 @@
 #include <vdr/dds/dds.hpp>
 #include <vdr/glove/scenario_source.hpp>
 #include <vdr/launcher/deployment.hpp>
+#include <vdr/launcher/state.hpp>
 #include <vdr/topics/topics.hpp>
 
 #include <vdr_idl/contact.h>
@@ -92,7 +93,19 @@ struct Variant {
   // Kinematics, collision, force and grasp in one vdr-compose process (the
   // deployment service "stages"), instead of one process each.
   bool composed{false};
+  // A service killed with SIGKILL mid-carry (once the cylinder has been
+  // attached for kKillAfterAttachedCycles cycles); the deployment restarts it.
+  std::string kill{};
+  // The deployment file the run starts from.
+  std::string deployment{kDeployment};
+  // A service stopped with SIGSTOP mid-carry (when `kill` would be killed)
+  // and continued with SIGCONT kStopFor later.
+  std::string stop{};
 };
+
+constexpr auto kStopFor = std::chrono::seconds(2);
+
+constexpr std::size_t kKillAfterAttachedCycles = 40;
 
 constexpr const char* kComposedService = "stages";
 
@@ -101,7 +114,7 @@ constexpr const char* kComposedService = "stages";
 // test stops the launcher itself once the last stage has handled the last
 // glove sample, so that no sample in flight is cut off by the shutdown.
 void write_deployment(const Variant& v, const std::string& dir, const std::string& path) {
-  launcher::DeploymentSpec spec = launcher::parse_deployment_file(kDeployment);
+  launcher::DeploymentSpec spec = launcher::parse_deployment_file(v.deployment);
   auto replace_value = [](launcher::ServiceSpec& s, const std::string& option,
                           const std::string& value) {
     for (std::size_t i = 0; i + 1 < s.args.size(); ++i) {
@@ -110,7 +123,7 @@ void write_deployment(const Variant& v, const std::string& dir, const std::strin
         return;
       }
     }
-    ADD_FAILURE() << kDeployment << ": service " << s.name << " has no " << option;
+    ADD_FAILURE() << "service " << s.name << " has no " << option;
   };
   std::set<std::string> names;
   for (auto& s : spec.services) {
@@ -134,7 +147,9 @@ void write_deployment(const Variant& v, const std::string& dir, const std::strin
       s.args.push_back({mu.str(), ""});
     }
   }
-  EXPECT_EQ(names, (std::set<std::string>{"glove", "kinematics", "collision", "force", "grasp"}));
+  for (const char* stage : {"glove", "kinematics", "collision", "force", "grasp"}) {
+    EXPECT_EQ(names.count(stage), 1u) << v.deployment << " has no service " << stage;
+  }
   if (v.composed) {
     // One service whose program hosts the four stages, each with the
     // arguments it has in the deployment: "grasp ARGS + force ARGS + ...".
@@ -170,6 +185,9 @@ void write_deployment(const Variant& v, const std::string& dir, const std::strin
     f << "]\n    critical: " << (s.critical ? "true" : "false")
       << "\n    exit_ends_deployment: " << (s.exit_ends_deployment ? "true" : "false") << "\n";
     if (s.segment) f << "    segment: " << link::to_string(*s.segment) << "\n";
+    if (s.restart.mode != launcher::RestartMode::kNever) {
+      f << "    restart: " << launcher::to_string(s.restart.mode) << "\n";
+    }
     if (!s.pass_domain) f << "    pass_domain: false\n";
   }
 }
@@ -185,10 +203,20 @@ struct Recording {
   std::vector<msg::GraspStatus> statuses;
   std::vector<msg::GraspEvent> events;
   std::vector<msg::ObjectState> objects;  // in arrival order, the initial state first
+  std::vector<std::chrono::steady_clock::time_point> status_arrivals;  // one per GraspStatus
 
-  std::size_t statuses_received() {
+  // The highest glove sample whose GraspStatus arrived (a restarted stage
+  // may repeat some, so this, not the count, says how far the run got).
+  std::uint64_t last_status_sequence() {
     std::lock_guard<std::mutex> lock(mutex);
-    return statuses.size();
+    std::uint64_t last = 0;
+    for (const auto& s : statuses) last = std::max(last, s.header().sequence_number());
+    return last;
+  }
+  std::size_t attached_statuses() {
+    std::lock_guard<std::mutex> lock(mutex);
+    return static_cast<std::size_t>(std::count_if(statuses.begin(), statuses.end(),
+                                                  [](const auto& s) { return s.attached(); }));
   }
 };
 
@@ -215,6 +243,10 @@ struct RunResult {
   std::vector<msg::GraspStatus> statuses;
   std::vector<msg::GraspEvent> events;
   std::vector<msg::ObjectState> objects;
+  std::uint64_t killed_at_sequence{0};  // the last GraspStatus before the kill (Variant::kill)
+  std::chrono::steady_clock::time_point killed_at;
+  std::vector<std::chrono::steady_clock::time_point> status_arrivals;
+  std::map<std::string, int> restarts;  // by service, from the launcher's state.json
 
   // The log of the process that ran `service` (composed: the stages share one).
   std::string log(const std::string& service) const {
@@ -266,11 +298,13 @@ void run_variant(const Variant& v, RunResult& out) {
                                            std::lock_guard<std::mutex> lock(rec.mutex);
                                            rec.forces.push_back(s);
                                          });
-  dds::Reader<msg::GraspStatus> statuses(participant, topics::kGraspStatus, QosClass::kLockstep,
-                                         [&](const msg::GraspStatus& s, const SampleInfo&) {
-                                           std::lock_guard<std::mutex> lock(rec.mutex);
-                                           rec.statuses.push_back(s);
-                                         });
+  dds::Reader<msg::GraspStatus> statuses(
+      participant, topics::kGraspStatus, QosClass::kLockstep,
+      [&](const msg::GraspStatus& s, const SampleInfo&) {
+        std::lock_guard<std::mutex> lock(rec.mutex);
+        rec.statuses.push_back(s);
+        rec.status_arrivals.push_back(std::chrono::steady_clock::now());
+      });
   dds::Reader<msg::GraspEvent> events(participant, topics::kGraspEvent, QosClass::kEvent,
                                       [&](const msg::GraspEvent& s, const SampleInfo&) {
                                         std::lock_guard<std::mutex> lock(rec.mutex);
@@ -309,7 +343,26 @@ void run_variant(const Variant& v, RunResult& out) {
     glove_log = read_file(out.dir + "/run/glove.log");
     if (std::regex_search(glove_log, m, summary)) break;
     ASSERT_TRUE(launcher.running()) << "the deployment ended early:\n" << launcher.log();
-    std::this_thread::sleep_for(100ms);
+    const std::string& victim_name = v.kill.empty() ? v.stop : v.kill;
+    if (!victim_name.empty() && out.killed_at_sequence == 0 &&
+        rec.attached_statuses() >= kKillAfterAttachedCycles) {
+      const launcher::RunState state = launcher::read_state_file(out.dir + "/run");
+      const auto victim = std::find_if(state.services.begin(), state.services.end(),
+                                       [&](const auto& s) { return s.name == victim_name; });
+      ASSERT_NE(victim, state.services.end()) << "no service " << victim_name;
+      ASSERT_GT(victim->process.pid, 0);
+      out.killed_at_sequence = rec.last_status_sequence();
+      out.killed_at = std::chrono::steady_clock::now();
+      const int sig = v.kill.empty() ? SIGSTOP : SIGKILL;
+      ASSERT_EQ(::kill(victim->process.pid, sig), 0) << victim_name;
+      std::cout << (sig == SIGSTOP ? "stopped " : "killed ") << victim_name << " (pid "
+                << victim->process.pid << ") after GraspStatus " << out.killed_at_sequence << "\n";
+      if (sig == SIGSTOP) {
+        std::this_thread::sleep_for(kStopFor);
+        ASSERT_EQ(::kill(victim->process.pid, SIGCONT), 0) << victim_name;
+      }
+    }
+    std::this_thread::sleep_for(20ms);
   }
   ASSERT_TRUE(std::regex_search(glove_log, m, summary)) << "no glove summary:\n" << glove_log;
   out.published = std::stoull(m[1]);
@@ -319,9 +372,12 @@ void run_variant(const Variant& v, RunResult& out) {
   out.ticks = static_cast<std::uint64_t>(std::floor(duration_s * 100.0 + 1e-6)) + 1;
   // Then every stage handles every sample; the last one's GraspStatus ends the run.
   const auto stages_deadline = std::chrono::steady_clock::now() + 20s;
-  while (rec.statuses_received() < out.published &&
+  while (rec.last_status_sequence() < out.published &&
          std::chrono::steady_clock::now() < stages_deadline) {
     std::this_thread::sleep_for(50ms);
+  }
+  for (const auto& s : launcher::read_state_file(out.dir + "/run").services) {
+    out.restarts[s.name] = s.restarts;
   }
   launcher.signal(SIGTERM);
   const auto status = launcher.wait(20s);
@@ -335,13 +391,18 @@ void run_variant(const Variant& v, RunResult& out) {
     out.contacts = rec.contacts;
     out.forces = rec.forces;
     out.statuses = rec.statuses;
+    out.status_arrivals = rec.status_arrivals;
     out.events = rec.events;
     out.objects = rec.objects;
   }
   // Every service ended cleanly (its summary line) and left nothing in /dev/shm.
-  for (const std::string s : {"glove", "kinematics", "collision", "force", "grasp"}) {
-    EXPECT_NE(out.log(s).find("[vdr-" + s + "] summary:"), std::string::npos) << s << ":\n"
-                                                                              << out.log(s);
+  std::vector<std::string> services{"glove", "kinematics", "collision", "force", "grasp"};
+  if (out.restarts.count("grasp-standby")) services.push_back("grasp-standby");
+  for (const std::string& s : services) {
+    if (s == v.kill && out.restarts[s] == 0) continue;  // killed for good: no summary
+    const std::string program = s == "grasp-standby" ? "grasp" : s;
+    EXPECT_NE(out.log(s).find("[vdr-" + program + "] summary:"), std::string::npos) << s << ":\n"
+                                                                                    << out.log(s);
   }
   EXPECT_EQ(test::fastdds_shm_entries(), shm_before);
 }
@@ -420,10 +481,19 @@ std::map<std::uint64_t, const msg::ObjectState*> object_cycles(const RunResult& 
   return out;
 }
 
+// GraspEvents are numbered 1, 2, 3, ... over the whole run, whoever published them.
+void expect_events_numbered_without_gap_or_repeat(const RunResult& r) {
+  for (std::size_t i = 0; i < r.events.size(); ++i) {
+    EXPECT_EQ(r.events[i].event_number(), i + 1)
+        << "event " << i << " (" << r.events[i].reason() << ")";
+  }
+}
+
 void print_event_log(const RunResult& r) {
   for (const auto& e : r.events) {
-    std::cout << "  seq " << e.header().sequence_number() << ": " << segment_name(e.from_segment())
-              << " -> " << segment_name(e.to_segment()) << ": " << e.reason() << "\n";
+    std::cout << "  #" << e.event_number() << " seq " << e.header().sequence_number() << ": "
+              << segment_name(e.from_segment()) << " -> " << segment_name(e.to_segment()) << ": "
+              << e.reason() << "\n";
   }
 }
 
@@ -573,6 +643,7 @@ void expect_grasp_carry_and_put_down(const RunResult& r) {
   ASSERT_NO_FATAL_FAILURE(expect_every_stage_complete(r));
   std::cout << "events:\n";
   print_event_log(r);
+  expect_events_numbered_without_gap_or_repeat(r);
 
   // The grasp cycle of the paper's section 6, exactly.
   EXPECT_EQ(segments(r),
@@ -790,6 +861,182 @@ TEST(GraspPipeline, ReleaseInMidAirDropsTheCylinderOntoTheTable) {
   EXPECT_NEAR(final_position.z(), kStart.z(), 1e-3) << "standing on the table";
   EXPECT_LT((final_position - (kStart + Vector3d(0.05, 0.0, 0.0))).norm(), 2e-3)
       << final_position.transpose();
+}
+
+// --- Faults: a stage killed mid-carry --------------------------------------
+
+// The run of scenario_cylinder.yaml with `killed` sent SIGKILL while the
+// cylinder is carried: the launcher restarts it (restart: on-failure in
+// grasp.yaml) and the run ends exactly as an uninterrupted one. A restarted
+// vdr-grasp resumes from its checkpoint; a restarted stage before it starts
+// from the samples its upstream still holds (lockstep: transient local).
+void expect_run_unchanged_by_the_kill(const RunResult& r);
+
+void expect_survives_kill(const RunResult& r, const std::string& killed) {
+  SCOPED_TRACE("logs in " + r.dir);
+  ASSERT_FALSE(::testing::Test::HasFatalFailure());
+  ASSERT_GT(r.killed_at_sequence, 0u) << "the carry never began, nothing was killed";
+  EXPECT_EQ(r.restarts.at(killed), 1) << killed << " was not restarted exactly once";
+  for (const auto& [name, n] : r.restarts) {
+    if (name != killed) {
+      EXPECT_EQ(n, 0) << name;
+    }
+  }
+  if (killed == "grasp") {
+    EXPECT_NE(r.log("grasp").find("resumed from"), std::string::npos) << r.log("grasp");
+  }
+  expect_run_unchanged_by_the_kill(r);
+}
+
+// The pipeline resumed and the run ended as an uninterrupted one.
+void expect_run_unchanged_by_the_kill(const RunResult& r) {
+  SCOPED_TRACE("logs in " + r.dir);
+  ASSERT_FALSE(::testing::Test::HasFatalFailure());
+  std::cout << "events:\n";
+  print_event_log(r);
+  if (std::getenv("VDR_TEST_DEBUG")) {
+    for (const auto& o : r.objects) {
+      std::cout << "object seq " << o.header().sequence_number() << " " << o.parent_frame() << " x "
+                << o.T_world_object().position_m().x() << " z "
+                << o.T_world_object().position_m().z() << "\n";
+    }
+  }
+  // The pipeline resumed: the last glove sample went all the way through.
+  std::uint64_t last_status = 0;
+  for (const auto& g : r.statuses)
+    last_status = std::max(last_status, g.header().sequence_number());
+  EXPECT_EQ(last_status, r.published);
+
+  // The same grasp cycle, every event once, numbered without a gap.
+  expect_events_numbered_without_gap_or_repeat(r);
+  EXPECT_EQ(segments(r),
+            (std::vector<msg::Segment>{msg::SEGMENT_MOVE, msg::SEGMENT_APPROACH, msg::SEGMENT_GRASP,
+                                       msg::SEGMENT_TRANSLATE, msg::SEGMENT_PLACE,
+                                       msg::SEGMENT_RELEASE, msg::SEGMENT_MOVE}))
+      << describe(segments(r));
+  const auto attached = events_of(r, msg::EVENT_ATTACHED);
+  const auto detached = events_of(r, msg::EVENT_DETACHED);
+  ASSERT_EQ(attached.size(), 1u);
+  ASSERT_EQ(detached.size(), 1u);
+  EXPECT_EQ(events_of(r, msg::EVENT_OBJECT_RESTING).size(), 1u);
+  const std::uint64_t seq_attach = attached[0]->header().sequence_number();
+  const std::uint64_t seq_detach = detached[0]->header().sequence_number();
+  ASSERT_LT(seq_attach, r.killed_at_sequence);
+  ASSERT_LT(r.killed_at_sequence, seq_detach) << "killed after the carry";
+
+  // On the palm through the kill and the restart: every ObjectState of the
+  // carry attached, rigidly where the palm holds it; no jump anywhere.
+  expect_rigidly_held(r, seq_attach, seq_detach);
+  for (const auto& o : r.objects) {
+    const auto seq = o.header().sequence_number();
+    if (seq >= seq_attach && seq < seq_detach) {
+      EXPECT_TRUE(o.attached()) << "detached at " << seq;
+      EXPECT_EQ(o.parent_frame(), "palm") << seq;
+    }
+  }
+  expect_continuous(r, 0, std::numeric_limits<std::uint64_t>::max());
+
+  // Put down where the uninterrupted run puts it, within 2 mm.
+  const auto cycles = object_cycles(r);
+  ASSERT_FALSE(cycles.empty());
+  const msg::ObjectState& last = *cycles.rbegin()->second;
+  const Vector3d final_position = pose(last.T_world_object()).translation();
+  EXPECT_EQ(last.parent_frame(), "world");
+  EXPECT_TRUE(last.resting());
+  EXPECT_LT((final_position - (kStart + Vector3d(0.10, 0.0, 0.0))).norm(), 2e-3)
+      << final_position.transpose();
+}
+
+TEST(GraspFaults, GraspKilledMidCarryResumesWithTheCylinderOnThePalm) {
+  RunResult r;
+  run_variant({"scenario_cylinder.yaml", std::nullopt, VDR_TEST_DOMAIN_FAULTS, false, "grasp"}, r);
+  expect_survives_kill(r, "grasp");
+}
+
+TEST(GraspFaults, ForceKilledMidCarryTheGraspHoldsAndTheRunEndsTheSame) {
+  RunResult r;
+  run_variant({"scenario_cylinder.yaml", std::nullopt, VDR_TEST_DOMAIN_FAULTS + 1, false, "force"},
+              r);
+  expect_survives_kill(r, "force");
+}
+
+TEST(GraspFaults, CollisionKilledMidCarryTheGraspHoldsAndTheRunEndsTheSame) {
+  RunResult r;
+  run_variant(
+      {"scenario_cylinder.yaml", std::nullopt, VDR_TEST_DOMAIN_FAULTS + 2, false, "collision"}, r);
+  expect_survives_kill(r, "collision");
+}
+
+TEST(GraspFaults, KinematicsKilledMidCarryTheGraspHoldsAndTheRunEndsTheSame) {
+  RunResult r;
+  run_variant(
+      {"scenario_cylinder.yaml", std::nullopt, VDR_TEST_DOMAIN_FAULTS + 3, false, "kinematics"}, r);
+  expect_survives_kill(r, "kinematics");
+}
+
+// --- Faults: the primary grasp service killed with a standby beside it ----
+
+// deploy/deployments/grasp-ha.yaml: the primary vdr-grasp is killed mid-carry
+// and not restarted; the standby takes over ObjectState (ownership), GraspEvent
+// and GraspStatus, and the run ends as an uninterrupted one.
+TEST(GraspFaults, StandbyTakesOverWhenThePrimaryIsKilledMidCarry) {
+  RunResult r;
+  Variant v{"scenario_cylinder.yaml", std::nullopt, VDR_TEST_DOMAIN_FAULTS + 4, false, "grasp"};
+  v.deployment = kDeploy + "/deployments/grasp-ha.yaml";
+  run_variant(v, r);
+  SCOPED_TRACE("logs in " + r.dir);
+  ASSERT_FALSE(HasFatalFailure());
+  ASSERT_GT(r.killed_at_sequence, 0u);
+  EXPECT_EQ(r.restarts.at("grasp"), 0);
+  EXPECT_EQ(r.restarts.at("grasp-standby"), 0);
+  const std::string standby_log = r.log("grasp-standby");
+  EXPECT_NE(standby_log.find("taking over as the primary (the primary's GraspEvent writer lost its "
+                             "liveliness)"),
+            std::string::npos)
+      << standby_log;
+  EXPECT_NE(standby_log.find("role=primary"), std::string::npos) << standby_log;
+  // How long the pipeline's output stopped: from the kill to the first
+  // GraspStatus after it (the standby's, once it took over).
+  for (std::size_t i = 0; i < r.statuses.size(); ++i) {
+    if (r.status_arrivals[i] > r.killed_at &&
+        r.statuses[i].header().sequence_number() > r.killed_at_sequence) {
+      std::cout << "first GraspStatus after the kill: sequence "
+                << r.statuses[i].header().sequence_number() << ", "
+                << std::chrono::duration<double>(r.status_arrivals[i] - r.killed_at).count()
+                << " s after it\n";
+      break;
+    }
+  }
+  // Events 1..n once each, the cylinder on the palm throughout the carry, the same put-down.
+  expect_run_unchanged_by_the_kill(r);
+}
+
+// --- Faults: a stage stopped for 2 s mid-carry -----------------------------
+
+// SIGSTOP, 2 s, SIGCONT: the stage catches up on what its upstream kept
+// (lockstep) and the run ends as an uninterrupted one, nothing restarted.
+void expect_survives_stop(const RunResult& r) {
+  SCOPED_TRACE("logs in " + r.dir);
+  ASSERT_FALSE(::testing::Test::HasFatalFailure());
+  ASSERT_GT(r.killed_at_sequence, 0u) << "the carry never began, nothing was stopped";
+  for (const auto& [name, n] : r.restarts) EXPECT_EQ(n, 0) << name;
+  expect_run_unchanged_by_the_kill(r);
+}
+
+TEST(GraspFaults, GraspStoppedForTwoSecondsMidCarryCatchesUp) {
+  RunResult r;
+  Variant v{"scenario_cylinder.yaml", std::nullopt, VDR_TEST_DOMAIN_FAULTS + 5};
+  v.stop = "grasp";
+  run_variant(v, r);
+  expect_survives_stop(r);
+}
+
+TEST(GraspFaults, CollisionStoppedForTwoSecondsMidCarryCatchesUp) {
+  RunResult r;
+  Variant v{"scenario_cylinder.yaml", std::nullopt, VDR_TEST_DOMAIN_FAULTS + 6};
+  v.stop = "collision";
+  run_variant(v, r);
+  expect_survives_stop(r);
 }
 
 }  // namespace

@@ -127,6 +127,7 @@ void fill(msg::GraspStatus& s, ValueGen& g) {
 void fill(msg::GraspEvent& s, ValueGen& g) {
   s.source_id("grasp");
   fill(s.header(), g);
+  s.event_number(g.pick(1000) + 1);
   s.kind(static_cast<msg::GraspEventKind>(g.pick(4)));
   s.from_segment(segment(g));
   s.to_segment(segment(g));

@@ -333,6 +333,34 @@ TEST(LauncherParseDeploymentFile, ReadsTheExampleDeployment) {
   EXPECT_TRUE(dut.services[1].exit_ends_deployment);
 }
 
+// Every deployment the repository ships parses, and the ones with a grasp
+// service give it a checkpoint in the run directory and a restart policy.
+TEST(LauncherParseDeploymentFile, EveryShippedDeploymentParses) {
+  int files = 0;
+  for (const auto& entry :
+       fs::directory_iterator(fs::path(VDR_SOURCE_DIR) / "deploy/deployments")) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    ++files;
+    const DeploymentSpec spec = parse_deployment_file(entry.path());
+    EXPECT_FALSE(spec.services.empty());
+  }
+  EXPECT_GE(files, 2);
+  const DeploymentSpec ha =
+      parse_deployment_file(fs::path(VDR_SOURCE_DIR) / "deploy/deployments/grasp-ha.yaml");
+  int standbys = 0;
+  for (const auto& s : ha.services) {
+    bool is_standby = false;
+    for (const auto& a : s.args) is_standby = is_standby || a.text == "--standby";
+    standbys += is_standby ? 1 : 0;
+    if (s.name == "grasp") {
+      EXPECT_FALSE(s.critical) << "its death must not end the deployment";
+      EXPECT_EQ(s.restart.mode, RestartMode::kNever) << "a restarted primary would repeat events";
+    }
+  }
+  EXPECT_EQ(standbys, 1);
+}
+
 TEST(LauncherExpandVariables, ReplacesKnownVariables) {
   const auto lookup = [](const std::string& name) -> std::optional<std::string> {
     if (name == "A") return "alpha";

@@ -22,6 +22,7 @@ msg::GraspEvent event() {
   e.source_id("grasp");
   e.header(header());
   e.kind(msg::EVENT_ATTACHED);
+  e.event_number(4);
   e.from_segment(msg::SEGMENT_GRASP);
   e.to_segment(msg::SEGMENT_TRANSLATE);
   e.object("cylinder");
@@ -37,7 +38,7 @@ TEST(MsgJson, IdlNamesAndNumbersForTheMonitor) {
   EXPECT_EQ(
       to_json(event()).dump(),
       std::string(R"({"source_id":"grasp","header":)") + kHeaderNumbers +
-          R"(,"kind":"EVENT_ATTACHED","from_segment":"SEGMENT_GRASP",)"
+          R"(,"event_number":4,"kind":"EVENT_ATTACHED","from_segment":"SEGMENT_GRASP",)"
           R"("to_segment":"SEGMENT_TRANSLATE","object":"cylinder","reason":"stable \"0.3 s\""})");
 }
 
@@ -47,7 +48,7 @@ TEST(MsgJson, NumbersAndTextForMcapReaders) {
             R"({"source_id":"grasp","header":{"sequence_number":"9007199254740993",)"
             R"("source_stamp_ns":"1700000000000000001","stages":{"glove_ns":"5",)"
             R"("kinematics_ns":"0","collision_ns":"0","force_ns":"0","grasp_ns":"7"}},)"
-            R"("kind":1,"from_segment":3,"to_segment":4,"object":"cylinder",)"
+            R"("event_number":"4","kind":1,"from_segment":3,"to_segment":4,"object":"cylinder",)"
             R"("reason":"stable \"0.3 s\""})");
 }
 

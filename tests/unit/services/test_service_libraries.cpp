@@ -7,6 +7,7 @@
 #include "collision/conversions.hpp"
 #include "force/conversions.hpp"
 #include "glove/conversions.hpp"
+#include "grasp/checkpoint.hpp"
 #include "grasp/world.hpp"
 #include "kinematics/conversions.hpp"
 
@@ -254,32 +255,152 @@ TEST(GraspWorld, TheCylinderAndTheTableTop) {
   EXPECT_NEAR(supports.below({0.5, 0.0, 0.5}).top_z_m, -1.0, 1e-12);   // beside it: the floor
 }
 
-TEST(GraspPalmHistory, TheSamplesOwnPalmElseTheLatest) {
+TEST(GraspPalmHistory, TheSamplesOwnPalmTheLatestForOneNotInAndNoneForOnePassed) {
+  using Kind = grasp_service::PalmHistory::Lookup::Kind;
+  constexpr auto kNow = std::chrono::milliseconds(0);
+  constexpr std::uint64_t kMs = 1'000'000;  // stamps of samples 1 ms apart
   grasp_service::PalmHistory palms;
-  EXPECT_FALSE(palms.palm_for(1, std::chrono::milliseconds(0)));
-  palms.add(1, pose(1, 0, 0));
-  palms.add(2, pose(2, 0, 0));
-  EXPECT_NEAR(palms.palm_for(1, std::chrono::milliseconds(0))->translation().x(), 1.0, 0.0);
-  EXPECT_NEAR(palms.palm_for(2, std::chrono::milliseconds(0))->translation().x(), 2.0, 0.0);
-  // Not (yet) in: the latest.
-  EXPECT_NEAR(palms.palm_for(7, std::chrono::milliseconds(0))->translation().x(), 2.0, 0.0);
-  // Overwritten by a sample kSize later: the latest, never the newer sample's slot.
-  palms.add(1 + grasp_service::PalmHistory::kSize, pose(3, 0, 0));
-  EXPECT_NEAR(palms.palm_for(1, std::chrono::milliseconds(0))->translation().x(), 3.0, 0.0);
+  EXPECT_EQ(palms.palm_for(1, kMs, kNow).kind, Kind::kNone);
+  palms.add(1, 1 * kMs, pose(1, 0, 0));
+  palms.add(2, 2 * kMs, pose(2, 0, 0));
+  auto found = palms.palm_for(1, 1 * kMs, kNow);
+  EXPECT_EQ(found.kind, Kind::kExact);
+  EXPECT_NEAR(found.T_world_palm.translation().x(), 1.0, 0.0);
+  EXPECT_NEAR(palms.palm_for(2, 2 * kMs, kNow).T_world_palm.translation().x(), 2.0, 0.0);
+  // Not (yet) in: the latest, and said so.
+  found = palms.palm_for(7, 7 * kMs, kNow);
+  EXPECT_EQ(found.kind, Kind::kLatest);
+  EXPECT_NEAR(found.T_world_palm.translation().x(), 2.0, 0.0);
+  // Overwritten by a sample kSize later (a stage replaying old samples after
+  // its restart): passed, never the newer sample's palm.
+  constexpr std::uint64_t later = 1 + grasp_service::PalmHistory::kSize;
+  palms.add(later, later * kMs, pose(3, 0, 0));
+  EXPECT_EQ(palms.palm_for(1, 1 * kMs, kNow).kind, Kind::kPassed);
+  // A glove that started again numbers from 1 with later stamps: its sample 2
+  // is not the old sample 2.
+  EXPECT_EQ(palms.palm_for(2, (later + 1) * kMs, kNow).kind, Kind::kLatest);
+  palms.add(2, (later + 1) * kMs, pose(4, 0, 0));
+  found = palms.palm_for(2, (later + 1) * kMs, kNow);
+  EXPECT_EQ(found.kind, Kind::kExact);
+  EXPECT_NEAR(found.T_world_palm.translation().x(), 4.0, 0.0);
 }
 
 TEST(GraspPalmHistory, AWaitEndsWhenTheSampleArrives) {
   grasp_service::PalmHistory palms;
-  palms.add(1, pose(1, 0, 0));
+  palms.add(1, 10, pose(1, 0, 0));
   std::thread writer([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    palms.add(2, pose(2, 0, 0));
+    palms.add(2, 20, pose(2, 0, 0));
   });
   // Waits for sample 2 (the test's timeout, not a wall-clock assertion, bounds it).
-  const auto palm = palms.palm_for(2, std::chrono::minutes(5));
+  const auto palm = palms.palm_for(2, 20, std::chrono::minutes(5));
   writer.join();
-  ASSERT_TRUE(palm);
-  EXPECT_NEAR(palm->translation().x(), 2.0, 0.0);
+  ASSERT_EQ(palm.kind, grasp_service::PalmHistory::Lookup::Kind::kExact);
+  EXPECT_NEAR(palm.T_world_palm.translation().x(), 2.0, 0.0);
+}
+
+// A checkpoint of a carried object, with values whose decimal forms are long.
+grasp_service::ServiceCheckpoint carried_checkpoint() {
+  grasp_service::ServiceCheckpoint c;
+  c.run_id = "4242-1765000000000000000";
+  c.object = "cylinder";
+  c.palm_link = "palm";
+  c.last_sequence = 18446744073709551615ULL;  // the largest: JSON must keep it exact
+  c.last_stamp_ns = 1765000000123456789ULL;
+  c.first_stamp_ns = 1765000000000000001ULL;
+  c.events = 4;
+  c.written_unix_ns = 1765000000200000000ULL;
+  auto& k = c.controller;
+  k.segment = core::Segment::kTranslate;
+  k.last_time_s = 1.0 / 3.0;
+  k.last_contact_time_s = 0.1 + 0.2;
+  k.approach_armed = false;
+  k.lifted = true;
+  k.stability = {true, true, 0.123456789012345678, "every margin above its band: (a) 0.1"};
+  k.frame.parent = "palm";
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.rotate(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()));
+  T.translation() = Eigen::Vector3d(0.1, -0.0123456789, 1e-17);
+  k.frame.T_parent_object = T;
+  k.frame.T_world_object = T.inverse();
+  k.frame.velocity_world_mps = {1e-300, -2.5, 3.0};
+  k.frame.attached = true;
+  k.frame.resting = false;
+  k.frame.last_follow_time_s = 0.3;
+  return c;
+}
+
+TEST(GraspCheckpoint, AFileRoundTripsEveryFieldBitForBit) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "vdr-checkpoint-test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto path = dir / "grasp-state.json";
+  EXPECT_FALSE(grasp_service::read_checkpoint(path).has_value()) << "no file: nothing to resume";
+  const auto c = carried_checkpoint();
+  grasp_service::write_checkpoint(path, c);
+  EXPECT_FALSE(std::filesystem::exists(dir / "grasp-state.json.tmp")) << "renamed into place";
+  const auto back = grasp_service::read_checkpoint(path);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->run_id, c.run_id);
+  EXPECT_EQ(back->object, c.object);
+  EXPECT_EQ(back->palm_link, c.palm_link);
+  EXPECT_EQ(back->last_sequence, c.last_sequence);
+  EXPECT_EQ(back->last_stamp_ns, c.last_stamp_ns);
+  EXPECT_EQ(back->first_stamp_ns, c.first_stamp_ns);
+  EXPECT_EQ(back->events, c.events);
+  EXPECT_EQ(back->written_unix_ns, c.written_unix_ns);
+  const auto& a = c.controller;
+  const auto& b = back->controller;
+  EXPECT_EQ(b.segment, a.segment);
+  EXPECT_EQ(b.last_time_s, a.last_time_s);
+  EXPECT_EQ(b.last_contact_time_s, a.last_contact_time_s);
+  EXPECT_EQ(b.approach_armed, a.approach_armed);
+  EXPECT_EQ(b.lifted, a.lifted);
+  EXPECT_EQ(b.stability.initialised, a.stability.initialised);
+  EXPECT_EQ(b.stability.stable, a.stability.stable);
+  EXPECT_EQ(b.stability.since_s, a.stability.since_s);
+  EXPECT_EQ(b.stability.reason, a.stability.reason);
+  EXPECT_EQ(b.frame.parent, a.frame.parent);
+  EXPECT_TRUE(b.frame.T_parent_object.matrix() == a.frame.T_parent_object.matrix());
+  EXPECT_TRUE(b.frame.T_world_object.matrix() == a.frame.T_world_object.matrix());
+  EXPECT_TRUE(b.frame.velocity_world_mps == a.frame.velocity_world_mps);
+  EXPECT_EQ(b.frame.attached, a.frame.attached);
+  EXPECT_EQ(b.frame.resting, a.frame.resting);
+  EXPECT_EQ(b.frame.last_follow_time_s, a.frame.last_follow_time_s);
+  // A second write replaces the first whole.
+  auto later = c;
+  later.events = 5;
+  grasp_service::write_checkpoint(path, later);
+  EXPECT_EQ(grasp_service::read_checkpoint(path)->events, 5u);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(GraspCheckpoint, ABrokenFileIsRefusedNamingTheFileAndTheField) {
+  const auto refused = [](const std::string& text, const std::string& expected) {
+    try {
+      grasp_service::parse_checkpoint(text, "run/grasp-state.json");
+      ADD_FAILURE() << "accepted: " << text.substr(0, 80);
+    } catch (const grasp_service::CheckpointError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  };
+  const std::string good = grasp_service::to_json_text(carried_checkpoint());
+  const auto with = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return at == std::string::npos ? text : text.replace(at, from.size(), to);
+  };
+  refused(good.substr(0, good.size() / 2), "run/grasp-state.json: not a checkpoint (JSON)");
+  refused("[1, 2]", "run/grasp-state.json: the checkpoint: must be an object");
+  refused(with("\"vdr-grasp-checkpoint\"", "\"other\""), "format: must be");
+  refused(with("\"version\": 1", "\"version\": 2"), "version: must be 1");
+  refused(with("\"translate\"", "\"flying\""), "controller.segment: 'flying' is not a segment");
+  refused(with("\"events\": 4", "\"events\": -4"), "events: must be a whole number >= 0");
+  refused(with("\"lifted\": true", "\"lifted\": 1"), "controller.lifted: must be true or false");
+  refused(with("\"T_parent_object\": [", "\"T_parent_object\": [7, "),
+          "controller.frame.T_parent_object: must be 12 numbers");
+  refused(with("\"palm_link\": \"palm\",", ""), "palm_link: missing");
 }
 
 TEST(GlovePerceptionInbox, DropsWhatCameBeforeTheStartAndTakesTheMedianDelay) {

@@ -173,12 +173,14 @@ TEST(VizConversions, GraspStatusAndEventUseNames) {
 
   msg::GraspEvent e;
   e.header(header(9, 1));
+  e.event_number(3);
   e.kind(msg::EVENT_ATTACHED);
   e.from_segment(msg::SEGMENT_GRASP);
   e.to_segment(msg::SEGMENT_TRANSLATE);
   e.object("cylinder");
   e.reason("stable for 0.3 s");
   EXPECT_EQ(grasp_event_json(e), (json{{"sequence", 9},
+                                       {"event_number", 3},
                                        {"kind", "attached"},
                                        {"from_segment", "grasp"},
                                        {"to_segment", "translate"},

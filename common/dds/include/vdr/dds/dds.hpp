@@ -84,8 +84,19 @@ struct WriterStats {
   std::uint64_t offered_deadline_missed{0};
 };
 
+// What a writer changes in its profile's QoS.
+struct WriterOptions {
+  // Replaces the profile's ownership strength (exclusive topics): a hot
+  // standby writes with a lower one than the primary (docs/qos.md).
+  std::optional<std::uint32_t> ownership_strength;
+};
+
 struct ReaderStats {
   int matched_writers{0};
+  // Matched writers whose liveliness holds (the liveliness-changed status):
+  // a writer with MANUAL_BY_TOPIC liveliness that neither wrote nor asserted
+  // within its lease, or whose process died, is no longer counted.
+  int alive_writers{0};
   std::uint64_t received{0};
   std::uint64_t lost{0};  // sample-lost status: gaps the middleware saw
   std::uint64_t requested_deadline_missed{0};
@@ -108,12 +119,16 @@ VDR_DDS_MESSAGE_TYPES(VDR_DDS_TYPE_HANDLE)
 class WriterBase {
  public:
   WriterBase(Participant& participant, const TypeHandle& type, const std::string& topic,
-             QosClass qos);
+             QosClass qos, const WriterOptions& options = {});
   ~WriterBase();
   WriterBase(const WriterBase&) = delete;
   WriterBase& operator=(const WriterBase&) = delete;
 
   bool write_erased(const void* sample);
+  bool assert_liveliness();
+  // The lease of MANUAL_BY_TOPIC liveliness (the profile's), within which the
+  // writer must write or assert_liveliness(); nullopt for automatic liveliness.
+  std::optional<std::chrono::nanoseconds> manual_liveliness_lease() const;
   WriterStats stats() const;
   bool wait_for_readers(int count, std::chrono::milliseconds timeout) const;
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) const;
@@ -160,11 +175,17 @@ class WriterEndpoint {
   const std::string& topic() const { return base_.topic(); }
   // The XML profile the writer was made from (see Participant).
   const std::string& profile() const { return base_.profile(); }
+  // Asserts the writer's liveliness without a sample (MANUAL_BY_TOPIC
+  // profiles: every write asserts it too). False when the middleware refused.
+  bool assert_liveliness() { return base_.assert_liveliness(); }
+  std::optional<std::chrono::nanoseconds> manual_liveliness_lease() const {
+    return base_.manual_liveliness_lease();
+  }
 
  protected:
   WriterEndpoint(Participant& participant, const TypeHandle& type, const std::string& topic,
-                 QosClass qos)
-      : base_(participant, type, topic, qos) {}
+                 QosClass qos, const WriterOptions& options = {})
+      : base_(participant, type, topic, qos, options) {}
   WriterBase base_;
 };
 
@@ -193,8 +214,9 @@ class ReaderEndpoint {
 template <class T>
 class Writer : public detail::WriterEndpoint {
  public:
-  Writer(Participant& participant, const std::string& topic, QosClass qos)
-      : WriterEndpoint(participant, detail::type_handle<T>(), topic, qos) {}
+  Writer(Participant& participant, const std::string& topic, QosClass qos,
+         const WriterOptions& options = {})
+      : WriterEndpoint(participant, detail::type_handle<T>(), topic, qos, options) {}
   // False when the middleware refused the sample (counted in stats()).
   bool write(const T& sample) { return base_.write_erased(&sample); }
 };

@@ -93,6 +93,9 @@ class GraspController {
 
   core::Segment segment() const { return segment_; }
   const ObjectFrame& object_frame() const { return frame_; }
+  const StabilityFilter& stability() const { return stability_; }
+  bool approach_armed() const { return approach_armed_; }
+  bool lifted() const { return lifted_; }
   const Parameters& parameters() const { return parameters_; }
   const GraspOutput& last_output() const { return output_; }
 

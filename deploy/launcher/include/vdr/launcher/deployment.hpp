@@ -85,6 +85,10 @@ struct LaunchSettings {
   std::filesystem::path models_dir;  // ${VDR_MODELS}
   std::filesystem::path deploy_dir;  // ${VDR_DEPLOY}
   std::filesystem::path run_dir;     // ${VDR_RUN_DIR}; logs and state.json go here
+  // ${VDR_RUN_ID}: one value per `vdr-launch run`/`start`, the same for every restart of a
+  // service within it (a service that keeps state across its restarts tells its own run's
+  // files from an older run's in a reused run directory by it).
+  std::string run_id;
   // The launcher's own environment: the base of every service's environment, source of
   // ${VAR} expansion and of PATH for the program lookup.
   std::map<std::string, std::string> environment;

@@ -52,6 +52,11 @@ class OutputBase {
  public:
   virtual ~OutputBase() = default;
   virtual bool wait_for_acknowledgments(std::chrono::milliseconds timeout) const = 0;
+  // Writers with MANUAL_BY_TOPIC liveliness: spin() asserts it four times a
+  // lease, so that a service with nothing to write stays alive to readers
+  // (and a dead one is seen as dead within the lease: ownership moves on).
+  virtual std::optional<std::chrono::nanoseconds> manual_liveliness_lease() const = 0;
+  virtual void assert_liveliness() = 0;
 };
 }  // namespace detail
 
@@ -95,6 +100,9 @@ class Service {
   void report_every(double period_s, std::function<std::string()> line);
   // The "summary: ..." line, logged at the end of spin() and finish().
   void summary(std::function<std::string()> line);
+  // `task` on the service's thread at least every `period` while spinning,
+  // between samples (a check that must happen also when no input arrives).
+  void every(std::chrono::nanoseconds period, std::function<void()> task);
 
   // The main loop of a data-driven service: handles the inputs' samples on
   // this thread, as they arrive, until shutdown is requested, then finish().
@@ -120,6 +128,8 @@ class Service {
   void fail(const std::string& topic, std::exception_ptr error);
 
  private:
+  // The shortest MANUAL_BY_TOPIC lease of the outputs; nullopt when none has one.
+  std::optional<std::chrono::nanoseconds> shortest_manual_lease() const;
   void rethrow_failure();
   // One sample of each input that has one; false when none had.
   bool handle_each_once();
@@ -133,6 +143,12 @@ class Service {
   std::vector<detail::OutputBase*> outputs_;
   double report_period_s_{0};
   std::function<std::string()> report_;
+  struct Periodic {
+    std::chrono::steady_clock::duration period;
+    std::function<void()> task;
+    std::chrono::steady_clock::time_point next;
+  };
+  std::vector<Periodic> periodic_;
   std::function<std::string()> summary_;
   bool finished_{false};
   std::mutex failure_mutex_;  // guards the two members below
@@ -144,13 +160,14 @@ class Service {
 template <class T>
 class Output final : public detail::OutputBase {
  public:
-  Output(Service& service, const std::string& topic, dds::QosClass qos)
-      : service_(service), writer_(service.participant(), topic, qos) {
+  Output(Service& service, const std::string& topic, dds::QosClass qos,
+         const dds::WriterOptions& options = {})
+      : service_(service), writer_(service.participant(), topic, qos, options) {
     service_.add_output(this);
   }
   // In the topic's own class (Service::qos_of).
-  Output(Service& service, const std::string& topic)
-      : Output(service, topic, service.qos_of(topic)) {}
+  Output(Service& service, const std::string& topic, const dds::WriterOptions& options = {})
+      : Output(service, topic, service.qos_of(topic), options) {}
   ~Output() override { service_.remove_output(this); }
   Output(const Output&) = delete;
   Output& operator=(const Output&) = delete;
@@ -162,6 +179,10 @@ class Output final : public detail::OutputBase {
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) const override {
     return writer_.wait_for_acknowledgments(timeout);
   }
+  std::optional<std::chrono::nanoseconds> manual_liveliness_lease() const override {
+    return writer_.manual_liveliness_lease();
+  }
+  void assert_liveliness() override { writer_.assert_liveliness(); }
 
  private:
   Service& service_;
