@@ -14,8 +14,9 @@
 # publishing only once kinematics and one more reader (the monitor, or the integration test's
 # reader, which waits until every stage's writer is up) have matched HandCommand.
 #
-# A stage that dies is started again within a second (restart: on-failure); the grasp service
-# then resumes the object's parent frame, pose, segment and event count from its checkpoint in
+# A stage that dies is started again within a second (restart: on-failure); the glove resumes the
+# scenario on its timeline with the sample numbers going on (--state-file), the grasp service
+# resumes the object's parent frame, pose, segment and event count from its checkpoint in
 # the run directory (docs/grasp.md, "Surviving a restart"; docs/reliability.md).
 name: grasp
 domain: 0
@@ -52,6 +53,7 @@ services:
     program: vdr-glove
     args: ["--source", "scenario", "--scenario", "${VDR_DEPLOY}/glove/scenario_cylinder.yaml",
            "--rate", "100", "--qos", "lockstep", "--wait-readers", "2", "--wait-timeout", "30",
-           "--report-period", "0"]
+           "--report-period", "0", "--state-file", "${VDR_RUN_DIR}/glove-progress"]
     segment: ground
     exit_ends_deployment: true
+    restart: on-failure

@@ -5,6 +5,7 @@
 // virtual environment runs in the other segment).
 
 #include "conversions.hpp"
+#include "progress.hpp"
 
 #include <vdr/cli/checks.hpp>
 #include <vdr/dds/shutdown.hpp>
@@ -23,7 +24,10 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <iomanip>
 #include <limits>
 #include <memory>
@@ -50,6 +54,7 @@ struct Options {
   double wait_timeout_s{10.0};
   double report_period_s{1.0};
   double linger_s{2.0};
+  std::string state_file;
 };
 
 std::unique_ptr<vdr::glove::Source> make_source(const Options& o) {
@@ -150,6 +155,10 @@ int run(int argc, char** argv) {
                  "At the end, seconds to wait for readers to acknowledge (reliable QoS)")
       ->check(cli::finite_range(0.0, cli::kMaxSeconds))
       ->capture_default_str();
+  app.add_option("--state-file", o.state_file,
+                 "Progress of the run, rewritten every tick: a glove started again with it "
+                 "resumes a scenario or recording on the same timeline, with the sequence "
+                 "numbers going on (docs/reliability.md)");
   if (const int code = svc.parse(argc, argv); code >= 0) return code;
 
   return svc.run([&] {
@@ -217,7 +226,58 @@ int run(int argc, char** argv) {
     clock_gettime(CLOCK_MONOTONIC, &start);
     // Source stamps are the ticks' nominal times on the system clock, so the
     // force stage sees exact steps of 1/rate whatever the scheduling jitter.
-    const std::uint64_t start_system_ns = service::now_ns();
+    std::uint64_t start_system_ns = service::now_ns();
+
+    // A run this process takes up where a killed one left it (progress.hpp).
+    const char* run_id_env = std::getenv("VDR_RUN_ID");
+    const std::string run_id = run_id_env ? run_id_env : "";
+    std::optional<GloveProgress> resumed;
+    if (!o.state_file.empty()) resumed = ProgressFile::read(o.state_file);
+    if (resumed && (resumed->run_id != run_id || resumed->source != o.source ||
+                    resumed->period_ns != period_ns)) {
+      svc.log("starting afresh: " + o.state_file + " is the progress of another run (run '" +
+              resumed->run_id + "', source " + resumed->source + ", period " +
+              std::to_string(resumed->period_ns) + " ns)");
+      resumed.reset();
+    }
+    if (resumed && operator_model) {
+      // Its perception and phase died with the process; replaying it from the
+      // start would close the hand on a grasp already in progress.
+      svc.log(
+          "ending: the operator model cannot resume (its closed-loop state died with the "
+          "process that published sample " +
+          std::to_string(resumed->sequence) + ")");
+      svc.finish();
+      return;
+    }
+    std::uint64_t sequence = 0, skipped = 0, no_sample = 0;
+    std::int64_t tick = 0;
+    if (resumed) {
+      sequence = resumed->sequence;
+      if (o.source != "udp") {
+        // The same timeline: tick 0 keeps its stamp; the ticks due while the
+        // glove was down are skipped.
+        const auto behind_ns =
+            static_cast<std::int64_t>(service::now_ns() - resumed->start_system_ns);
+        start_system_ns = resumed->start_system_ns;
+        const std::int64_t now_mono =
+            static_cast<std::int64_t>(start.tv_sec) * 1'000'000'000LL + start.tv_nsec;
+        const std::int64_t start_mono = std::max<std::int64_t>(0, now_mono - behind_ns);
+        start.tv_sec = static_cast<time_t>(start_mono / 1'000'000'000LL);
+        start.tv_nsec = static_cast<long>(start_mono % 1'000'000'000LL);
+        tick = std::max(resumed->tick + 1, behind_ns / period_ns + 1);
+        skipped = static_cast<std::uint64_t>(tick - resumed->tick - 1);
+      }
+      std::ostringstream line;
+      line << "resumed from " << o.state_file << ": sample " << sequence + 1
+           << " next, at t=" << std::fixed << std::setprecision(3)
+           << static_cast<double>(tick * period_ns) * 1e-9 << " s of the " << o.source << " ("
+           << skipped << " ticks missed while down)";
+      svc.log(line.str());
+    }
+    std::optional<ProgressFile> progress;
+    if (!o.state_file.empty()) progress.emplace(o.state_file);
+    std::uint64_t progress_failures = 0;
     inbox.start(static_cast<std::int64_t>(start.tv_sec) * 1'000'000'000LL + start.tv_nsec,
                 start_system_ns);
     const double period_s = static_cast<double>(period_ns) * 1e-9;
@@ -228,10 +288,8 @@ int run(int argc, char** argv) {
                               : std::numeric_limits<std::int64_t>::max() - 1;
     };
     msg::HandCommand command;
-    std::uint64_t sequence = 0, skipped = 0, no_sample = 0;
-    std::int64_t tick = 0;
     auto last_report = std::chrono::steady_clock::now();
-    std::uint64_t published_at_report = 0;
+    std::uint64_t published_at_report = sequence;
     std::size_t phases_logged = 0;
     const auto log_phases = [&] {
       if (!operator_model) return;
@@ -258,6 +316,12 @@ int run(int argc, char** argv) {
                         start_system_ns + static_cast<std::uint64_t>(tick * period_ns),
                         service::now_ns(), command);
         writer.write(command);
+        if (progress &&
+            !progress->write({run_id, o.source, start_system_ns, period_ns, tick, sequence}) &&
+            progress_failures++ == 0) {
+          svc.log("warning: " + o.state_file + ": cannot write the progress: " +
+                  std::strerror(errno) + " (a restart would begin the run again)");
+        }
       } else {
         ++no_sample;
       }

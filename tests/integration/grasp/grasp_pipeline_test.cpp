@@ -974,6 +974,25 @@ TEST(GraspFaults, KinematicsKilledMidCarryTheGraspHoldsAndTheRunEndsTheSame) {
   expect_survives_kill(r, "kinematics");
 }
 
+// The glove itself killed mid-carry: restarted, it resumes the scenario on
+// the same timeline (the ticks missed while it was down are skipped) and the
+// sample numbers go on.
+TEST(GraspFaults, GloveKilledMidCarryResumesTheScenario) {
+  RunResult r;
+  Variant v{"scenario_cylinder.yaml", std::nullopt, VDR_TEST_DOMAIN_FAULTS + 7, false, "glove"};
+  run_variant(v, r);
+  SCOPED_TRACE("logs in " + r.dir);
+  ASSERT_FALSE(HasFatalFailure());
+  EXPECT_NE(r.log("glove").find("resumed from"), std::string::npos) << r.log("glove");
+  // No HandCommand number twice: the restarted glove went on from the last one.
+  std::set<std::uint64_t> numbers;
+  for (const auto& c : r.commands) {
+    EXPECT_TRUE(numbers.insert(c.header().sequence_number()).second)
+        << "HandCommand " << c.header().sequence_number() << " twice";
+  }
+  expect_survives_kill(r, "glove");
+}
+
 // --- Faults: the primary grasp service killed with a standby beside it ----
 
 // deploy/deployments/grasp-ha.yaml: the primary vdr-grasp is killed mid-carry
