@@ -7,6 +7,7 @@ mass_kg: 0.1                   # m of eq. (1)
 damping_n_s_per_m: 1000.0      # b of eq. (1)
 stiffness_n_per_m: 10000.0     # k of eq. (1)
 fingertip_radius_m: 0.006      # R_f of eq. (2)
+max_deformation_m: 0.1         # a deeper deformation is rejected, not turned into a force
 
 # Deformation x: paper (eq. 2 as printed, x = R_f + D_o - T_x), paper_radial
 # (x = R_f + D_o - |T_p|, exact for a sphere), exact (overlap from the collision stage).

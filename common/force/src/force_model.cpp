@@ -82,6 +82,12 @@ void ForceModel::validate_cycle(double time_s, const std::vector<ContactSample>&
     } else {
       check_length(sample.object_surface_distance_m, i, sample, "object_surface_distance_m");
     }
+    const double x_m = deformation_m(parameters_, sample);
+    if (!std::isfinite(x_m) || x_m > parameters_.max_deformation_m) {
+      throw DeformationError(describe(i, sample) + ": deformation " + format_number(x_m) +
+                             " m exceeds max_deformation_m (" +
+                             format_number(parameters_.max_deformation_m) + " m)");
+    }
     for (std::size_t j = 0; j < i; ++j) {
       if (contacts[j].link == sample.link && contacts[j].object == sample.object) {
         throw SampleError(describe(i, sample) + ": same link and object as contacts[" +

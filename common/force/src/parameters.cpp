@@ -14,10 +14,16 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr auto kModeNames = core::enum_names<DeformationMode>("paper", "paper_radial", "exact");
 static_assert(kModeNames.size() == static_cast<std::size_t>(DeformationMode::kExact) + 1);
 
+using yaml::Bounds;
 using yaml::format_number;
 using yaml::Range;
 using yaml::Reader;
 using MuTable = std::map<std::string, double, std::less<>>;
+
+// Physical ranges: beyond them a value is a typo or an attack, and eq. (1)
+// would turn it into a force nobody means (stiffness 1e308 N/m: 5e306 N).
+constexpr Bounds kStepRange{1e-5, 10.0, "s"};
+constexpr Bounds kMuRange{0.0, 10.0, ""};
 
 Eigen::Vector3d read_axis(const Reader& r, const YAML::Node& node, const std::string& path) {
   const std::string text = r.scalar(node, path);
@@ -46,7 +52,7 @@ void read_mu_table(const Reader& r, const YAML::Node& node, const std::string& p
   r.check_unique_keys(node, path);
   for (const auto& entry : node) {
     const std::string name = entry.first.Scalar();
-    table[name] = r.number(entry.second, yaml::join_path(path, name), Range::kNonNegative);
+    table[name] = r.number(entry.second, yaml::join_path(path, name), kMuRange);
   }
 }
 
@@ -62,8 +68,7 @@ void read_mu_pairs(const Reader& r, const YAML::Node& node, const std::string& p
     r.check_keys(item, item_path, {"link", "object", "mu"});
     const std::string link = r.text(r.require(item, item_path, "link"), item_path + ".link");
     const std::string object = r.text(r.require(item, item_path, "object"), item_path + ".object");
-    const double mu =
-        r.number(r.require(item, item_path, "mu"), item_path + ".mu", Range::kNonNegative);
+    const double mu = r.number(r.require(item, item_path, "mu"), item_path + ".mu", kMuRange);
     if (!p.mu_by_link_object.emplace(std::make_pair(link, object), mu).second) {
       r.fail(item, item_path, "duplicate pair " + link + "/" + object);
     }
@@ -73,7 +78,7 @@ void read_mu_pairs(const Reader& r, const YAML::Node& node, const std::string& p
 // A cone wider than the cap would make a capped contact (reported outside
 // the cone) geometrically inside it.
 void check_mu(const Reader& r, const Parameters& p, double mu, const std::string& path) {
-  r.check_range(mu, Range::kNonNegative, path);
+  r.check_range(mu, kMuRange, path);
   const double max_mu = std::tan(p.max_friction_angle_rad);
   if (!(mu < max_mu)) {
     r.fail(path, "mu " + format_number(mu) +
@@ -101,11 +106,12 @@ const yaml::ParameterFile<Parameters, ParameterError>& file() {
   using P = Parameters;
   using F = yaml::Field<P>;
   static const std::vector<F> kFields{
-      yaml::number_field("nominal_step_s", &P::nominal_step_s, Range::kPositive),
-      yaml::number_field("mass_kg", &P::mass_kg, Range::kNonNegative),
-      yaml::number_field("damping_n_s_per_m", &P::damping_n_s_per_m, Range::kNonNegative),
-      yaml::number_field("stiffness_n_per_m", &P::stiffness_n_per_m, Range::kPositive),
-      yaml::number_field("fingertip_radius_m", &P::fingertip_radius_m, Range::kPositive),
+      yaml::number_field("nominal_step_s", &P::nominal_step_s, kStepRange),
+      yaml::number_field("mass_kg", &P::mass_kg, Bounds{0.0, 100.0, "kg"}),
+      yaml::number_field("damping_n_s_per_m", &P::damping_n_s_per_m, Bounds{0.0, 1e6, "N s/m"}),
+      yaml::number_field("stiffness_n_per_m", &P::stiffness_n_per_m, Bounds{1.0, 1e8, "N/m"}),
+      yaml::number_field("fingertip_radius_m", &P::fingertip_radius_m, Bounds{1e-4, 0.1, "m"}),
+      yaml::number_field("max_deformation_m", &P::max_deformation_m, Bounds{1e-5, 1.0, "m"}),
       F{"mode",
         [](const Reader& r, const YAML::Node& v, const std::string& path, P& p) {
           const std::string text = r.scalar(v, path);
@@ -132,10 +138,10 @@ const yaml::ParameterFile<Parameters, ParameterError>& file() {
         }},
       F{"max_step_s",
         [](const Reader& r, const YAML::Node& v, const std::string& path, P& p) {
-          p.max_step_s = r.number(v, path, Range::kPositive);
+          p.max_step_s = r.number(v, path, kStepRange);
         },
         [](const Reader& r, const P& p) {
-          r.check_range(p.max_step_s, Range::kPositive, "max_step_s");
+          r.check_range(p.max_step_s, kStepRange, "max_step_s");
           if (!(p.max_step_s > p.nominal_step_s)) {
             r.fail("max_step_s", "must exceed nominal_step_s (" + format_number(p.nominal_step_s) +
                                      " s), got " + format_number(p.max_step_s));
@@ -156,7 +162,7 @@ const yaml::ParameterFile<Parameters, ParameterError>& file() {
         }},
       F{"friction.mu",
         [](const Reader& r, const YAML::Node& v, const std::string& path, P& p) {
-          p.mu = r.number(v, path, Range::kNonNegative);
+          p.mu = r.number(v, path, kMuRange);
         },
         [](const Reader& r, const P& p) { check_mu(r, p, p.mu, "friction.mu"); }},
       mu_table_field("friction.links", &P::mu_by_link, "link"),

@@ -1,5 +1,6 @@
 #include <vdr/scene/scene.hpp>
 
+#include <vdr/core/workspace.hpp>
 #include <vdr/yaml/yaml.hpp>
 
 #include <filesystem>
@@ -11,6 +12,24 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr yaml::Raise kRaise = &yaml::raise<SceneError>;
+
+// Physical ranges: 1e308 kg made the grasp publish an infinite weight, and a
+// body outside the workspace could never be reached (nor pass vdr-collision's checks).
+constexpr yaml::Bounds kMassRange{1e-6, 1e4, "kg"};
+constexpr yaml::Bounds kPositionRange{-core::kWorkspaceHalfExtentM, core::kWorkspaceHalfExtentM,
+                                      "m"};
+constexpr yaml::Bounds kAngleRange{-100.0, 100.0, "rad"};
+
+Eigen::Vector3d bounded_vector3(const yaml::Reader& r, const YAML::Node& node,
+                                const std::string& path, const yaml::Bounds& bounds) {
+  const Eigen::Vector3d v = r.vector3(node, path);
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (auto problem = yaml::range_problem(v[static_cast<Eigen::Index>(i)], bounds)) {
+      r.fail(node[i], yaml::index_path(path, i), *problem);
+    }
+  }
+  return v;
+}
 
 std::string resolve_model(const yaml::Reader& r, const YAML::Node& node, const std::string& path,
                           const std::string& models_dir) {
@@ -30,17 +49,17 @@ Body body(const yaml::Reader& r, const YAML::Node& node, const std::string& inde
   const std::string path = index_path + " (" + b.name + ")";
   b.model_path = resolve_model(r, r.require(node, path, "model"), path + ".model", models_dir);
   if (const YAML::Node p = node["position_m"]; p) {
-    b.T_world_body.translation() = r.vector3(p, path + ".position_m");
+    b.T_world_body.translation() = bounded_vector3(r, p, path + ".position_m", kPositionRange);
   }
   if (const YAML::Node rpy_node = node["rpy_rad"]; rpy_node) {
-    const Eigen::Vector3d rpy = r.vector3(rpy_node, path + ".rpy_rad");
+    const Eigen::Vector3d rpy = bounded_vector3(r, rpy_node, path + ".rpy_rad", kAngleRange);
     b.T_world_body.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
                                Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
                                Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
                                   .toRotationMatrix();
   }
   if (const YAML::Node m = node["mass_kg"]; m) {
-    b.mass_kg = r.number(m, path + ".mass_kg", yaml::Range::kPositive);
+    b.mass_kg = r.number(m, path + ".mass_kg", kMassRange);
   }
   return b;
 }

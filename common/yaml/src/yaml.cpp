@@ -102,6 +102,15 @@ std::optional<std::string> range_problem(double value, Range range) {
   return std::nullopt;
 }
 
+std::optional<std::string> range_problem(double value, const Bounds& bounds) {
+  if (!std::isfinite(value)) return "must be finite, got " + format_number(value);
+  if (value >= bounds.lo && value <= bounds.hi) return std::nullopt;
+  std::string problem = format_number(value) + " outside [" + format_number(bounds.lo) + ", " +
+                        format_number(bounds.hi) + "]";
+  if (!bounds.unit.empty()) problem += " " + std::string{bounds.unit};
+  return problem;
+}
+
 Reader::Reader(std::string source, Raise raise, std::string root_label)
     : source_(std::move(source)),
       raise_(raise != nullptr ? raise : &yaml::raise<Error>),
@@ -129,6 +138,10 @@ void Reader::fail(const std::string& path, const std::string& problem) const {
 
 void Reader::check_range(double value, Range range, const std::string& path) const {
   if (auto problem = range_problem(value, range)) fail(path, *problem);
+}
+
+void Reader::check_range(double value, const Bounds& bounds, const std::string& path) const {
+  if (auto problem = range_problem(value, bounds)) fail(path, *problem);
 }
 
 void Reader::require_map(const YAML::Node& node, const std::string& path) const {
@@ -203,6 +216,12 @@ double Reader::number(const YAML::Node& node, const std::string& path, Range ran
     }
   }
   if (auto problem = range_problem(value, range)) fail(node, path, *problem);
+  return value;
+}
+
+double Reader::number(const YAML::Node& node, const std::string& path, const Bounds& bounds) const {
+  const double value = number(node, path, Range::kAny);
+  if (auto problem = range_problem(value, bounds)) fail(node, path, *problem);
   return value;
 }
 

@@ -125,12 +125,12 @@ TEST(ForceParameters, ModeNamesRoundTrip) {
 
 TEST(ForceParameters, RefusesNonsenseWithFileLineAndKey) {
   expect_refused("mass_kg: 0.1\nstiffness_n_per_m: -5\n",
-                 {"test.yaml:2", "stiffness_n_per_m", "> 0", "-5"});
+                 {"test.yaml:2:20: stiffness_n_per_m: -5 outside [1, 100000000] N/m"});
   expect_refused("stiffness_n_per_m: 0\n", {"test.yaml:1", "stiffness_n_per_m"});
-  expect_refused("nominal_step_s: 0\n", {"test.yaml:1", "nominal_step_s", "> 0"});
+  expect_refused("nominal_step_s: 0\n", {"test.yaml:1", "nominal_step_s", "outside [1e-05, 10] s"});
   expect_refused("nominal_step_s: -0.01\n", {"test.yaml:1", "nominal_step_s", "-0.01"});
   expect_refused("mass_kg: .nan\n", {"test.yaml:1", "mass_kg", "finite"});
-  expect_refused("damping_n_s_per_m: -1\n", {"damping_n_s_per_m", ">= 0"});
+  expect_refused("damping_n_s_per_m: -1\n", {"damping_n_s_per_m: -1 outside [0, 1000000] N s/m"});
   expect_refused("fingertip_radius_m: .inf\n", {"fingertip_radius_m", "finite"});
   expect_refused("mass_kg: heavy\n", {"test.yaml:1", "mass_kg", "number", "heavy"});
   expect_refused("mass_kg:\n", {"test.yaml:1:1: mass_kg: expected a number, got nothing"});
@@ -147,10 +147,10 @@ TEST(ForceParameters, RefusesNonsenseWithFileLineAndKey) {
 }
 
 TEST(ForceParameters, RefusesBadFriction) {
-  expect_refused("friction:\n  mu: -0.1\n", {"test.yaml:2", "friction.mu", ">= 0", "-0.1"});
+  expect_refused("friction:\n  mu: -0.1\n", {"test.yaml:2:7: friction.mu: -0.1 outside [0, 10]"});
   expect_refused("friction:\n  mu: .nan\n", {"friction.mu", "finite"});
   expect_refused("friction:\n  links:\n    thumb_tip: -1\n",
-                 {"test.yaml:3", "friction.links.thumb_tip", ">= 0"});
+                 {"test.yaml:3", "friction.links.thumb_tip", "outside [0, 10]"});
   expect_refused("friction:\n  objects: {cylinder: slippery}\n",
                  {"friction.objects.cylinder", "number"});
   expect_refused(
@@ -170,8 +170,30 @@ TEST(ForceParameters, RefusesBadFriction) {
   expect_refused("friction:\n  links: 4\n",
                  {"test.yaml:2:10: friction.links: expected a map, got '4'"});
   // tan(85 deg) = 11.43: a cone this wide would contain capped contacts.
-  expect_refused("friction:\n  mu: 20\n", {"friction.mu", "tan(max_friction_angle_deg)"});
+  expect_refused("max_friction_angle_deg: 80\nfriction:\n  mu: 6\n",
+                 {"friction.mu", "tan(max_friction_angle_deg)"});
+  expect_refused("friction:\n  mu: 20\n", {"test.yaml:2:7: friction.mu: 20 outside [0, 10]"});
   expect_refused("max_friction_angle_deg: 20\n", {"friction.mu", "tan(max_friction_angle_deg)"});
+}
+
+// Finite but absurd values were acted on: stiffness 1e308 N/m made 5e306 N.
+TEST(ForceParameters, EachParameterHasAPhysicalRange) {
+  expect_refused("stiffness_n_per_m: 1e308\n",
+                 {"test.yaml:1:20: stiffness_n_per_m: 1e+308 outside [1, 100000000] N/m"});
+  expect_refused("mass_kg: 1e308\n", {"test.yaml:1:10: mass_kg: 1e+308 outside [0, 100] kg"});
+  expect_refused("damping_n_s_per_m: 1e300\n",
+                 {"test.yaml:1:20: damping_n_s_per_m: 1e+300 outside"});
+  expect_refused("fingertip_radius_m: 5\n",
+                 {"test.yaml:1:21: fingertip_radius_m: 5 outside [0.0001, 0.1] m"});
+  expect_refused("max_deformation_m: 1e30\n",
+                 {"test.yaml:1:20: max_deformation_m: 1e+30 outside [1e-05, 1] m"});
+  expect_refused("max_step_s: 1e9\n",
+                 {"test.yaml:1:13: max_step_s: 1000000000 outside [1e-05, 10] s"});
+  Parameters p;
+  p.stiffness_n_per_m = 1e308;
+  EXPECT_THROW(ForceModel{p}, ParameterError);
+  EXPECT_NO_THROW(parse_parameters("stiffness_n_per_m: 1e8\nmass_kg: 100\nmax_deformation_m: 1\n",
+                                   "test.yaml"));
 }
 
 TEST(ForceParameters, MissingFileIsNamed) {

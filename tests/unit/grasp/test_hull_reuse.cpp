@@ -286,8 +286,9 @@ TEST(GraspHullReuse, ReadsItsKeys) {
     parse_parameters("wrench: {epsilon_tolerance: -1}\n", "grasp.yaml");
     ADD_FAILURE() << "no error";
   } catch (const ParameterError& e) {
-    EXPECT_NE(std::string{e.what()}.find("grasp.yaml:1:29: wrench.epsilon_tolerance: must be >= 0"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string{e.what()}.find("grasp.yaml:1:29: wrench.epsilon_tolerance: -1 outside [0, 1]"),
+        std::string::npos)
         << e.what();
   }
 }

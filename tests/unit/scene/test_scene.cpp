@@ -45,6 +45,25 @@ TEST(Scene, RpyIsRollPitchYaw) {
   EXPECT_NEAR((x - Eigen::Vector3d::UnitY()).norm(), 0.0, 1e-12);
 }
 
+// Absurd finite values were acted on: mass_kg 1e308 made the grasp publish force = inf.
+TEST(Scene, EachValueHasAPhysicalRange) {
+  expect_error(
+      "hand: vdr_hand.urdf\nobjects:\n  - {name: a, model: cylinder.urdf, mass_kg: 1e308}\n",
+      "vdr_scene_test.yaml:3:46: objects[0] (a).mass_kg: 1e+308 outside [1e-06, 10000] kg");
+  expect_error(
+      "hand: vdr_hand.urdf\nobjects:\n  - {name: a, model: cylinder.urdf, position_m: "
+      "[0, 1e30, 0]}\n",
+      "vdr_scene_test.yaml:3:53: objects[0] (a).position_m[1]: 1e+30 outside [-100, 100] m");
+  expect_error(
+      "hand: vdr_hand.urdf\nsupports:\n  - {name: t, model: table.urdf, rpy_rad: "
+      "[0, 0, 1e300]}\n",
+      "vdr_scene_test.yaml:3:50: supports[0] (t).rpy_rad[2]: 1e+300 outside [-100, 100] rad");
+  const auto path = write("vdr_scene_heavy.yaml",
+                          "hand: vdr_hand.urdf\nobjects:\n  - {name: c, model: cylinder.urdf, "
+                          "mass_kg: 10000, position_m: [100, -100, 0]}\n");
+  EXPECT_DOUBLE_EQ(load_scene(path, VDR_MODELS_DIR).objects[0].mass_kg, 10000.0);
+}
+
 TEST(Scene, BadInputIsNamed) {
   expect_error("objects: []\n", "vdr_scene_test.yaml:1:1: document: missing key 'hand'");
   expect_error("hand: vdr_hand.urdf\nextra: 1\n", "unknown key 'extra'");
@@ -58,7 +77,7 @@ TEST(Scene, BadInputIsNamed) {
       "vdr_scene_test.yaml:3:49: objects[0] (a).position_m: expected a list of 3 numbers, got 2 "
       "entries");
   expect_error("hand: vdr_hand.urdf\nobjects:\n  - {name: a, model: cylinder.urdf, mass_kg: -1}\n",
-               "vdr_scene_test.yaml:3:46: objects[0] (a).mass_kg: must be > 0, got -1");
+               "vdr_scene_test.yaml:3:46: objects[0] (a).mass_kg: -1 outside [1e-06, 10000] kg");
   expect_error("hand: vdr_hand.urdf\nobjects:\n  - {name: a, model: cylinder.urdf, colour: red}\n",
                "unknown key 'colour'");
   expect_error("hand: [unclosed\n", "vdr_scene_test.yaml:");

@@ -74,6 +74,20 @@ TEST(YamlReader, NumbersAreStrictAndFinite) {
   EXPECT_DOUBLE_EQ(d.reader.number(d.root["x"], "x", Range::kPositive), 2.5e-3);
 }
 
+TEST(YamlReader, PhysicalRangesNameTheValueTheBoundsAndTheUnit) {
+  const auto number = [](const Reader& r, const YAML::Node& root) {
+    r.number(root["mass_kg"], "mass_kg", yaml::Bounds{0.0, 1000.0, "kg"});
+  };
+  EXPECT_EQ(error_of("mass_kg: 1e308\n", number),
+            "f.yaml:1:10: mass_kg: 1e+308 outside [0, 1000] kg");
+  EXPECT_EQ(error_of("mass_kg: -0.5\n", number), "f.yaml:1:10: mass_kg: -0.5 outside [0, 1000] kg");
+  EXPECT_EQ(error_of("mass_kg: .nan\n", number), "f.yaml:1:10: mass_kg: must be finite, got nan");
+  const Document d = parse_document("mass_kg: 1000\n", "f.yaml", kRaise);
+  EXPECT_DOUBLE_EQ(d.reader.number(d.root["mass_kg"], "mass_kg", yaml::Bounds{0.0, 1000.0, "kg"}),
+                   1000.0);
+  EXPECT_EQ(yaml::range_problem(2.0, yaml::Bounds{0.0, 1.0, ""}), "2 outside [0, 1]");
+}
+
 TEST(YamlReader, IntegersBooleansNamesAndVectors) {
   EXPECT_EQ(error_of("n: 2.5\n",
                      [](const Reader& r, const YAML::Node& root) { r.integer(root["n"], "n"); }),

@@ -17,6 +17,13 @@ class SampleError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A sample whose deformation exceeds Parameters::max_deformation_m: a depth
+// no contact between the bodies involved can have, so no force is made of it.
+class DeformationError : public SampleError {
+ public:
+  using SampleError::SampleError;
+};
+
 struct ContactSample {
   std::string link;    // hand link touching; the fingertip frame for the paper modes
   std::string object;  // object (or support) touched

@@ -54,6 +54,10 @@ struct Parameters {
   double damping_n_s_per_m{1000.0};   // b of eq. (1), >= 0
   double stiffness_n_per_m{10000.0};  // k of eq. (1), > 0
   double fingertip_radius_m{0.006};   // R_f of eq. (2), > 0
+  // A deformation x deeper than this (m) is not a contact the model can mean
+  // (a depth of 1e30 m would become 2.5e35 N): the sample is rejected
+  // (DeformationError), not turned into a force.
+  double max_deformation_m{0.1};
   DeformationMode mode{DeformationMode::kExact};
   // Unit vector, object frame: the object axis that points towards the
   // fingertip, along which kPaper measures T_x. +x reproduces eq. (2).

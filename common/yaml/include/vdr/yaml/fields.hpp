@@ -38,6 +38,20 @@ Field<T> number_field(std::string key, double T::*member, Range range, double fi
           }};
 }
 
+// The same within a physical range (of the file's value).
+template <typename T>
+Field<T> number_field(std::string key, double T::*member, Bounds bounds,
+                      double file_to_field = 1.0) {
+  const std::string name = key;
+  return {std::move(key),
+          [=](const Reader& r, const YAML::Node& value, const std::string& path, T& out) {
+            out.*member = r.number(value, path, bounds) * file_to_field;
+          },
+          [=](const Reader& r, const T& value) {
+            r.check_range(value.*member / file_to_field, bounds, name);
+          }};
+}
+
 template <typename T>
 Field<T> integer_field(std::string key, int T::*member) {
   return {std::move(key),

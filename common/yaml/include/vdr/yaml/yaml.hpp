@@ -60,6 +60,18 @@ enum class Range { kAny, kPositive, kNonNegative };
 // got -5", "must be >= 0, got -1"), or nullopt. Every range demands a finite value.
 std::optional<std::string> range_problem(double value, Range range);
 
+// A physical range: a value outside [lo, hi] (SI `unit`, e.g. "kg", "N/m"; empty
+// for a dimensionless one) is not a parameter anyone means, and would be acted on
+// (1e308 kg makes an infinite weight).
+struct Bounds {
+  double lo;
+  double hi;
+  std::string_view unit;
+};
+
+// "1e+308 outside [0, 1000] kg", "must be finite, got nan", or nullopt.
+std::optional<std::string> range_problem(double value, const Bounds& bounds);
+
 // Strict accessors of one document. `path` is the key path of `node`; the
 // empty path is the whole document, shown as the root label ("document").
 class Reader {
@@ -81,6 +93,7 @@ class Reader {
   [[noreturn]] void fail(const std::string& path, const std::string& problem) const;
   // fail(path, range_problem(...)) when `value` lies outside `range`.
   void check_range(double value, Range range, const std::string& path) const;
+  void check_range(double value, const Bounds& bounds, const std::string& path) const;
 
   void require_map(const YAML::Node& node, const std::string& path) const;
   void require_sequence(const YAML::Node& node, const std::string& path) const;
@@ -107,6 +120,8 @@ class Reader {
 
   // A finite number inside `range` (YAML's .nan and .inf are numbers, but not finite).
   double number(const YAML::Node& node, const std::string& path, Range range = Range::kAny) const;
+  // A finite number within `bounds`.
+  double number(const YAML::Node& node, const std::string& path, const Bounds& bounds) const;
   // A decimal integer.
   int integer(const YAML::Node& node, const std::string& path) const;
   // true or false (and YAML's other spellings of them: yes, no, on, off).
