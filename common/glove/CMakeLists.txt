@@ -13,4 +13,4 @@ add_library(vdr_glove STATIC
   src/scenario_yaml.cpp
   src/udp_source.cpp)
 target_include_directories(vdr_glove PUBLIC include PRIVATE src)
-target_link_libraries(vdr_glove PUBLIC vdr_core Eigen3::Eigen PRIVATE vdr_yaml vdr_stats Threads::Threads)
+target_link_libraries(vdr_glove PUBLIC vdr_core Eigen3::Eigen PRIVATE vdr_cli vdr_yaml vdr_stats Threads::Threads)

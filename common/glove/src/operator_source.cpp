@@ -46,8 +46,8 @@ WristMotion read_motion(const yaml::Reader& r, const YAML::Node& root, const cha
   } else {
     r.check_keys(node, key, {"duration_s"});
   }
-  m.duration_s = positive(r, r.require(node, key, "duration_s"), std::string(key) + ".duration_s",
-                          "duration (s)");
+  m.duration_s = detail::read_duration(r, r.require(node, key, "duration_s"),
+                                       std::string(key) + ".duration_s", "duration");
   return m;
 }
 
@@ -109,8 +109,8 @@ OperatorConfig OperatorConfig::from_yaml_string(const std::string& yaml,
              "segment '" + name + "' cannot be part of the reach (expected move or approach)");
     }
     step.segment = *segment;
-    step.duration_s =
-        positive(r, r.require(item, path, "duration_s"), path + ".duration_s", "duration (s)");
+    step.duration_s = detail::read_duration(r, r.require(item, path, "duration_s"),
+                                            path + ".duration_s", "duration");
     if (const YAML::Node w = item["wrist"]; w) {
       detail::read_wrist(r, w, path + ".wrist", false, position_m, orientation);
     }
@@ -164,7 +164,7 @@ OperatorConfig OperatorConfig::from_yaml_string(const std::string& yaml,
   const YAML::Node hold = r.require(root, "", "hold");
   r.check_keys(hold, "hold", {"timeout_s"});
   c.hold_timeout_s =
-      positive(r, r.require(hold, "hold", "timeout_s"), "hold.timeout_s", "timeout (s)");
+      detail::read_duration(r, r.require(hold, "hold", "timeout_s"), "hold.timeout_s", "timeout");
 
   c.lift = read_motion(r, root, "lift", true);
   c.carry = read_motion(r, root, "carry", true);
@@ -174,8 +174,8 @@ OperatorConfig OperatorConfig::from_yaml_string(const std::string& yaml,
 
   const YAML::Node finish = r.require(root, "", "finish");
   r.check_keys(finish, "finish", {"feedback_timeout_s"});
-  c.feedback_timeout_s = positive(r, r.require(finish, "finish", "feedback_timeout_s"),
-                                  "finish.feedback_timeout_s", "timeout (s)");
+  c.feedback_timeout_s = detail::read_duration(r, r.require(finish, "finish", "feedback_timeout_s"),
+                                               "finish.feedback_timeout_s", "timeout");
   return c;
 }
 

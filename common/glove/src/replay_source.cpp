@@ -4,6 +4,7 @@
 
 #include "glove_yaml.hpp"
 #include "pose.hpp"
+#include "scenario_yaml.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -16,6 +17,9 @@ namespace vdr::glove {
 namespace {
 
 constexpr std::string_view kTimeColumn = "time_s";
+// Seconds since the Unix epoch until the year 2286: recordings stamped with
+// the system clock fit, and the rows' differences keep microseconds.
+constexpr double kMaxAbsoluteTimeS = 1e10;
 constexpr std::string_view kWristColumns[7] = {"wrist_x",  "wrist_y",  "wrist_z", "wrist_qx",
                                                "wrist_qy", "wrist_qz", "wrist_qw"};
 
@@ -217,6 +221,19 @@ void ReplaySource::parse(const std::string& csv) {
       reject(RejectReason::kStale,
              "time_s " + num(time_s) + " not after the previous row's " + num(last_time_s));
       continue;
+    }
+    // A time no recording has: beyond it the source's duration overflows the
+    // glove's tick count (a row at 1e300 s made it publish nothing and exit 0).
+    if (std::abs(time_s) > kMaxAbsoluteTimeS) {
+      throw GloveError(source_ + ":" + std::to_string(line_number) + ": time_s " + num(time_s) +
+                       " outside [" + num(-kMaxAbsoluteTimeS) + ", " + num(kMaxAbsoluteTimeS) +
+                       "] s");
+    }
+    if (have_row && time_s - start_time_s_ > detail::max_duration_s()) {
+      throw GloveError(source_ + ":" + std::to_string(line_number) + ": time_s " + num(time_s) +
+                       " is " + num(time_s - start_time_s_) + " s after the first row's " +
+                       num(start_time_s_) + ", beyond " + num(detail::max_duration_s()) +
+                       " s, the longest a recording may last");
     }
     if (!have_row) start_time_s_ = time_s;
     have_row = true;

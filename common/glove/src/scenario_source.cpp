@@ -58,10 +58,11 @@ ScenarioSource ScenarioSource::from_yaml_string(const std::string& yaml,
     }
     seg.segment = *segment;
     const YAML::Node duration_node = r.require(item, path, "duration_s");
-    seg.duration_s = r.number(duration_node, path + ".duration_s");
-    if (!(seg.duration_s > 0.0)) {
+    seg.duration_s = detail::read_duration(r, duration_node, path + ".duration_s", "duration");
+    if (start_s + seg.duration_s > detail::max_duration_s()) {
       std::ostringstream problem;
-      problem << "duration " << seg.duration_s << " s must be > 0";
+      problem << "the segments up to this one last " << start_s + seg.duration_s << " s, beyond "
+              << detail::max_duration_s() << " s, the longest a scripted source may last";
       r.fail(duration_node, path + ".duration_s", problem.str());
     }
     seg.start_s = start_s;

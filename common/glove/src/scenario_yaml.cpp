@@ -2,6 +2,8 @@
 
 #include "pose.hpp"
 
+#include <vdr/cli/checks.hpp>
+
 #include <sstream>
 #include <unordered_map>
 
@@ -66,6 +68,24 @@ void read_wrist(const yaml::Reader& r, const YAML::Node& node, const std::string
   if (node["rpy_rad"]) {
     orientation = quaternion_from_rpy(r.vector3(node["rpy_rad"], path + ".rpy_rad"));
   }
+}
+
+double max_duration_s() { return cli::kMaxSeconds; }
+
+double read_duration(const yaml::Reader& r, const YAML::Node& node, const std::string& path,
+                     const char* what) {
+  const double v = r.number(node, path);
+  std::ostringstream problem;
+  if (!(v > 0.0)) {
+    problem << what << " " << v << " s must be > 0";
+    r.fail(node, path, problem.str());
+  }
+  if (v > max_duration_s()) {
+    problem << what << " " << v << " s is beyond " << max_duration_s()
+            << " s, the longest a scripted source may last";
+    r.fail(node, path, problem.str());
+  }
+  return v;
 }
 
 double read_closure(const yaml::Reader& r, const YAML::Node& node, const std::string& path) {

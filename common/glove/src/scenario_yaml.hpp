@@ -22,6 +22,16 @@ void read_hand_poses(const yaml::Reader& r, const YAML::Node& root,
                      std::vector<std::string>& joints, std::vector<double>& open_rad,
                      std::vector<double>& closed_rad);
 
+// The longest time a scripted source may last, s: common/cli's bound on every
+// duration a program is given; beyond it tick counts overflow (a duration of
+// 1e300 s made the glove publish nothing and exit 0).
+double max_duration_s();
+
+// A duration, s, in (0, max_duration_s()]; `what` names it in the message
+// ("duration", "timeout").
+double read_duration(const yaml::Reader& r, const YAML::Node& node, const std::string& path,
+                     const char* what);
+
 // A closure, 0 (open) .. 1 (closed).
 double read_closure(const yaml::Reader& r, const YAML::Node& node, const std::string& path);
 

@@ -141,7 +141,14 @@ TEST(GloveOperatorConfig, RefusesNonsenseNamingFileLineAndKey) {
             "op.yaml:11:51: reach[2].closure: closure 1.5 outside [0, 1]");
   EXPECT_EQ(error(with("duration_s: 1.0, wrist: {position_m: [0.1, 0.0, 0.2]}",
                        "duration_s: 0, wrist: {position_m: [0.1, 0.0, 0.2]}")),
-            "op.yaml:9:33: reach[0].duration_s: duration (s) 0 must be > 0");
+            "op.yaml:9:33: reach[0].duration_s: duration 0 s must be > 0");
+  EXPECT_EQ(error(with("duration_s: 1.0, wrist: {position_m: [0.1, 0.0, 0.2]}",
+                       "duration_s: 1e300, wrist: {position_m: [0.1, 0.0, 0.2]}")),
+            "op.yaml:9:33: reach[0].duration_s: duration 1e+300 s is beyond 1e+07 s, the longest "
+            "a scripted source may last");
+  EXPECT_EQ(error(with("hold: {timeout_s: 2.0}", "hold: {timeout_s: 1e300}")),
+            "op.yaml:15:19: hold.timeout_s: timeout 1e+300 s is beyond 1e+07 s, the longest a "
+            "scripted source may last");
   EXPECT_EQ(error(with("fingertip_links: [tip_a, tip_b]", "fingertip_links: [tip_a, tip_a]")),
             "op.yaml:13:53: perception.fingertip_links[1]: link 'tip_a' listed twice");
   EXPECT_EQ(error(with("hold: {timeout_s: 2.0}", "hold: {timeout: 2.0}")).substr(0, 60),

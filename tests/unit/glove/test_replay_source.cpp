@@ -200,6 +200,27 @@ TEST(GloveReplaySource, FileWithoutUsableRowsIsAnError) {
             "x.csv: no usable data row; rejects: none");
 }
 
+// A row at t = 1e300 made the glove publish nothing and exit 0 (the
+// recording's duration overflowed its tick count).
+TEST(GloveReplaySource, TimesBeyondTheBoundsAreRefusedNamingFileLineAndValue) {
+  EXPECT_EQ(error_of([] {
+              ReplaySource::from_csv_string("time_s,a,b,abd\n0,600,50,20\n1e300,600,50,20\n",
+                                            "late.csv", test::test_model());
+            }),
+            "late.csv:3: time_s 1e+300 outside [-10000000000, 10000000000] s");
+  EXPECT_EQ(error_of([] {
+              ReplaySource::from_csv_string("time_s,a,b,abd\n0,600,50,20\n2e7,600,50,20\n",
+                                            "long.csv", test::test_model());
+            }),
+            "long.csv:3: time_s 20000000 is 20000000 s after the first row's 0, beyond 10000000 "
+            "s, the longest a recording may last");
+  // Recordings stamped with the system clock are fine.
+  auto dut = ReplaySource::from_csv_string(
+      "time_s,a,b,abd\n1765900000.0,600,50,20\n1765900000.5,600,50,20\n", "unix.csv",
+      test::test_model());
+  EXPECT_DOUBLE_EQ(dut.duration_s(), 0.5);
+}
+
 TEST(GloveReplaySource, AcceptsAByteOrderMarkBeforeTheHeader) {
   auto dut = ReplaySource::from_csv_string("\xEF\xBB\xBFtime_s,a,b,abd\n0,600,50,20\n", "bom.csv",
                                            test::test_model());

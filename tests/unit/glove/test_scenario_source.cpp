@@ -192,6 +192,18 @@ segments:
   return error_of([&] { ScenarioSource::from_yaml_string(yaml, "bad.yaml"); });
 }
 
+// A duration of 1e300 s made the glove publish nothing and exit 0 (its tick
+// count overflowed): durations are bounded by common/cli's 10^7 s.
+TEST(GloveScenarioSource, DurationsBeyondTenMillionSecondsAreRefused) {
+  EXPECT_EQ(scenario_error("  - {segment: move, duration_s: 1e300}\n"),
+            "bad.yaml:8:33: segments[0].duration_s: duration 1e+300 s is beyond 1e+07 s, the "
+            "longest a scripted source may last");
+  EXPECT_EQ(scenario_error("  - {segment: move, duration_s: 6e6}\n"
+                           "  - {segment: grasp, duration_s: 6e6}\n"),
+            "bad.yaml:9:34: segments[1].duration_s: the segments up to this one last 1.2e+07 s, "
+            "beyond 1e+07 s, the longest a scripted source may last");
+}
+
 TEST(GloveScenarioSource, ValidationErrorsNameFileLineAndKey) {
   EXPECT_EQ(scenario_error("  - {segment: grab, duration_s: 1}\n"),
             "bad.yaml:8:15: segments[0].segment: unknown segment 'grab' (expected one of move, "
