@@ -28,6 +28,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <thread>
@@ -165,8 +166,8 @@ experiment::RunResult run_one(const experiment::PlannedRun& run, const experimen
   return result;
 }
 
+// summary.csv and the plots, from every run so far (runs.csv has its rows already).
 void write_outputs(const fs::path& out, const std::vector<experiment::RunResult>& results) {
-  experiment::write_runs_csv(out / "runs.csv", results);
   const auto rows = experiment::summarize(results);
   experiment::write_summary_csv(out / "summary.csv", rows);
   experiment::write_plots(out, rows);
@@ -243,6 +244,13 @@ int main(int argc, char** argv) {
   std::cout << kProgram << ": " << runs.size() << " runs (" << topologies.size() << " topologies x "
             << runs.size() / topologies.size() / o.repeats << " delays x " << o.repeats
             << " repeats), results in " << fs::absolute(o.out).string() << std::endl;
+  std::unique_ptr<experiment::RunsCsvWriter> runs_csv;
+  try {
+    runs_csv = std::make_unique<experiment::RunsCsvWriter>(fs::path(o.out) / "runs.csv");
+  } catch (const std::exception& e) {
+    std::cerr << kProgram << ": " << e.what() << "\n";
+    return 1;
+  }
   std::vector<experiment::RunResult> results;
   bool all_ended = true;
   for (const auto& run : runs) {
@@ -261,6 +269,7 @@ int main(int argc, char** argv) {
     results.push_back(r);
     std::cout << experiment::progress_line(r, static_cast<int>(runs.size())) << std::endl;
     try {
+      runs_csv->append(r);
       write_outputs(o.out, results);
     } catch (const std::exception& e) {
       std::cerr << kProgram << ": " << e.what() << "\n";

@@ -2,9 +2,14 @@
 
 #include <vdr/plot/plot.hpp>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <limits>
@@ -301,30 +306,81 @@ void write_trace_csv(const std::filesystem::path& path, const RunRecording& reco
   finish_writing(out, path);
 }
 
-void write_runs_csv(const std::filesystem::path& path, const std::vector<RunResult>& results) {
-  std::ofstream out = open_for_writing(path);
+namespace {
+
+std::string runs_csv_header() {
+  std::ostringstream out;
   out << "run,topology,delay_s,repeat,jitter_s,loss,seed,domain,ended,launcher_exit,timed_out,"
          "success,operator_outcome,attach_count,detach_count,force_samples,contact_samples";
   for (const auto& m : metric_specs()) out << ',' << m.key;
   out << ",depth_at_target_mm,displacement_x_mm,displacement_y_mm,displacement_z_mm,failure,note\n";
-  for (const auto& r : results) {
-    const RunMetrics& m = r.metrics;
-    out << r.run.index << ',' << csv_field(r.run.topology) << ',' << number(r.run.delay_s) << ','
-        << r.run.repeat << ',' << number(r.run.jitter_s) << ',' << number(r.run.loss) << ','
-        << r.run.seed << ',' << r.run.domain << ',' << (r.ended ? 1 : 0) << ',' << r.launcher_exit
-        << ',' << (r.timed_out ? 1 : 0) << ',' << (r.ended && m.success ? 1 : 0) << ','
-        << csv_field(r.operator_outcome) << ',' << m.attach_count << ',' << m.detach_count << ','
-        << r.force_samples << ',' << r.contact_samples;
-    for (const auto& spec : metric_specs()) out << ',' << number(spec.value(r));
-    out << ',' << number(m.depth_at_target_m * 1e3) << ',' << number(m.displacement_m.x() * 1e3)
-        << ',' << number(m.displacement_m.y() * 1e3) << ',' << number(m.displacement_m.z() * 1e3)
-        << ',' << csv_field(m.failure) << ',' << csv_field(r.note) << '\n';
+  return out.str();
+}
+
+std::string runs_csv_row(const RunResult& r) {
+  std::ostringstream out;
+  const RunMetrics& m = r.metrics;
+  out << r.run.index << ',' << csv_field(r.run.topology) << ',' << number(r.run.delay_s) << ','
+      << r.run.repeat << ',' << number(r.run.jitter_s) << ',' << number(r.run.loss) << ','
+      << r.run.seed << ',' << r.run.domain << ',' << (r.ended ? 1 : 0) << ',' << r.launcher_exit
+      << ',' << (r.timed_out ? 1 : 0) << ',' << (r.ended && m.success ? 1 : 0) << ','
+      << csv_field(r.operator_outcome) << ',' << m.attach_count << ',' << m.detach_count << ','
+      << r.force_samples << ',' << r.contact_samples;
+  for (const auto& spec : metric_specs()) out << ',' << number(spec.value(r));
+  out << ',' << number(m.depth_at_target_m * 1e3) << ',' << number(m.displacement_m.x() * 1e3)
+      << ',' << number(m.displacement_m.y() * 1e3) << ',' << number(m.displacement_m.z() * 1e3)
+      << ',' << csv_field(m.failure) << ',' << csv_field(r.note) << '\n';
+  return out.str();
+}
+
+}  // namespace
+
+RunsCsvWriter::RunsCsvWriter(std::filesystem::path path) : path_(std::move(path)) {
+  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    throw std::runtime_error("cannot write '" + path_.string() + "': " + std::strerror(errno));
   }
-  finish_writing(out, path);
+  write_line(runs_csv_header());
+}
+
+RunsCsvWriter::~RunsCsvWriter() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void RunsCsvWriter::append(const RunResult& result) {
+  write_line(runs_csv_row(result));
+  ++rows_;
+}
+
+void RunsCsvWriter::write_line(const std::string& line) {
+  std::size_t done = 0;
+  while (done < line.size()) {
+    const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);
+    if (n > 0) {
+      done += static_cast<std::size_t>(n);
+      continue;
+    }
+    if (n < 0 && errno == EINTR) continue;
+    const int error = n < 0 ? errno : ENOSPC;
+    // A part of a line would make the last row unreadable: cut it off.
+    if (::ftruncate(fd_, static_cast<off_t>(size_)) == 0) {
+      ::lseek(fd_, static_cast<off_t>(size_), SEEK_SET);
+    }
+    throw std::runtime_error("error writing '" + path_.string() + "': " + std::strerror(error) +
+                             " (kept its first " + std::to_string(rows_) + " rows)");
+  }
+  size_ += static_cast<std::int64_t>(line.size());
+}
+
+void write_runs_csv(const std::filesystem::path& path, const std::vector<RunResult>& results) {
+  RunsCsvWriter out(path);
+  for (const auto& r : results) out.append(r);
 }
 
 void write_summary_csv(const std::filesystem::path& path, const std::vector<SummaryRow>& rows) {
-  std::ofstream out = open_for_writing(path);
+  std::filesystem::path partial = path;
+  partial += ".partial";
+  std::ofstream out = open_for_writing(partial);
   out << "topology,delay_s,runs,ended,successes,success_rate";
   for (const auto& m : metric_specs()) {
     out << ',' << m.key << "_mean," << m.key << "_min," << m.key << "_max";
@@ -339,7 +395,18 @@ void write_summary_csv(const std::filesystem::path& path, const std::vector<Summ
     }
     out << '\n';
   }
-  finish_writing(out, path);
+  try {
+    finish_writing(out, path);
+  } catch (...) {
+    out.close();
+    std::error_code ignored;
+    std::filesystem::remove(partial, ignored);
+    throw;
+  }
+  out.close();
+  std::error_code ec;
+  std::filesystem::rename(partial, path, ec);
+  if (ec) throw std::runtime_error("cannot write '" + path.string() + "': " + ec.message());
 }
 
 std::vector<std::filesystem::path> write_plots(const std::filesystem::path& dir,

@@ -1,13 +1,21 @@
 // The sweep without processes: options, the plan of runs and their links,
 // the glove's summary line, progress lines, the summary, the files, the plots.
 
-#include <vdr/link/link.hpp>
 #include <vdr/experiment/sweep.hpp>
 #include <vdr/link/link.hpp>
 
 #include <gtest/gtest.h>
 
+#include <sys/mount.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <climits>
 #include <cmath>
+#include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -255,6 +263,96 @@ TEST(ExperimentSweep, WritesRunsSummaryTraceAndPlots) {
             "1,0,0,0,\n"
             "2,0.01,1.5,0.5,attached\n");
   EXPECT_THROW(write_runs_csv(dir / "no" / "such" / "runs.csv", results), std::runtime_error);
+  fs::remove_all(dir);
+}
+
+// Appends results until a write fails; returns the error ("" if none).
+std::string append_until_error(RunsCsvWriter& dut, int count) {
+  const auto results = four_results();
+  try {
+    for (int i = 0; i < count; ++i)
+      dut.append(results[static_cast<std::size_t>(i) % results.size()]);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return {};
+}
+
+// The text write_runs_csv gives for `rows` of append_until_error's results.
+std::string expected_text(std::size_t rows, const fs::path& dir) {
+  const auto results = four_results();
+  std::vector<RunResult> first;
+  for (std::size_t i = 0; i < rows; ++i) first.push_back(results[i % results.size()]);
+  write_runs_csv(dir / "expected.csv", first);
+  return read(dir / "expected.csv");
+}
+
+// A full disk used to leave runs.csv empty: the whole table was rewritten
+// after each run. A file that cannot grow (RLIMIT_FSIZE, in a child) keeps
+// its header and every complete row; the row that did not fit is cut off.
+TEST(ExperimentRunsCsv, AFileThatCannotGrowKeepsTheRowsWrittenBefore) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "vdr_experiment_fsize";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string full = expected_text(4, dir);
+  const std::string two_rows = expected_text(2, dir);
+  const fs::path path = dir / "runs.csv";
+  const fs::path message_path = dir / "message.txt";
+  // Room for the header, two rows and half of the third.
+  const rlim_t limit = two_rows.size() + (expected_text(3, dir).size() - two_rows.size()) / 2;
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    std::signal(SIGXFSZ, SIG_IGN);  // the write fails with EFBIG instead
+    const rlimit r{limit, limit};
+    if (setrlimit(RLIMIT_FSIZE, &r) != 0) _exit(3);
+    std::string message;
+    try {
+      RunsCsvWriter dut(path);
+      message = append_until_error(dut, 4);
+    } catch (const std::exception& e) {
+      message = std::string("opening: ") + e.what();
+    }
+    std::ofstream(message_path) << message;
+    _exit(message.empty() ? 1 : 0);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
+  EXPECT_EQ(read(message_path),
+            "error writing '" + path.string() + "': File too large (kept its first 2 rows)");
+  EXPECT_EQ(read(path), two_rows);
+  EXPECT_LT(two_rows.size(), full.size());
+  fs::remove_all(dir);
+}
+
+// The same on a full file system: a 64 KiB tmpfs (mounting needs root).
+TEST(ExperimentRunsCsv, AFullDiskKeepsTheRowsWrittenBefore) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "vdr_experiment_tmpfs";
+  fs::create_directories(dir);
+  if (mount("tmpfs", dir.c_str(), "tmpfs", MS_NOSUID | MS_NODEV, "size=64k") != 0) {
+    const std::string why = std::strerror(errno);
+    fs::remove_all(dir);
+    GTEST_SKIP() << "cannot mount a tmpfs on " << dir << " (" << why
+                 << "): run as root to test a full disk";
+  }
+  std::string message;
+  std::size_t rows = 0;
+  {
+    RunsCsvWriter dut(dir / "runs.csv");
+    message = append_until_error(dut, 100000);
+    rows = dut.rows();
+  }
+  const std::string written = read(dir / "runs.csv");
+  umount(dir.c_str());
+  EXPECT_EQ(message, "error writing '" + (dir / "runs.csv").string() +
+                         "': No space left on device (kept its first " + std::to_string(rows) +
+                         " rows)");
+  EXPECT_GT(rows, 10U);
+  const fs::path elsewhere = fs::path(::testing::TempDir()) / "vdr_experiment_tmpfs_expected";
+  fs::create_directories(elsewhere);
+  EXPECT_EQ(written, expected_text(rows, elsewhere));
+  fs::remove_all(elsewhere);
   fs::remove_all(dir);
 }
 

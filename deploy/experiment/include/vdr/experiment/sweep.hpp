@@ -127,6 +127,33 @@ std::vector<SummaryRow> summarize(const std::vector<RunResult>& results);
 // (the columns: every fingertip that touched), the grasp events.
 void write_trace_csv(const std::filesystem::path& path, const RunRecording& recording);
 void write_runs_csv(const std::filesystem::path& path, const std::vector<RunResult>& results);
+
+// runs.csv as a sweep goes: the header when it opens, each run's row as soon
+// as the run is known, each written to the file at once. A sweep that dies or
+// fills its disk keeps every row written before: on a write error the file is
+// cut back to its last complete row and std::runtime_error names the file
+// (rewriting the whole table after each run left it empty on a full disk).
+class RunsCsvWriter {
+ public:
+  // Creates (or empties) `path` and writes the header.
+  explicit RunsCsvWriter(std::filesystem::path path);
+  ~RunsCsvWriter();
+  RunsCsvWriter(const RunsCsvWriter&) = delete;
+  RunsCsvWriter& operator=(const RunsCsvWriter&) = delete;
+
+  void append(const RunResult& result);
+  const std::filesystem::path& path() const { return path_; }
+  std::size_t rows() const { return rows_; }  // complete rows in the file
+
+ private:
+  void write_line(const std::string& line);
+
+  std::filesystem::path path_;
+  int fd_{-1};            // open for writing while this lives
+  std::int64_t size_{0};  // bytes of the complete lines in the file
+  std::size_t rows_{0};
+};
+// Written beside `path` and renamed over it: a failed write leaves the previous one.
 void write_summary_csv(const std::filesystem::path& path, const std::vector<SummaryRow>& rows);
 // One SVG per metric (plus the success rate): metric against the delay, one
 // line per topology through the means, bars from min to max. Returns the files.
