@@ -166,6 +166,7 @@ int main(int argc, char** argv) {
     server_config.max_rate_hz = max_rate_hz;
     server_config.name = kProgram;
     server_config.session_id = std::to_string(service::now_ns());
+    server_config.log = [](const std::string& line) { service::log(kProgram, line); };
     viz::Server server(server_config, hub, files);
     service::log(kProgram, "domain " + std::to_string(participant.domain_id()) + ", " +
                                std::to_string(hand.links().size()) + " hand links, " +

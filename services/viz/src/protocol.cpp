@@ -123,6 +123,10 @@ ClientOp parse_client_op(std::string_view text) {
     message = json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
     throw ProtocolError("not JSON: parse error at byte " + std::to_string(e.byte));
+  } catch (const json::exception& e) {
+    // A number beyond double's range ("id":1e400) is not a parse_error but
+    // out_of_range; it escaped, and the connection stopped reading.
+    throw ProtocolError(std::string("not usable JSON: ") + e.what());
   }
   if (!message.is_object()) throw ProtocolError("not a JSON object");
   const auto op_it = message.find("op");

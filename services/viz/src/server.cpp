@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -144,7 +145,12 @@ class WsSession : public Closable, public std::enable_shared_from_this<WsSession
     const std::string text = beast::buffers_to_string(in_.data());
     in_.consume(in_.size());
     if (ws_.got_text()) {
-      handle_text(text);
+      try {
+        handle_text(text);
+      } catch (const std::exception& e) {
+        // Whatever a message does, the client hears why and is read on.
+        send_status(std::string("message not handled: ") + e.what());
+      }
     } else {
       send_status(
           "binary client messages are not supported: this server advertises no "
@@ -417,6 +423,11 @@ struct Server::Impl {
   void do_accept() {
     acceptor->async_accept([this](beast::error_code ec, tcp::socket socket) {
       if (ec == net::error::operation_aborted || !acceptor->is_open()) return;
+      if (out_of_resources(ec)) return back_off(ec);
+      if (backing_off) {
+        backing_off = false;
+        log("accepting connections again");
+      }
       if (!ec) {
         auto& s = ctx.sessions;
         s.erase(std::remove_if(s.begin(), s.end(), [](const auto& w) { return w.expired(); }),
@@ -429,6 +440,34 @@ struct Server::Impl {
     });
   }
 
+  // EMFILE, ENFILE, ENOBUFS, ENOMEM: accept() fails at once as long as they
+  // last, and the connection stays in the backlog.
+  static bool out_of_resources(const beast::error_code& ec) {
+    return ec == net::error::no_descriptors || ec == net::error::no_buffer_space ||
+           ec == net::error::no_memory ||
+           (ec.category() == boost::system::system_category() && ec.value() == ENFILE);
+  }
+
+  // Stops accepting for accept_backoff; logs once per episode.
+  void back_off(const beast::error_code& ec) {
+    ++accept_backoffs;
+    if (!backing_off) {
+      backing_off = true;
+      log("cannot accept a connection: " + ec.message() + "; retrying every " +
+          std::to_string(ctx.config.accept_backoff.count()) +
+          " ms until a connection closes (logged once)");
+    }
+    backoff_timer->expires_after(ctx.config.accept_backoff);
+    backoff_timer->async_wait([this](beast::error_code e) {
+      if (e || ctx.stopping || !acceptor->is_open()) return;
+      do_accept();
+    });
+  }
+
+  void log(const std::string& line) const {
+    if (ctx.config.log) ctx.config.log(line);
+  }
+
   // Declared before the io_context: sessions still refer to it while the
   // io_context destroys the handlers that own them.
   Context ctx;
@@ -437,6 +476,10 @@ struct Server::Impl {
   // connection outlives stop().
   std::unique_ptr<net::io_context> ioc{std::make_unique<net::io_context>(1)};
   std::unique_ptr<tcp::acceptor> acceptor{std::make_unique<tcp::acceptor>(*ioc)};
+  // Reset by stop() before the io_context, as the acceptor.
+  std::unique_ptr<net::steady_timer> backoff_timer{std::make_unique<net::steady_timer>(*ioc)};
+  bool backing_off{false};  // accept() last failed for want of resources (I/O thread)
+  std::atomic<std::uint64_t> accept_backoffs{0};
   std::uint16_t port{0};
   std::thread thread;
   std::promise<void> finished;
@@ -500,6 +543,7 @@ void Server::stop() {
     s.ctx.stopping = true;
     beast::error_code ec;
     s.acceptor->close(ec);
+    s.backoff_timer->cancel();
     for (auto& w : s.ctx.sessions) {
       if (auto session = w.lock()) session->shutdown();
     }
@@ -509,6 +553,7 @@ void Server::stop() {
   if (s.finished_future.wait_for(kStopGrace) != std::future_status::ready) s.ioc->stop();
   s.thread.join();
   s.acceptor.reset();
+  s.backoff_timer.reset();
   s.ioc.reset();
 }
 
@@ -535,6 +580,7 @@ nlohmann::json Server::stats() const {
           {"uptime_s",
            std::chrono::duration<double>(std::chrono::steady_clock::now() - s.started).count()},
           {"handler_errors", s.handler_errors.load()},
+          {"accept_backoffs", s.accept_backoffs.load()},
           {"totals",
            {{"clients", t.clients},
             {"published", t.published},

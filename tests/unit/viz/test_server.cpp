@@ -14,11 +14,20 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/resource.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 namespace vdr::viz {
@@ -220,6 +229,27 @@ TEST_F(VizServer, BadOpsGetAnErrorStatusAndTheConnectionStaysUp) {
   EXPECT_EQ(parse_message_data_frame(m->data).payload, R"({"kind":"attached"})");
 }
 
+// "id":1e400 is beyond double's range: the JSON parser's out_of_range used to
+// escape the read handler, so the client got no status and was never read again.
+TEST_F(VizServer, ANumberBeyondDoubleGetsAnErrorStatusAndTheConnectionKeepsWorking) {
+  WsClient client(dut.port(), kSubprotocol);
+  client.read_json();
+  client.read_json();
+  client.send_text(R"({"op":"subscribe","subscriptions":[{"id":1e400,"channelId":7}]})");
+  const json s = client.read_json();
+  EXPECT_EQ(s["op"], "status");
+  EXPECT_EQ(s["level"], 2);
+  EXPECT_NE(s["message"].get<std::string>().find("1e400"), std::string::npos) << s.dump();
+  client.send_text(R"({"op":"unsubscribe","subscriptionIds":[1e400]})");
+  EXPECT_EQ(client.read_json()["op"], "status");
+  client.send_text(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":7}]})");
+  ASSERT_TRUE(eventually([&] { return subscriptions_of(client.local_port()) == 1; }));
+  hub.publish(kGraspEventChannel, 9, R"({"kind":"attached"})");
+  const auto m = client.read();
+  ASSERT_TRUE(m && !m->text);
+  EXPECT_EQ(parse_message_data_frame(m->data).payload, R"({"kind":"attached"})");
+}
+
 TEST_F(VizServer, AClientThatNeverReadsLosesOnlyItsOwnFrames) {
   // A small receive window: the stalled client's socket fills after a few frames.
   WsClient stalled(dut.port(), kSubprotocol, 4096);
@@ -326,6 +356,138 @@ TEST(VizServerErrors, ErrorsNameTheAddress) {
   bad_rate.port = 0;
   bad_rate.max_rate_hz = 0.0;
   EXPECT_THROW(Server(bad_rate, hub, files), std::invalid_argument);
+}
+
+// CPU time (user + system) of process `pid` so far, in clock ticks.
+long cpu_ticks(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // Fields after the command name, which is in parentheses and may hold spaces.
+  std::istringstream fields(text.substr(text.rfind(')') + 2));
+  std::string field;
+  long utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && fields >> field; ++i) {
+    if (i == 14) utime = std::stol(field);
+    if (i == 15) stime = std::stol(field);
+  }
+  return utime + stime;
+}
+
+// Everything readable on `fd` within `timeout`, appended to `out`.
+void read_available(int fd, std::string& out, std::chrono::milliseconds timeout) {
+  pollfd p{fd, POLLIN, 0};
+  char buffer[4096];
+  while (poll(&p, 1, static_cast<int>(timeout.count())) > 0) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n <= 0) break;
+    out.append(buffer, static_cast<std::size_t>(n));
+    timeout = 0ms;
+  }
+}
+
+int connect_raw(std::uint16_t port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(port);
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (fd >= 0 && ::connect(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+// At its file-descriptor limit with 400 clients, vdr-viz's acceptor used to
+// spin at 100 % CPU serving no one. The server runs in a child whose
+// RLIMIT_NOFILE is 64; 200 connections (that never send a request) exhaust
+// it. The server logs it once, backs off (CPU well below a core), and once
+// they close it serves a WebSocket client again.
+TEST(VizServerDescriptors, AtTheLimitTheAcceptorBacksOffAndServesAgainWhenClientsClose) {
+  int port_pipe[2], log_pipe[2], stop_pipe[2];
+  ASSERT_EQ(pipe(port_pipe), 0);
+  ASSERT_EQ(pipe(log_pipe), 0);
+  ASSERT_EQ(pipe(stop_pipe), 0);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::close(port_pipe[0]);
+    ::close(log_pipe[0]);
+    ::close(stop_pipe[1]);
+    const rlimit limit{64, 64};
+    if (setrlimit(RLIMIT_NOFILE, &limit) != 0) _exit(3);
+    {
+      Hub hub(channel_table(), 4);
+      StaticFileResolver files("/nonexistent", "/nonexistent");
+      ServerConfig c;
+      c.port = 0;
+      const int log_fd = log_pipe[1];
+      c.log = [log_fd](const std::string& line) {
+        const std::string text = line + "\n";
+        [[maybe_unused]] const auto n = ::write(log_fd, text.data(), text.size());
+      };
+      Server dut(c, hub, files);
+      const std::uint16_t port = dut.port();
+      if (::write(port_pipe[1], &port, sizeof port) != sizeof port) _exit(4);
+      char byte = 0;
+      [[maybe_unused]] const auto n = ::read(stop_pipe[0], &byte, 1);  // until the parent says
+      dut.stop();
+    }
+    _exit(0);
+  }
+  ::close(port_pipe[1]);
+  ::close(log_pipe[1]);
+  ::close(stop_pipe[0]);
+  std::uint16_t port = 0;
+  ASSERT_EQ(::read(port_pipe[0], &port, sizeof port), static_cast<ssize_t>(sizeof port));
+
+  std::vector<int> clients;
+  for (int i = 0; i < 200; ++i) {
+    const int fd = connect_raw(port);
+    if (fd >= 0) clients.push_back(fd);
+  }
+  EXPECT_GT(clients.size(), 64U) << "the backlog took too few connections to reach the limit";
+  std::string log;
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (log.find("cannot accept") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline) {
+    read_available(log_pipe[0], log, 100ms);
+  }
+  ASSERT_NE(log.find("cannot accept a connection: Too many open files"), std::string::npos) << log;
+
+  // Spinning took a whole core (100 ticks a second); backing off, a few wakes.
+  const long ticks_per_s = sysconf(_SC_CLK_TCK);
+  const long before = cpu_ticks(child);
+  std::this_thread::sleep_for(1s);
+  const long used = cpu_ticks(child) - before;
+  EXPECT_LT(used, ticks_per_s / 4) << used << " ticks of CPU in 1 s at the descriptor limit";
+  std::cout << "CPU of the server at its descriptor limit: " << used << " of " << ticks_per_s
+            << " ticks in 1 s\n";
+  read_available(log_pipe[0], log, 0ms);
+
+  for (const int fd : clients) ::close(fd);
+  bool served = false;
+  for (int attempt = 0; attempt < 100 && !served; ++attempt) {
+    try {
+      WsClient client(port, kSubprotocol);
+      const auto m = client.read(5s);
+      served = m && m->text && json::parse(m->data)["op"] == "serverInfo";
+    } catch (const std::exception&) {
+      std::this_thread::sleep_for(100ms);  // a slot is not free yet
+    }
+  }
+  EXPECT_TRUE(served) << "no WebSocket client served after the others closed";
+  read_available(log_pipe[0], log, 200ms);
+  EXPECT_EQ(log.find("cannot accept"), log.rfind("cannot accept")) << "logged more than once:\n"
+                                                                   << log;
+  EXPECT_NE(log.find("accepting connections again"), std::string::npos) << log;
+
+  ::close(stop_pipe[1]);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "child status " << status;
+  ::close(port_pipe[0]);
+  ::close(log_pipe[0]);
 }
 
 }  // namespace

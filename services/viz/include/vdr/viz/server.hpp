@@ -13,7 +13,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -37,6 +39,13 @@ struct ServerConfig {
   // keeps a slow client's backlog in its hub queue, where the newest frame
   // replaces an older one. 0: the system's default.
   int send_buffer_bytes{128 * 1024};
+  // When accept() fails for want of file descriptors (EMFILE, ENFILE) or
+  // memory, the server stops accepting for this long, then tries again:
+  // retrying at once spun a core while serving no one.
+  std::chrono::milliseconds accept_backoff{100};
+  // Where the server's own events go (one line each, e.g. running out of
+  // file descriptors); empty: nowhere. Called on the I/O thread.
+  std::function<void(const std::string&)> log;
 };
 
 class Server {
@@ -57,7 +66,7 @@ class Server {
   void stop();
 
   // The /stats document: {"name","session_id","max_rate_hz","queue_limit",
-  // "uptime_s","handler_errors","totals":{...},"clients":[{"id","remote",
+  // "uptime_s","handler_errors","accept_backoffs","totals":{...},"clients":[{"id","remote",
   // "subscriptions","queued","pushed","replaced","dropped","rounds",
   // "sent_frames","sent_bytes"}]}. Thread-safe.
   nlohmann::json stats() const;
