@@ -134,4 +134,27 @@ std::optional<CommandError> Stage::process(const msg::HandCommand& command,
   return std::nullopt;
 }
 
+CommandSourceGate::CommandSourceGate(double takeover_after_s)
+    : takeover_after_s_(takeover_after_s) {
+  if (!(takeover_after_s > 0.0) || !std::isfinite(takeover_after_s)) {
+    throw std::invalid_argument("CommandSourceGate: takeover_after_s must be > 0 and finite");
+  }
+}
+
+CommandSourceGate::Verdict CommandSourceGate::admit(const dds::WriterGuid& writer,
+                                                    std::uint64_t sequence, double now_s) {
+  const bool followed_is_silent = !(now_s - last_accepted_s_ < takeover_after_s_);
+  if (writers_followed_ == 0 || (writer != writer_ && followed_is_silent)) {
+    ++writers_followed_;
+    writer_ = writer;
+  } else if (writer != writer_) {
+    return Verdict::kOtherWriter;
+  } else if (!(sequence > sequence_)) {
+    return Verdict::kSequenceNotAfter;
+  }
+  sequence_ = sequence;
+  last_accepted_s_ = now_s;
+  return Verdict::kAccepted;
+}
+
 }  // namespace vdr::kinematics_service

@@ -2,6 +2,7 @@
 // HandCommand -> configuration, and workspace -> HandState: the kinematics
 // service's only contact with the IDL types.
 
+#include <vdr/dds/dds.hpp>
 #include <vdr/kinematics/forward_kinematics.hpp>
 #include <vdr/model/model.hpp>
 
@@ -61,6 +62,40 @@ class Stage {
   Eigen::VectorXd q_, q_clamped_, lower_, upper_;
   Eigen::Isometry3d T_world_root_{Eigen::Isometry3d::Identity()};
   std::vector<bool> clamped_;
+};
+
+// One commanding source (docs/qos.md, "One commanding source"): the first
+// HandCommand writer heard is followed, by its GUID, whatever its samples say
+// of themselves (source_id, joints, sequence numbers); another writer is
+// followed only once the followed one has been silent for `takeover_after_s`
+// (it died, was unplugged, or a restarted glove came back as a new writer).
+// The followed writer's sequence numbers must increase. Any second writer
+// interleaved with the glove used to drop the cylinder.
+class CommandSourceGate {
+ public:
+  enum class Verdict {
+    kAccepted,
+    kOtherWriter,       // not the followed writer, which is alive
+    kSequenceNotAfter,  // the followed writer's sequence number did not increase
+  };
+
+  // takeover_after_s > 0.
+  explicit CommandSourceGate(double takeover_after_s);
+
+  // `now_s`: the receiver's clock, s (monotonic). A writer is "alive" while
+  // its last accepted sample is less than takeover_after_s old.
+  Verdict admit(const dds::WriterGuid& writer, std::uint64_t sequence, double now_s);
+
+  // Writers followed so far (1 after the first sample; +1 per take-over).
+  std::uint64_t writers_followed() const { return writers_followed_; }
+  double takeover_after_s() const { return takeover_after_s_; }
+
+ private:
+  double takeover_after_s_;
+  std::uint64_t writers_followed_{0};
+  dds::WriterGuid writer_{};   // meaningful iff writers_followed_ > 0
+  std::uint64_t sequence_{0};  // of the followed writer's last accepted sample
+  double last_accepted_s_{0.0};
 };
 
 // HandState from the FK workspace. `clamped[q]` says whether actuated joint q was clamped.

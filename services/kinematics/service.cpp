@@ -7,9 +7,25 @@
 #include <vdr/service/service.hpp>
 #include <vdr/topics/topics.hpp>
 
+#include <chrono>
 #include <sstream>
 
 namespace vdr::kinematics_service {
+namespace {
+
+// The writer's GUID in hex, as 12 bytes of prefix and 4 of entity id.
+std::string writer_text(const dds::WriterGuid& guid) {
+  static const char* const kHex = "0123456789abcdef";
+  std::string out;
+  for (std::size_t i = 0; i < guid.size(); ++i) {
+    if (i == 12) out += '.';
+    out += kHex[guid[i] >> 4];
+    out += kHex[guid[i] & 0xf];
+  }
+  return out;
+}
+
+}  // namespace
 
 // The whole service; main.cpp calls it, and vdr-compose runs it in a thread
 // beside others (docs/performance.md, "Composition").
@@ -18,10 +34,17 @@ int run(int argc, char** argv) {
                        "Kinematics service: HandCommand -> forward kinematics -> HandState.");
   std::string model_path;
   double report_period_s = 5.0;
+  double source_timeout_s = 1.0;
   svc.cli().add_option("--model", model_path, "Hand URDF")->required()->check(CLI::ExistingFile);
   svc.cli()
       .add_option("--report-period", report_period_s, "Seconds between status lines (0: none)")
       ->check(cli::finite_range(0.0, cli::kMaxSeconds))
+      ->capture_default_str();
+  svc.cli()
+      .add_option("--source-timeout", source_timeout_s,
+                  "Seconds the followed HandCommand writer may be silent before another writer "
+                  "is followed; until then other writers' commands are rejected")
+      ->check(cli::finite_positive(cli::kMaxSeconds))
       ->capture_default_str();
   if (const int code = svc.parse(argc, argv); code >= 0) return code;
 
@@ -30,10 +53,41 @@ int run(int argc, char** argv) {
     Stage stage(hand);
     msg::HandState state;
     std::uint64_t processed = 0, rejected = 0, clamped_samples = 0;
+    CommandSourceGate gate(source_timeout_s);
+    std::uint64_t foreign = 0, out_of_order = 0;
+    const auto steady_s = [] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+          .count();
+    };
 
     service::Output<msg::HandState> states(svc, topics::kHandState);
     service::Input<msg::HandCommand> commands(
-        svc, topics::kHandCommand, [&](const msg::HandCommand& cmd) {
+        svc, topics::kHandCommand, [&](const msg::HandCommand& cmd, const dds::SampleInfo& info) {
+          const std::uint64_t followed = gate.writers_followed();
+          switch (gate.admit(info.writer, cmd.header().sequence_number(), steady_s())) {
+            case CommandSourceGate::Verdict::kAccepted:
+              if (gate.writers_followed() > 1 && gate.writers_followed() != followed) {
+                svc.log("the followed HandCommand writer was silent for " +
+                        std::to_string(source_timeout_s) + " s: following writer " +
+                        writer_text(info.writer) + " ('" + cmd.source_id().to_string() + "')");
+              }
+              break;
+            case CommandSourceGate::Verdict::kOtherWriter:
+              if (foreign++ % 100 == 0) {
+                svc.log("command " + std::to_string(cmd.header().sequence_number()) + " from '" +
+                        cmd.source_id().to_string() + "' rejected: writer " +
+                        writer_text(info.writer) +
+                        " is not the one followed (one commanding source; logged once per 100)");
+              }
+              return;
+            case CommandSourceGate::Verdict::kSequenceNotAfter:
+              if (out_of_order++ % 100 == 0) {
+                svc.log("command " + std::to_string(cmd.header().sequence_number()) + " from '" +
+                        cmd.source_id().to_string() +
+                        "' rejected: its sequence number does not increase (logged once per 100)");
+              }
+              return;
+          }
           if (auto error = stage.process(cmd, svc.source_id(), state)) {
             ++rejected;
             svc.log("command " + std::to_string(cmd.header().sequence_number()) + " from '" +
@@ -51,13 +105,15 @@ int run(int argc, char** argv) {
     svc.report_every(report_period_s, [&] {
       std::ostringstream line;
       line << "processed " << processed << ", rejected " << rejected << ", clamped "
-           << clamped_samples << ", readers " << states.stats().matched_readers;
+           << clamped_samples << ", other writers " << foreign << ", out of order " << out_of_order
+           << ", readers " << states.stats().matched_readers;
       return line.str();
     });
     svc.summary([&] {
       std::ostringstream line;
       line << "processed=" << processed << " rejected=" << rejected
-           << " clamped=" << clamped_samples;
+           << " clamped=" << clamped_samples << " other_writers=" << foreign
+           << " out_of_order=" << out_of_order << " writers_followed=" << gate.writers_followed();
       return line.str();
     });
     svc.spin();

@@ -375,6 +375,19 @@ const std::string& WriterBase::profile() const { return impl_->profile; }
 
 // ------------------------------------------------------------------- Reader
 
+namespace {
+SampleInfo to_sample_info(const fdds::SampleInfo& info) {
+  SampleInfo out{to_ns(info.source_timestamp), to_ns(info.reception_timestamp), {}};
+  const auto& guid = info.sample_identity.writer_guid();
+  static_assert(sizeof(guid.guidPrefix.value) + sizeof(guid.entityId.value) ==
+                std::tuple_size_v<WriterGuid>);
+  std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), out.writer.begin());
+  std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value),
+            out.writer.begin() + sizeof(guid.guidPrefix.value));
+  return out;
+}
+}  // namespace
+
 struct ReaderBase::Impl : public fdds::DataReaderListener {
   Participant::Impl* owner{nullptr};
   fdds::DataReader* reader{nullptr};
@@ -393,8 +406,7 @@ struct ReaderBase::Impl : public fdds::DataReaderListener {
       if (!info.valid_data) continue;
       received.fetch_add(1, std::memory_order_relaxed);
       try {
-        callback(scratch,
-                 SampleInfo{to_ns(info.source_timestamp), to_ns(info.reception_timestamp)});
+        callback(scratch, to_sample_info(info));
       } catch (const std::exception& e) {
         // An exception must not leave the middleware's thread (std::terminate).
         // Callers that need to carry it to their own thread catch it first
@@ -453,7 +465,7 @@ bool ReaderBase::take_erased(void* sample, SampleInfo* info, std::chrono::nanose
       if (!fi.valid_data) continue;
       impl_->received.fetch_add(1, std::memory_order_relaxed);
       if (info != nullptr) {
-        *info = SampleInfo{to_ns(fi.source_timestamp), to_ns(fi.reception_timestamp)};
+        *info = to_sample_info(fi);
       }
       return true;
     }

@@ -125,6 +125,52 @@ TEST(KinematicsStage, RefusesAHandThatDoesNotFitHandState) {
   }
 }
 
+dds::WriterGuid writer_guid(std::uint8_t id) {
+  dds::WriterGuid g{};
+  g.fill(0x01);
+  g[15] = id;
+  return g;
+}
+
+// A second HandCommand writer — with source_id glove, zero joints, or every
+// sample numbered 1 — used to be interleaved with the glove's and drop the
+// cylinder. Kinematics follows one writer by its GUID.
+TEST(CommandSourceGate, FollowsOneWriterAndRejectsTheRest) {
+  using V = kinematics_service::CommandSourceGate::Verdict;
+  kinematics_service::CommandSourceGate dut(1.0);
+  const auto glove = writer_guid(1);
+  const auto rogue = writer_guid(2);
+  double t = 100.0;
+  EXPECT_EQ(dut.admit(glove, 1, t), V::kAccepted);
+  for (std::uint64_t seq = 2; seq < 200; ++seq) {
+    t += 0.01;
+    EXPECT_EQ(dut.admit(rogue, 1, t), V::kOtherWriter);
+    EXPECT_EQ(dut.admit(rogue, seq + 1000, t), V::kOtherWriter);
+    EXPECT_EQ(dut.admit(glove, seq, t), V::kAccepted);
+  }
+  EXPECT_EQ(dut.writers_followed(), 1U);
+  // The followed writer's numbers must increase.
+  EXPECT_EQ(dut.admit(glove, 199, t), V::kSequenceNotAfter);
+  EXPECT_EQ(dut.admit(glove, 5, t), V::kSequenceNotAfter);
+  EXPECT_EQ(dut.admit(glove, 200, t), V::kAccepted);
+}
+
+TEST(CommandSourceGate, AnotherWriterIsFollowedOnlyOnceTheFollowedOneIsSilent) {
+  using V = kinematics_service::CommandSourceGate::Verdict;
+  kinematics_service::CommandSourceGate dut(1.0);
+  const auto glove = writer_guid(1);
+  const auto restarted_glove = writer_guid(3);
+  ASSERT_EQ(dut.admit(glove, 500, 10.0), V::kAccepted);
+  EXPECT_EQ(dut.admit(restarted_glove, 1, 10.9), V::kOtherWriter);
+  // Rejected samples do not keep a writer alive: only accepted ones do.
+  EXPECT_EQ(dut.admit(glove, 400, 10.95), V::kSequenceNotAfter);
+  EXPECT_EQ(dut.admit(restarted_glove, 2, 11.0), V::kAccepted);  // silent for 1 s
+  EXPECT_EQ(dut.writers_followed(), 2U);
+  EXPECT_EQ(dut.admit(restarted_glove, 3, 11.01), V::kAccepted);  // its own numbering, from 1
+  EXPECT_EQ(dut.admit(glove, 501, 11.02), V::kOtherWriter);
+  EXPECT_THROW(kinematics_service::CommandSourceGate(0.0), std::invalid_argument);
+}
+
 TEST(Workspace, AWristOrLinkOutsideIsRejectedWhereItEnters) {
   const model::Model hand = test::shipped_hand();
   kinematics_service::Stage stage(hand);

@@ -3,6 +3,7 @@
 // This folder is the only code of the project that includes Fast DDS; the
 // rest sees the generated IDL types (vdr::msg::*) and this header.
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -72,9 +73,14 @@ std::string default_profiles_file();
 // Resolves and validates a domain id as ParticipantConfig documents; throws DdsError.
 int resolve_domain_id(std::optional<int> requested);
 
+// The GUID of a writer (its publication handle): which writer a sample came
+// from, whatever the sample says of itself.
+using WriterGuid = std::array<std::uint8_t, 16>;
+
 struct SampleInfo {
   std::int64_t source_stamp_ns{0};     // writer's clock, ns since the Unix epoch
   std::int64_t reception_stamp_ns{0};  // reader's clock
+  WriterGuid writer{};                 // the writer of the sample
 };
 
 struct WriterStats {

@@ -174,20 +174,27 @@ template <class T>
 class Input final : public detail::InputBase {
  public:
   using Handler = std::function<void(const T& sample)>;
-  Input(Service& service, const std::string& topic, dds::QosClass qos, Handler handle)
+  // With the sample's info (its writer, its stamps).
+  using InfoHandler = std::function<void(const T& sample, const dds::SampleInfo& info)>;
+  Input(Service& service, const std::string& topic, dds::QosClass qos, InfoHandler handle)
       : service_(service), reader_(service.participant(), topic, qos), handle_(std::move(handle)) {
     service_.add_input(this, reader_.erased());
   }
+  Input(Service& service, const std::string& topic, dds::QosClass qos, Handler handle)
+      : Input(service, topic, qos,
+              InfoHandler([h = std::move(handle)](const T& s, const dds::SampleInfo&) { h(s); })) {}
   // In the topic's own class (Service::qos_of).
   Input(Service& service, const std::string& topic, Handler handle)
+      : Input(service, topic, service.qos_of(topic), std::move(handle)) {}
+  Input(Service& service, const std::string& topic, InfoHandler handle)
       : Input(service, topic, service.qos_of(topic), std::move(handle)) {}
   ~Input() override { service_.remove_input(this, reader_.erased()); }
   Input(const Input&) = delete;
   Input& operator=(const Input&) = delete;
 
   bool handle_one() override {
-    if (!reader_.take(sample_, nullptr, std::chrono::nanoseconds::zero())) return false;
-    handle_(sample_);
+    if (!reader_.take(sample_, &info_, std::chrono::nanoseconds::zero())) return false;
+    handle_(sample_, info_);
     return true;
   }
   dds::ReaderStats stats() const { return reader_.stats(); }
@@ -196,8 +203,9 @@ class Input final : public detail::InputBase {
  private:
   Service& service_;
   dds::Reader<T> reader_;
-  Handler handle_;
+  InfoHandler handle_;
   T sample_;
+  dds::SampleInfo info_;
 };
 
 // A side input: `handle` runs on the middleware's thread for every sample
