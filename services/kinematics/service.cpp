@@ -34,7 +34,7 @@ int run(int argc, char** argv) {
                        "Kinematics service: HandCommand -> forward kinematics -> HandState.");
   std::string model_path;
   double report_period_s = 5.0;
-  double source_timeout_s = 1.0;
+  double source_timeout_s = 0.5;
   svc.cli().add_option("--model", model_path, "Hand URDF")->required()->check(CLI::ExistingFile);
   svc.cli()
       .add_option("--report-period", report_period_s, "Seconds between status lines (0: none)")

@@ -12,3 +12,10 @@ vdr_test_domains(glove_udp_test TARGET glove_udp_test)
 target_compile_definitions(glove_udp_test PRIVATE
   VDR_GLOVE="$<TARGET_FILE:svc_glove>")
 add_dependencies(glove_udp_test svc_glove)
+
+# One commanding source: the glove and kinematics as processes, a rogue HandCommand writer in the test.
+vdr_add_unit_test(command_source_test SOURCES command_source_test.cpp
+                  LIBS vdr_test_support vdr_dds LABEL integration)
+vdr_test_domains(command_source_test TARGET command_source_test)
+target_compile_definitions(command_source_test PRIVATE VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(command_source_test svc_glove svc_kinematics)
