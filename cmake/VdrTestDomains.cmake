@@ -25,7 +25,8 @@ set(VDR_TEST_DOMAIN_TABLE
   viz_backpressure_test 192 2
   viz_browser_test ${VDR_VIZ_BROWSER_TEST_DOMAIN} 1
   experiment_sweep_test 201 10
-  command_source_test 211 1)
+  command_source_test 211 1
+  force_stamps_test 212 1)
 
 # Row `row` (0-based) of the table: sets <prefix>_name, <prefix>_first, <prefix>_last.
 function(vdr_test_domain_row row prefix)

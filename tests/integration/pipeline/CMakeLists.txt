@@ -19,3 +19,10 @@ vdr_add_unit_test(command_source_test SOURCES command_source_test.cpp
 vdr_test_domains(command_source_test TARGET command_source_test)
 target_compile_definitions(command_source_test PRIVATE VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(command_source_test svc_glove svc_kinematics)
+
+# vdr-force against ContactSets stamped in the future or absurdly deep.
+vdr_add_unit_test(force_stamps_test SOURCES force_stamps_test.cpp
+                  LIBS vdr_test_support vdr_dds LABEL integration)
+vdr_test_domains(force_stamps_test TARGET force_stamps_test)
+target_compile_definitions(force_stamps_test PRIVATE VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(force_stamps_test svc_force)
