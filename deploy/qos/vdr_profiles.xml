@@ -73,7 +73,8 @@
          that long); the service skeleton asserts it four times a lease when nothing is
          written. The readers request the same: Fast DDS 2.9 watches a writer's liveliness at a
          reader (and moves ownership on when it is lost) only when the reader requests a finite
-         lease. Over a link the lease grows with the jitter (docs/qos.md). -->
+         lease. The lease is the same in every tier, so that a reader outside the link (a tool)
+         matches the writers of any tier (docs/qos.md). -->
     <data_writer profile_name="state.writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
@@ -270,7 +271,7 @@
         <data_sharing><kind>OFF</kind></data_sharing>
         <liveliness>
           <kind>MANUAL_BY_TOPIC</kind>
-          <lease_duration><nanosec>500000000</nanosec></lease_duration>
+          <lease_duration><nanosec>250000000</nanosec></lease_duration>
         </liveliness>
       </qos>
       <times>
@@ -294,7 +295,7 @@
         <data_sharing><kind>OFF</kind></data_sharing>
         <liveliness>
           <kind>MANUAL_BY_TOPIC</kind>
-          <lease_duration><nanosec>500000000</nanosec></lease_duration>
+          <lease_duration><nanosec>250000000</nanosec></lease_duration>
         </liveliness>
       </qos>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
@@ -348,7 +349,7 @@
         <data_sharing><kind>OFF</kind></data_sharing>
         <liveliness>
           <kind>MANUAL_BY_TOPIC</kind>
-          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          <lease_duration><nanosec>250000000</nanosec></lease_duration>
         </liveliness>
       </qos>
       <times>
@@ -372,7 +373,7 @@
         <data_sharing><kind>OFF</kind></data_sharing>
         <liveliness>
           <kind>MANUAL_BY_TOPIC</kind>
-          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          <lease_duration><nanosec>250000000</nanosec></lease_duration>
         </liveliness>
       </qos>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
@@ -426,7 +427,7 @@
         <data_sharing><kind>OFF</kind></data_sharing>
         <liveliness>
           <kind>MANUAL_BY_TOPIC</kind>
-          <lease_duration><nanosec>500000000</nanosec></lease_duration>
+          <lease_duration><nanosec>250000000</nanosec></lease_duration>
         </liveliness>
       </qos>
       <times>
@@ -450,7 +451,7 @@
         <data_sharing><kind>OFF</kind></data_sharing>
         <liveliness>
           <kind>MANUAL_BY_TOPIC</kind>
-          <lease_duration><nanosec>500000000</nanosec></lease_duration>
+          <lease_duration><nanosec>250000000</nanosec></lease_duration>
         </liveliness>
       </qos>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
@@ -504,7 +505,7 @@
         <data_sharing><kind>OFF</kind></data_sharing>
         <liveliness>
           <kind>MANUAL_BY_TOPIC</kind>
-          <lease_duration><sec>2</sec><nanosec>0</nanosec></lease_duration>
+          <lease_duration><nanosec>250000000</nanosec></lease_duration>
         </liveliness>
       </qos>
       <times>
@@ -528,7 +529,7 @@
         <data_sharing><kind>OFF</kind></data_sharing>
         <liveliness>
           <kind>MANUAL_BY_TOPIC</kind>
-          <lease_duration><sec>2</sec><nanosec>0</nanosec></lease_duration>
+          <lease_duration><nanosec>250000000</nanosec></lease_duration>
         </liveliness>
       </qos>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>

@@ -48,7 +48,11 @@ class Supports {
 // restart the numbers start again from 1, the stamps do not.
 class PalmHistory {
  public:
-  static constexpr std::size_t kSize = 256;
+  // 41 s at 100 Hz, 4 s at 1 kHz: after an outage of the link or a stalled
+  // stage the HandStates of the backlog arrive in a burst, long before their
+  // ContactForces (three hops), and each must still be here when its
+  // ContactForces comes (0.6 MB).
+  static constexpr std::size_t kSize = 4096;
 
   struct Lookup {
     enum class Kind {

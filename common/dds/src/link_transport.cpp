@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <random>
 #include <string_view>
@@ -130,7 +132,32 @@ frtps::TransportInterface* LinkTransportDescriptor::create_transport() const {
 LinkTransport::LinkTransport(const LinkTransportDescriptor& descriptor)
     : ChainingTransport(descriptor),
       descriptor_(descriptor),
-      model_(descriptor.link, descriptor.stream_seed) {}
+      model_(descriptor.link, descriptor.stream_seed) {
+  if (const char* control = std::getenv("VDR_LINK_CONTROL")) control_file_ = control;
+}
+
+bool LinkTransport::outage(link::LinkModel::Clock::time_point now) {
+  if (control_file_.empty()) return false;
+  if (now - control_checked_ < std::chrono::milliseconds(20)) return down_;
+  control_checked_ = now;
+  // "down" as the file's first word takes the link down; anything else, or
+  // no file, leaves it up.
+  bool down = false;
+  if (FILE* f = std::fopen(control_file_.c_str(), "r")) {
+    char word[8] = {};
+    down = std::fscanf(f, "%7s", word) == 1 && std::strcmp(word, "down") == 0;
+    std::fclose(f);
+  }
+  if (down != down_) {
+    std::string line = std::string("[vdr-dds] space link ") + (down ? "down" : "up again") + " (" +
+                       control_file_ + ")";
+    if (!down) line += ", " + std::to_string(dropped_in_outage_) + " datagrams dropped";
+    std::fprintf(stderr, "%s\n", line.c_str());
+    down_ = down;
+    if (down) dropped_in_outage_ = 0;
+  }
+  return down_;
+}
 
 LinkTransport::~LinkTransport() { stop_worker(); }
 
@@ -171,6 +198,10 @@ void LinkTransport::receive(frtps::TransportReceiverInterface* next_receiver,
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (stopping_) return;
+    if (outage(now)) {
+      ++dropped_in_outage_;
+      return;
+    }
     const auto due = model_.admit(now, receive_buffer_size);
     if (!due) return;
     Pending pending;

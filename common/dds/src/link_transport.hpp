@@ -104,6 +104,9 @@ class LinkTransport : public eprosima::fastdds::rtps::ChainingTransport {
 
   void run_worker();
   void stop_worker();
+  // Whether the link is down by its control file ($VDR_LINK_CONTROL): the
+  // file is looked at no more than every 20 ms. Called with mutex_ held.
+  bool outage(link::LinkModel::Clock::time_point now);
 
   LinkTransportDescriptor descriptor_;
   std::mutex mutex_;  // guards everything below
@@ -116,6 +119,11 @@ class LinkTransport : public eprosima::fastdds::rtps::ChainingTransport {
   std::vector<std::vector<eprosima::fastrtps::rtps::octet>> spare_buffers_;
   // Set by shutdown(): from then on nothing is queued or delivered.
   bool stopping_{false};
+  // The outage control (docs/space_link.md, "Outages"): empty when unset.
+  std::string control_file_;
+  link::LinkModel::Clock::time_point control_checked_{};
+  bool down_{false};
+  std::uint64_t dropped_in_outage_{0};
   // Runs run_worker() between init() and shutdown(); joinable iff started.
   std::thread worker_;
 };

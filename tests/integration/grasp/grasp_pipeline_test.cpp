@@ -178,7 +178,8 @@ void write_deployment(const Variant& v, const std::string& dir, const std::strin
     spec.services = rest;
   }
   std::ofstream f(path);
-  f << "name: " << spec.name << "-test\ndomain: " << v.domain << "\nservices:\n";
+  f << "name: " << spec.name << "-test\ndomain: " << v.domain << "\n";
+  f << "services:\n";
   for (const auto& s : spec.services) {
     f << "  - name: " << s.name << "\n    program: " << quoted(s.program.text) << "\n    args: [";
     for (std::size_t i = 0; i < s.args.size(); ++i) f << (i ? ", " : "") << quoted(s.args[i].text);
@@ -894,13 +895,6 @@ void expect_run_unchanged_by_the_kill(const RunResult& r) {
   ASSERT_FALSE(::testing::Test::HasFatalFailure());
   std::cout << "events:\n";
   print_event_log(r);
-  if (std::getenv("VDR_TEST_DEBUG")) {
-    for (const auto& o : r.objects) {
-      std::cout << "object seq " << o.header().sequence_number() << " " << o.parent_frame() << " x "
-                << o.T_world_object().position_m().x() << " z "
-                << o.T_world_object().position_m().z() << "\n";
-    }
-  }
   // The pipeline resumed: the last glove sample went all the way through.
   std::uint64_t last_status = 0;
   for (const auto& g : r.statuses)

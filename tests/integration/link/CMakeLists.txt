@@ -4,6 +4,7 @@
 
 vdr_add_unit_test(link_test SOURCES link_test.cpp LIBS vdr_dds vdr_idl LABEL integration)
 vdr_test_domains(link_test TARGET link_test)
+vdr_test_domains(link_outage_test TARGET link_test DEFINE VDR_TEST_DOMAIN_OUTAGE)
 target_compile_definitions(link_test PRIVATE
   VDR_LINK_TEST_PROFILES="${CMAKE_CURRENT_SOURCE_DIR}/link_test_profiles.xml")
 

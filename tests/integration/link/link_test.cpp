@@ -8,8 +8,12 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <iterator>
 #include <vector>
 
@@ -27,6 +31,7 @@ constexpr int kSegmentDomain = VDR_TEST_DOMAIN + 2;
 constexpr int kReliableDomain = VDR_TEST_DOMAIN + 3;
 constexpr int kErrorDomain = VDR_TEST_DOMAIN + 4;
 constexpr int kBandwidthDomain = VDR_TEST_DOMAIN + 5;
+constexpr int kOutageDomain = VDR_TEST_DOMAIN_OUTAGE;
 
 // Upper allowance over the link's bound for delivery work after the due time:
 // the transport's worker waking up, RTPS processing and the listener. Typical
@@ -210,6 +215,58 @@ TEST(SpaceLink, BandwidthCapPacesABurst) {
       "datagram), spread %.3f s\n",
       kBandwidth_bps, static_cast<unsigned long long>(kCount), step,
       step * kBandwidth_bps / 8.0 - 28.0, spread);
+}
+
+// VDR_LINK_CONTROL (docs/space_link.md, "Outages"): "down" in the file drops
+// every crossing datagram, "up" ends the outage; traffic inside a segment is
+// never touched.
+TEST(SpaceLink, AnOutageByTheControlFileDropsEveryCrossingUntilItIsLifted) {
+  const std::string control =
+      (std::filesystem::temp_directory_path() / ("vdr-link-control-" + std::to_string(::getpid())))
+          .string();
+  const auto set_link = [&](const char* word) {
+    std::ofstream(control + ".tmp") << word << "\n";
+    std::filesystem::rename(control + ".tmp", control);
+    // The transport looks at the file at most every 20 ms.
+    std::this_thread::sleep_for(100ms);
+  };
+  set_link("up");
+  ::setenv("VDR_LINK_CONTROL", control.c_str(), 1);
+  const std::string link = "custom:delay=0.02,seed=9";
+  Crossing dut(config("ground-writer", kOutageDomain, "ground", link),
+               {config("space-reader", kOutageDomain, "space", link),
+                config("ground-reader", kOutageDomain, "ground", link)},
+               "test/link/outage", QosClass::kStream);
+  ::unsetenv("VDR_LINK_CONTROL");
+  ASSERT_TRUE(dut.matched(15s));
+
+  const auto write_range = [&](std::uint64_t first, std::uint64_t last) {
+    for (std::uint64_t seq = first; seq <= last; ++seq) {
+      dut.writer().write(link_test::command(seq));
+      std::this_thread::sleep_for(5ms);
+    }
+    std::this_thread::sleep_for(300ms);  // more than the delay: everything due has arrived
+  };
+  const auto received_in = [&](std::size_t reader, std::uint64_t first, std::uint64_t last) {
+    std::size_t n = 0;
+    for (const auto& [seq, values] : dut.log(reader).samples()) n += seq >= first && seq <= last;
+    return n;
+  };
+  write_range(1, 100);
+  set_link("down");
+  write_range(101, 200);
+  set_link("up");
+  write_range(201, 300);
+
+  EXPECT_GE(received_in(0, 1, 100), 95u) << "before the outage";
+  EXPECT_EQ(received_in(0, 101, 200), 0u) << "during the outage";
+  EXPECT_GE(received_in(0, 201, 300), 95u) << "after the outage";
+  EXPECT_GE(received_in(1, 101, 200), 95u)
+      << "inside the ground segment, the outage changes nothing";
+  std::filesystem::remove(control);
+  std::printf(
+      "[ measured ] across the link: %zu, %zu, %zu of 100 before, during, after the outage\n",
+      received_in(0, 1, 100), received_in(0, 101, 200), received_in(0, 201, 300));
 }
 
 TEST(SpaceLink, BadSegmentOrLinkNamesTheInput) {
