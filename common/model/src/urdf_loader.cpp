@@ -10,12 +10,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <mutex>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -114,6 +116,117 @@ urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const std::string& xml,
     console_bridge::log(entry.file.c_str(), entry.line, entry.level, "%s", entry.text.c_str());
   }
   return parsed;
+}
+
+std::string size_limit_message(const std::string& source_name, std::uintmax_t bytes) {
+  return source_name + ": " + std::to_string(bytes) + " bytes exceeds the URDF size limit of " +
+         std::to_string(kMaxUrdfBytes) + " bytes";
+}
+
+// One pass over the text, without recursion, before any XML parser sees it:
+// TinyXML (ours and urdfdom's) recurses once per nesting level, so a deep
+// enough file overflows the stack, and urdfdom has no bound on links or
+// joints. Counts element nesting and the <link> and <joint> elements directly
+// under the root as TinyXML reads them (comments, CDATA, declarations,
+// quoted attribute values). Markup it cannot follow ends the scan: TinyXML
+// stops at the same place with an error of its own, so it never nests
+// deeper than what was scanned.
+void check_text_limits(const std::string& xml, const std::string& source_name) {
+  if (xml.size() > kMaxUrdfBytes) {
+    throw ModelError(size_limit_message(source_name, xml.size()));
+  }
+  const std::size_t npos = std::string::npos;
+  const std::size_t n = xml.size();
+  std::size_t i = 0;
+  int line = 1;
+  int depth = 0;
+  int links = 0;
+  int joints = 0;
+  const auto move_to = [&](std::size_t end) {
+    line += static_cast<int>(std::count(xml.begin() + static_cast<std::ptrdiff_t>(i),
+                                        xml.begin() + static_cast<std::ptrdiff_t>(end), '\n'));
+    i = end;
+  };
+  const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
+  while (i < n) {
+    const std::size_t open = xml.find('<', i);
+    if (open == npos) {
+      return;
+    }
+    move_to(open);
+    std::size_t end = npos;
+    if (xml.compare(i, 4, "<!--") == 0) {
+      end = xml.find("-->", i + 4);
+      if (end == npos) return;
+      move_to(end + 3);
+      continue;
+    }
+    if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      end = xml.find("]]>", i + 9);
+      if (end == npos) return;
+      move_to(end + 3);
+      continue;
+    }
+    if (xml.compare(i, 2, "<?") == 0 || xml.compare(i, 2, "<!") == 0) {
+      end = xml.find('>', i + 2);
+      if (end == npos) return;
+      move_to(end + 1);
+      continue;
+    }
+    const bool closing = xml.compare(i, 2, "</") == 0;
+    const std::size_t name_begin = i + (closing ? 2 : 1);
+    std::size_t name_end = name_begin;
+    while (name_end < n && !is_space(xml[name_end]) && xml[name_end] != '>' &&
+           xml[name_end] != '/') {
+      ++name_end;
+    }
+    // The end of the tag: the first '>' outside a quoted attribute value (a
+    // quote opens a value only right after '=').
+    std::size_t at = name_end;
+    char quote = 0;
+    bool after_equals = false;
+    for (; at < n; ++at) {
+      const char c = xml[at];
+      if (quote != 0) {
+        if (c == quote) quote = 0;
+      } else if (c == '>') {
+        break;
+      } else if (c == '=') {
+        after_equals = true;
+      } else if ((c == '"' || c == '\'') && after_equals) {
+        quote = c;
+        after_equals = false;
+      } else if (!is_space(c)) {
+        after_equals = false;
+      }
+    }
+    if (at >= n) return;
+    if (closing) {
+      depth = std::max(0, depth - 1);
+    } else if (xml[at - 1] != '/') {
+      ++depth;
+    }
+    const int element_depth = closing ? 0 : depth + (xml[at - 1] == '/' ? 1 : 0);
+    if (element_depth > kMaxUrdfNestingDepth) {
+      throw ModelError(source_name + ": XML nesting depth exceeds " +
+                       std::to_string(kMaxUrdfNestingDepth) + " (at line " + std::to_string(line) +
+                       ")");
+    }
+    if (element_depth == 2) {
+      const std::string_view name(xml.data() + name_begin, name_end - name_begin);
+      if (name == "link" && ++links > kMaxUrdfLinks) {
+        throw ModelError(source_name + ": more than " + std::to_string(kMaxUrdfLinks) +
+                         " <link> elements (the limit; link " + std::to_string(links) +
+                         " at line " + std::to_string(line) + ")");
+      }
+      if (name == "joint" && ++joints > kMaxUrdfJoints) {
+        throw ModelError(source_name + ": more than " + std::to_string(kMaxUrdfJoints) +
+                         " <joint> elements (the limit; joint " + std::to_string(joints) +
+                         " at line " + std::to_string(line) + ")");
+      }
+    }
+    move_to(at + 1);
+  }
 }
 
 // Names an element for error messages: "<source>:<line>: joint 'x'". Lines
@@ -291,6 +404,11 @@ Model Model::from_urdf_file(const std::string& path) {
   if (!fs::is_regular_file(path, error)) {
     throw ModelError(path + ": cannot read URDF: not a regular file");
   }
+  // Before reading: a huge file is refused without holding it in memory.
+  const std::uintmax_t bytes = fs::file_size(path, error);
+  if (!error && bytes > kMaxUrdfBytes) {
+    throw ModelError(size_limit_message(path, bytes));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw ModelError(path + ": cannot read URDF: the file cannot be opened");
@@ -305,6 +423,7 @@ Model Model::from_urdf_file(const std::string& path) {
 
 Model Model::from_urdf_string(const std::string& xml, const std::string& source_name,
                               const std::string& base_dir) {
+  check_text_limits(xml, source_name);
   TiXmlDocument document;
   document.Parse(xml.c_str());
   if (document.Error()) {
@@ -324,11 +443,19 @@ Model Model::from_urdf_string(const std::string& xml, const std::string& source_
 
   // Depth-first, parents before children, children in the order of their
   // joints in the file; link i > 0 hangs from joint i - 1.
+  // The walk is iterative; the depth bound is for whoever walks the Model
+  // recursively later.
   std::vector<urdf::LinkConstSharedPtr> order;
-  std::vector<urdf::LinkConstSharedPtr> stack{parsed->getRoot()};
+  std::vector<std::pair<urdf::LinkConstSharedPtr, int>> stack{{parsed->getRoot(), 0}};
   while (!stack.empty()) {
-    urdf::LinkConstSharedPtr link = stack.back();
+    const auto [link, depth] = stack.back();
     stack.pop_back();
+    if (depth > kMaxKinematicDepth) {
+      throw ModelError(locate.link(link->name) + ": is " + std::to_string(depth) +
+                       " joints from the root link '" + parsed->getRoot()->name +
+                       "': the kinematic tree depth limit is " +
+                       std::to_string(kMaxKinematicDepth));
+    }
     order.push_back(link);
     std::vector<urdf::JointSharedPtr> children = link->child_joints;
     std::sort(children.begin(), children.end(), [&](const auto& a, const auto& b) {
@@ -342,7 +469,7 @@ Model Model::from_urdf_string(const std::string& xml, const std::string& source_
         throw ModelError(locate.link(child->name) + ": is the child of two joints, '" +
                          joint->name + "' and '" + child->parent_joint->name + "'");
       }
-      stack.push_back(child);
+      stack.emplace_back(child, depth + 1);
     }
   }
 

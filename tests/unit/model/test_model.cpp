@@ -508,6 +508,105 @@ TEST(ModelClamp, ClampsIntoLimitsAndCounts) {
   EXPECT_THROW(dut.clamp(short_q), std::invalid_argument);
 }
 
+// Limits, checked before TinyXML and urdfdom see the text: each of these
+// inputs crashed the loader (stack overflow) or made a model no hand message
+// can carry.
+
+// `levels` nested <g> elements inside link 'a' of a one-link robot; the first
+// <g> is on line 3, one a line.
+std::string nested(int levels) {
+  std::string xml = "<robot name='r'>\n<link name='a'>\n";
+  for (int i = 0; i < levels; ++i) xml += "<g>\n";
+  for (int i = 0; i < levels; ++i) xml += "</g>";
+  return xml + "</link>\n</robot>\n";
+}
+
+// A chain l0 - j1 - l1 - ... - l<links-1> of fixed joints, one link and joint a line.
+std::string chain(int links) {
+  std::string xml = "<robot name='r'>\n<link name='l0'/>\n";
+  for (int i = 1; i < links; ++i) {
+    const std::string n = std::to_string(i);
+    const std::string p = std::to_string(i - 1);
+    xml += "<link name='l" + n + "'/><joint name='j" + n + "' type='fixed'><parent link='l" + p +
+           "'/><child link='l" + n + "'/></joint>\n";
+  }
+  return xml + "</robot>\n";
+}
+
+std::filesystem::path write_temp(const std::string& name, const std::string& text) {
+  const std::filesystem::path path = std::filesystem::path(::testing::TempDir()) / name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+TEST(ModelLimits, FortyThousandNestedElementsAreRefusedNamingDepthAndLine) {
+  // Root at depth 1, link 'a' at 2: the 63rd <g> (line 65) is at depth 65.
+  EXPECT_EQ(error_of([] { Model::from_urdf_string(nested(40000), "hand.urdf"); }),
+            "hand.urdf: XML nesting depth exceeds 64 (at line 65)");
+}
+
+TEST(ModelLimits, NestingUpToTheLimitLoads) {
+  EXPECT_EQ(Model::from_urdf_string(nested(62), "deep.urdf").links().size(), 1u);
+  EXPECT_EQ(error_of([] { Model::from_urdf_string(nested(63), "deep.urdf"); }),
+            "deep.urdf: XML nesting depth exceeds 64 (at line 65)");
+}
+
+TEST(ModelLimits, MarkupInCommentsCdataAndAttributesIsNotNesting) {
+  std::string deep;
+  for (int i = 0; i < 100; ++i) deep += "<g>";
+  const Model dut =
+      Model::from_urdf_string("<?xml version='1.0'?>\n<!-- " + deep +
+                                  " -->\n<robot name='r'>\n<link name='a'>"
+                                  "<x note='" +
+                                  deep + "'/><y><![CDATA[" + deep + "]]></y></link>\n</robot>\n",
+                              "comments.urdf");
+  EXPECT_EQ(dut.links().size(), 1u);
+}
+
+TEST(ModelLimits, MillionLinkChainFileIsRefusedBySize) {
+  const std::filesystem::path path = write_temp("vdr_model_chain_1e6.urdf", chain(1000000));
+  const std::string message = error_of([&] { Model::from_urdf_file(path.string()); });
+  std::filesystem::remove(path);
+  EXPECT_EQ(message.rfind(path.string() + ": ", 0), 0u) << message;
+  EXPECT_NE(message.find(" bytes exceeds the URDF size limit of 8388608 bytes"), std::string::npos)
+      << message;
+}
+
+TEST(ModelLimits, NineMegabyteFileIsRefusedBeforeItIsRead) {
+  // A valid robot padded with a comment: only the size is wrong.
+  const std::string text = "<robot name='r'><link name='a'/></robot>\n<!--" +
+                           std::string(9 * 1024 * 1024, 'x') + "-->\n";
+  const std::filesystem::path path = write_temp("vdr_model_9mb.urdf", text);
+  const std::string message = error_of([&] { Model::from_urdf_file(path.string()); });
+  std::filesystem::remove(path);
+  EXPECT_EQ(message, path.string() + ": " + std::to_string(text.size()) +
+                         " bytes exceeds the URDF size limit of 8388608 bytes");
+  EXPECT_EQ(error_of([&] { Model::from_urdf_string(text, "big.urdf"); }),
+            "big.urdf: " + std::to_string(text.size()) +
+                " bytes exceeds the URDF size limit of 8388608 bytes");
+}
+
+TEST(ModelLimits, TooManyLinksOrJointsAreRefusedNamingTheLine) {
+  // Link l256 is the 257th, on line 258.
+  EXPECT_EQ(error_of([] { Model::from_urdf_string(chain(1000), "chain.urdf"); }),
+            "chain.urdf: more than 256 <link> elements (the limit; link 257 at line 258)");
+  std::string joints = "<robot name='r'>\n<link name='a'/>\n";
+  for (int i = 0; i < 300; ++i) {
+    joints += "<joint name='j" + std::to_string(i) +
+              "' type='fixed'><parent link='a'/><child link='a'/></joint>\n";
+  }
+  EXPECT_EQ(error_of([&] { Model::from_urdf_string(joints + "</robot>\n", "joints.urdf"); }),
+            "joints.urdf: more than 256 <joint> elements (the limit; joint 257 at line 259)");
+}
+
+TEST(ModelLimits, KinematicTreeDeeperThanTheLimitIsRefusedNamingTheLink) {
+  EXPECT_EQ(Model::from_urdf_string(chain(65), "chain.urdf").links().size(), 65u);
+  // l65 is 65 joints below l0, on line 67.
+  EXPECT_EQ(error_of([] { Model::from_urdf_string(chain(100), "chain.urdf"); }),
+            "chain.urdf:67: link 'l65': is 65 joints from the root link 'l0': the kinematic tree "
+            "depth limit is 64");
+}
+
 // Records what reaches the console through console_bridge.
 class RecordingHandler : public console_bridge::OutputHandler {
  public:

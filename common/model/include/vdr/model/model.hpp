@@ -22,6 +22,17 @@ class ModelError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Limits of what the loader accepts, checked on the text before any XML
+// parser sees it (TinyXML and urdfdom parse recursively: a deep enough file
+// overflows the stack) and on the tree before the loader walks it. A hand on
+// the wire has at most 64 links and 48 joints (idl/common.idl); these leave
+// room for objects, supports and other robots.
+inline constexpr std::size_t kMaxUrdfBytes = 8 * 1024 * 1024;
+inline constexpr int kMaxUrdfNestingDepth = 64;  // element nesting, <robot> is depth 1
+inline constexpr int kMaxUrdfLinks = 256;
+inline constexpr int kMaxUrdfJoints = 256;
+inline constexpr int kMaxKinematicDepth = 64;  // joints from the root to any link
+
 struct Geometry {
   enum class Kind { kSphere, kBox, kCylinder, kMesh };
   Kind kind{Kind::kSphere};
@@ -47,7 +58,7 @@ struct Link {
   std::vector<int> child_links;
   std::vector<Shape> collisions;
   std::vector<Shape> visuals;
-  double mass_kg{0.0};   // from <inertial>, 0 when absent
+  double mass_kg{0.0};  // from <inertial>, 0 when absent
 };
 
 enum class JointType { kFixed, kRevolute, kContinuous, kPrismatic };
@@ -62,12 +73,12 @@ struct Mimic {
 struct Joint {
   std::string name;
   JointType type{JointType::kFixed};
-  int index{-1};        // position in Model::joints(), in the same order as the child links
+  int index{-1};  // position in Model::joints(), in the same order as the child links
   int parent_link{-1};
   int child_link{-1};
   Eigen::Isometry3d T_parent_joint{Eigen::Isometry3d::Identity()};  // <origin>
-  Eigen::Vector3d axis{Eigen::Vector3d::UnitX()};                    // unit, joint frame
-  double lower{0.0};    // rad or m; -inf/+inf for continuous joints
+  Eigen::Vector3d axis{Eigen::Vector3d::UnitX()};                   // unit, joint frame
+  double lower{0.0};  // rad or m; -inf/+inf for continuous joints
   double upper{0.0};
   double velocity{0.0};  // limit, rad/s or m/s; 0 when not given
   std::optional<Mimic> mimic;
@@ -80,7 +91,8 @@ class Model {
  public:
   // Loads and validates a URDF file. Mesh file names (package:// is not
   // supported; file:// and paths relative to the URDF's folder are) are
-  // resolved to absolute paths. Throws ModelError.
+  // resolved to absolute paths. Throws ModelError, also for a file beyond one
+  // of the limits above (naming the limit and, where there is one, the line).
   static Model from_urdf_file(const std::string& path);
   // `source_name` is used in error messages in place of a file name; relative
   // mesh paths resolve against `base_dir`.
