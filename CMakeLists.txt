@@ -12,6 +12,9 @@ endif()
 option(VDR_BUILD_TESTS "Build the unit, integration and validation tests" ON)
 option(VDR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(VDR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# ON (with clang++, preset "fuzz"): only the libFuzzer harnesses of tests/fuzz and the libraries
+# they need, instrumented for libFuzzer, ASan and UBSan; no services, tests or benchmarks.
+option(VDR_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang++ only)" OFF)
 # OFF (default): types go on the wire by name only, as Cyclone DDS and other
 # vendors expect. ON: every participant also announces XTypes TypeInformation
 # and TypeObjects, for dynamic-type tools; Cyclone DDS 0.10 then refuses every
@@ -37,6 +40,13 @@ set(VDR_MODELS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/deploy/models)
 
 if(VDR_BUILD_TESTS)
   enable_testing()
+endif()
+
+if(VDR_FUZZ)
+  # The harnesses compile the sources they exercise themselves (tests/fuzz/CMakeLists.txt): a
+  # fresh fuzz tree builds in a few minutes on two cores.
+  add_subdirectory(tests/fuzz)
+  return()
 endif()
 
 add_subdirectory(idl)

@@ -18,3 +18,5 @@ endfunction()
 foreach(level unit integration validation)
   vdr_add_subdirectories(${level})
 endforeach()
+# libFuzzer harnesses: built in their own clang tree, run from here (tests/fuzz/CMakeLists.txt).
+add_subdirectory(fuzz)

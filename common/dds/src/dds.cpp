@@ -1,4 +1,5 @@
 #include <vdr/dds/dds.hpp>
+#include <vdr/dds/profiles_file.hpp>
 
 #include "link_transport.hpp"
 #include "type_handle.hpp"
@@ -38,8 +39,6 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <mutex>
 #include <set>
@@ -113,19 +112,7 @@ void load_profiles_once(const std::string& path) {
   static std::set<std::string> loaded;
   std::lock_guard<std::mutex> lock(mutex);
   if (loaded.count(path) != 0) return;
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw DdsError("QoS profile file '" + path + "': no such file");
-  }
-  if (!std::ifstream(path).good()) {
-    throw DdsError("QoS profile file '" + path + "': cannot be read");
-  }
-  if (fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(path) !=
-      ReturnCode_t::RETCODE_OK) {
-    throw DdsError("QoS profile file '" + path +
-                   "': not a valid Fast DDS XML profile file (the parser's messages above "
-                   "give the line)");
-  }
+  load_profiles_file(path);
   loaded.insert(path);
 }
 
