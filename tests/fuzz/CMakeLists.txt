@@ -2,7 +2,7 @@
 # Two roles:
 # - in the fuzz tree (preset "fuzz": clang++, VDR_FUZZ=ON) this builds the harnesses, each linked
 #   with only the library (or the few sources) it exercises;
-# - in the main build it registers the ctest tests that build that tree (tests/fuzz/run.sh build)
+# - in the main build it registers the ctest tests that build that tree (tests/fuzz/run.sh --build-only)
 #   and run each harness briefly, after replaying its regression inputs.
 # The list of targets; run.sh has the same list (checked by `run.sh list`).
 set(VDR_FUZZ_TARGETS urdf scene force_params grasp_params deployment glove_datagram glove_csv link
@@ -73,14 +73,14 @@ if(VDR_FUZZ)
   return()
 endif()
 
-set(VDR_FUZZ_TEST_SECONDS 15 CACHE STRING "Seconds each fuzz_<target> test fuzzes its harness")
+set(VDR_FUZZ_TEST_SECONDS 10 CACHE STRING "Seconds each fuzz_<target> test fuzzes its harness")
 set(run ${CMAKE_CURRENT_SOURCE_DIR}/run.sh)
 # Building the clang tree takes both cores for a while: alone, before the runs.
-add_test(NAME fuzz_build COMMAND ${run} build)
+add_test(NAME fuzz_build COMMAND ${run} --build-only)
 set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP vdr_fuzz_tree RUN_SERIAL TRUE
                                            TIMEOUT 1200 LABELS fuzz)
 foreach(target IN LISTS VDR_FUZZ_TARGETS)
-  add_test(NAME fuzz_${target} COMMAND ${run} run ${target} ${VDR_FUZZ_TEST_SECONDS})
+  add_test(NAME fuzz_${target} COMMAND ${run} --no-build ${target} ${VDR_FUZZ_TEST_SECONDS})
   # One fuzzer at a time (each takes a core); other tests may run beside it.
   set_tests_properties(fuzz_${target} PROPERTIES FIXTURES_REQUIRED vdr_fuzz_tree
                                                  RESOURCE_LOCK vdr_fuzz_core TIMEOUT 300

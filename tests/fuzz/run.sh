@@ -53,12 +53,16 @@ is_target() {
   return 1
 }
 
+# Presets are found in the working directory: build from the repository root.
 build_tree() {
-  if [[ ! -f "$BUILD/build.ninja" ]]; then
-    log "configuring $BUILD (cmake --preset fuzz)"
-    cmake --preset fuzz -S "$ROOT" >/dev/null
-  fi
-  cmake --build --preset fuzz
+  (
+    cd "$ROOT"
+    if [[ ! -f "$BUILD/build.ninja" ]]; then
+      log "configuring $BUILD (cmake --preset fuzz)"
+      cmake --preset fuzz >/dev/null
+    fi
+    cmake --build --preset fuzz
+  )
 }
 
 # The repository's real files a target starts from (besides tests/fuzz/corpus/<target>/).

@@ -123,6 +123,9 @@ ClientOp parse_client_op(std::string_view text) {
     message = json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
     throw ProtocolError("not JSON: parse error at byte " + std::to_string(e.byte));
+  } catch (const json::out_of_range& e) {
+    // A number beyond double, e.g. "id":1e400 (found by tests/fuzz/fuzz_viz_ws.cpp).
+    throw ProtocolError(std::string("not usable JSON: ") + e.what());
   }
   if (!message.is_object()) throw ProtocolError("not a JSON object");
   const auto op_it = message.find("op");
