@@ -2,9 +2,9 @@
 # Two roles:
 # - in the fuzz tree (preset "fuzz": clang++, VDR_FUZZ=ON) this builds the harnesses, each linked
 #   with only the library (or the few sources) it exercises;
-# - in the main build it registers the ctest tests that build that tree (tests/fuzz/run.sh --build-only)
-#   and run each harness briefly, after replaying its regression inputs.
-# The list of targets; run.sh has the same list (checked by `run.sh list`).
+# - in the main build it registers the ctest tests that build that tree (run.sh --build-only) and
+#   run each harness briefly, after replaying its regression inputs.
+# The list of targets; run.sh has the same list (checked below when the main build is configured).
 set(VDR_FUZZ_TARGETS urdf scene force_params grasp_params deployment glove_datagram glove_csv link
                      qos viz_http viz_ws)
 
@@ -75,6 +75,12 @@ endif()
 
 set(VDR_FUZZ_TEST_SECONDS 10 CACHE STRING "Seconds each fuzz_<target> test fuzzes its harness")
 set(run ${CMAKE_CURRENT_SOURCE_DIR}/run.sh)
+execute_process(COMMAND ${run} --list OUTPUT_VARIABLE listed OUTPUT_STRIP_TRAILING_WHITESPACE)
+string(REPLACE "\n" ";" listed "${listed}")
+if(NOT listed STREQUAL VDR_FUZZ_TARGETS)
+  message(FATAL_ERROR "tests/fuzz: run.sh lists the targets '${listed}', CMakeLists.txt "
+                      "'${VDR_FUZZ_TARGETS}': keep the two lists the same")
+endif()
 # Building the clang tree takes both cores for a while: alone, before the runs.
 add_test(NAME fuzz_build COMMAND ${run} --build-only)
 set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP vdr_fuzz_tree RUN_SERIAL TRUE
