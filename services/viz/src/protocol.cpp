@@ -125,7 +125,8 @@ ClientOp parse_client_op(std::string_view text) {
     throw ProtocolError("not JSON: parse error at byte " + std::to_string(e.byte));
   } catch (const json::exception& e) {
     // A number beyond double's range ("id":1e400) is not a parse_error but
-    // out_of_range; it escaped, and the connection stopped reading.
+    // out_of_range; it escaped, and the connection stopped reading (found
+    // again by tests/fuzz/fuzz_viz_ws.cpp).
     throw ProtocolError(std::string("not usable JSON: ") + e.what());
   }
   if (!message.is_object()) throw ProtocolError("not a JSON object");
