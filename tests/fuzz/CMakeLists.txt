@@ -30,8 +30,9 @@ if(VDR_FUZZ)
     SOURCES ${src}/common/glove/src/calibration.cpp ${src}/common/glove/src/datagram.cpp
             ${src}/common/glove/src/glove_model.cpp ${src}/common/glove/src/mapping.cpp
             ${src}/common/glove/src/pose.cpp ${src}/common/glove/src/reject.cpp
-            ${src}/common/glove/src/replay_source.cpp
-    INCLUDES ${src}/common/glove/include ${src}/common/glove/src LIBS fz_yaml fz_core)
+            ${src}/common/glove/src/replay_source.cpp ${src}/common/glove/src/scenario_yaml.cpp
+    INCLUDES ${src}/common/glove/include ${src}/common/glove/src ${src}/common/cli/include
+    LIBS fz_yaml fz_core)
 
   # vdr_add_fuzzer(<target> [SOURCES ...] [LIBS ...] [INCLUDES ...]): program fuzz_<target> from
   # fuzz_<target>.cpp.
@@ -48,7 +49,7 @@ if(VDR_FUZZ)
   vdr_add_fuzzer(urdf SOURCES ${src}/common/model/src/model.cpp ${src}/common/model/src/urdf_loader.cpp
                  INCLUDES ${src}/common/model/include LIBS Eigen3::Eigen vdr_urdfdom ${VDR_TINYXML_LIBRARY})
   vdr_add_fuzzer(scene SOURCES ${src}/common/scene/src/scene.cpp
-                 INCLUDES ${src}/common/scene/include LIBS fz_yaml)
+                 INCLUDES ${src}/common/scene/include LIBS fz_yaml fz_core)
   vdr_add_fuzzer(force_params SOURCES ${src}/common/force/src/parameters.cpp
                  INCLUDES ${src}/common/force/include LIBS fz_yaml fz_core)
   vdr_add_fuzzer(grasp_params SOURCES ${src}/common/grasp/src/parameters.cpp

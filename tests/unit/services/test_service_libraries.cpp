@@ -85,13 +85,16 @@ TEST(KinematicsStage, ARejectedCommandLeavesTheStateAsItWas) {
 }
 
 // A URDF chain of `links` links (revolute joints), the last named `last_name`.
-std::string chain_urdf(int links, const std::string& last_name) {
+// `links` links in a chain, or (`star`) every link a child of the first: a
+// hand bigger than HandState carries while its tree stays within the
+// loader's depth limit (64 joints).
+std::string chain_urdf(int links, const std::string& last_name, bool star = false) {
   std::string urdf = "<robot name=\"chain\">\n";
   for (int i = 0; i < links; ++i) {
     const std::string name = i + 1 == links ? last_name : "l" + std::to_string(i);
     urdf += "<link name=\"" + name + "\"/>\n";
     if (i == 0) continue;
-    const std::string parent = "l" + std::to_string(i - 1);
+    const std::string parent = star ? "l0" : "l" + std::to_string(i - 1);
     urdf += "<joint name=\"j" + std::to_string(i) + "\" type=\"revolute\"><parent link=\"" +
             parent + "\"/><child link=\"" + name +
             "\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" "
@@ -115,7 +118,8 @@ TEST(KinematicsStage, RefusesAHandThatDoesNotFitHandState) {
     EXPECT_NE(what.find("link '" + long_name + "' has 49 characters"), std::string::npos) << what;
   }
   // 70 links: more than a HandState carries (and 69 actuated joints, more than a HandCommand).
-  const model::Model big = model::Model::from_urdf_string(chain_urdf(70, "tip"), "big.urdf");
+  const model::Model big =
+      model::Model::from_urdf_string(chain_urdf(70, "tip", /*star=*/true), "big.urdf");
   try {
     kinematics_service::Stage stage(big);
     FAIL() << "no error";
