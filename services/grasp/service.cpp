@@ -104,7 +104,7 @@ int run(int argc, char** argv) {
     PalmHistory palms;
 
     // What a restarted service resumes from (checkpoint.hpp). `saved` is
-    // what was last written; `pending` what the next write will hold.
+    // what was last written, with the count of events published since.
     ServiceCheckpoint saved;
     const char* run_id = std::getenv("VDR_RUN_ID");
     saved.run_id = run_id ? run_id : "";
