@@ -100,6 +100,8 @@ run_target() {
   [[ -x "$bin" ]] || { log "$bin is missing: build the fuzz tree first"; return 1; }
   mkdir -p "$work" "$crashes" "$logs"
   export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}"
+  # Leaks inside third-party libraries that we cannot fix, each with its reason in the file.
+  export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$HERE/lsan.supp:print_suppressions=0}"
   export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 
   local seeds=() regressions=() file
