@@ -5,6 +5,7 @@
 #include "bodies.hpp"
 #include "conversions.hpp"
 
+#include <vdr/cli/checks.hpp>
 #include <vdr/collision/collision_scene.hpp>
 #include <vdr/collision/object_placement.hpp>
 #include <vdr/scene/scene.hpp>
@@ -12,7 +13,10 @@
 #include <vdr/topics/topics.hpp>
 
 #include <atomic>
+#include <chrono>
+#include <iomanip>
 #include <sstream>
+#include <thread>
 
 namespace vdr::collision_service {
 
@@ -29,6 +33,14 @@ int run(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   svc.cli()
       .add_option("--models-dir", models_dir, "Folder that relative model paths refer to")
+      ->capture_default_str();
+  double object_state_wait_s = 2.0;
+  svc.cli()
+      .add_option("--object-state-wait", object_state_wait_s,
+                  "Before the first HandState, wait up to this long for the objects' owner's "
+                  "current ObjectState while an ObjectState writer is matched (0.5 s when none "
+                  "is), s")
+      ->check(cli::finite_range(0.0, 60.0))
       ->capture_default_str();
   if (const int code = svc.parse(argc, argv); code >= 0) return code;
 
@@ -49,6 +61,7 @@ int run(int argc, char** argv) {
     collision::ContactSet contacts;
     std::uint64_t processed = 0, rejected = 0, with_contact = 0, truncated = 0;
     std::atomic<std::uint64_t> ignored_states{0};  // written by the ObjectState listener
+    std::atomic<bool> have_state{false};           // an owner's ObjectState was applied
 
     service::Listener<msg::ObjectState> object_states(
         svc, topics::kObjectState, [&](const msg::ObjectState& s, const dds::SampleInfo&) {
@@ -65,6 +78,7 @@ int run(int argc, char** argv) {
             objects.set(i, service::from_msg(s.T_world_object()),
                         hand.link_index(s.parent_frame().to_string()),
                         service::from_msg(s.T_parent_object()));
+            have_state = true;
           }
         });
     service::Output<msg::ContactSet> writer(svc, topics::kContactSet);
@@ -95,6 +109,32 @@ int run(int argc, char** argv) {
             std::to_string(world.supports.size()) + " supports, " +
             std::to_string(dut.num_elements()) + " collision elements; domain " +
             std::to_string(svc.participant().domain_id()));
+    // A collision service started again mid-carry must place an attached
+    // object on the palm, not where the scene put it, before it handles the
+    // HandStates waiting for it: the owner's current state comes at once
+    // (transient local) but from another writer than the HandStates, so wait
+    // for it while an owner is matched.
+    if (bodies.num_objects > 0 && object_state_wait_s > 0.0) {
+      constexpr double kOwnerDiscoveryS = 0.5;
+      const auto started = std::chrono::steady_clock::now();
+      double waited_s = 0.0;
+      while (!have_state && !svc.stopping()) {
+        waited_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        const bool owner = object_states.stats().matched_writers > 0;
+        if (waited_s >= object_state_wait_s || (!owner && waited_s >= kOwnerDiscoveryS)) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+      if (have_state) {
+        std::ostringstream line;
+        line << "the objects' current state received after " << std::fixed << std::setprecision(3)
+             << waited_s << " s";
+        svc.log(line.str());
+      } else if (object_states.stats().matched_writers > 0) {
+        svc.log("warning: no ObjectState within " + std::to_string(object_state_wait_s) +
+                " s from the matched owner; the objects start where the scene puts them");
+      }
+    }
     svc.summary([&] {
       std::ostringstream line;
       line << "processed=" << processed << " rejected=" << rejected
