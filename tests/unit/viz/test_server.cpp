@@ -478,8 +478,18 @@ TEST(VizServerDescriptors, AtTheLimitTheAcceptorBacksOffAndServesAgainWhenClient
   }
   EXPECT_TRUE(served) << "no WebSocket client served after the others closed";
   read_available(log_pipe[0], log, 200ms);
-  EXPECT_EQ(log.find("cannot accept"), log.rfind("cannot accept")) << "logged more than once:\n"
-                                                                   << log;
+  // Once per episode at the limit, not once per attempt (ten a second): a
+  // connection that closes while the others are being opened can end an
+  // episode and let the next one begin, so a few episodes may be logged.
+  const auto count = [&](const std::string& what) {
+    std::size_t n = 0;
+    for (auto at = log.find(what); at != std::string::npos; at = log.find(what, at + 1)) ++n;
+    return n;
+  };
+  const std::size_t stuck = count("cannot accept"), again = count("accepting connections again");
+  EXPECT_GE(stuck, 1u) << log;
+  EXPECT_LE(stuck, 3u) << "logged per attempt, not per episode:\n" << log;
+  EXPECT_TRUE(again == stuck || again + 1 == stuck) << "episodes do not alternate:\n" << log;
   EXPECT_NE(log.find("accepting connections again"), std::string::npos) << log;
 
   ::close(stop_pipe[1]);
