@@ -61,6 +61,10 @@ const std::set<std::string> kGraspTips{"index_tip", "middle_tip", "thumb_tip"};
 // table, centre half its 0.12 m length above the top.
 const Vector3d kStart(0.0, 0.0, 0.06);
 constexpr double kHalfLengthM = 0.06;
+// The grasp cycle of the paper's section 6, as the segments the events enter.
+const std::vector<msg::Segment> kGraspCycle{
+    msg::SEGMENT_MOVE,  msg::SEGMENT_APPROACH, msg::SEGMENT_GRASP, msg::SEGMENT_TRANSLATE,
+    msg::SEGMENT_PLACE, msg::SEGMENT_RELEASE,  msg::SEGMENT_MOVE};
 
 Isometry3d pose(const msg::Pose& p) {
   const Eigen::Quaterniond q(p.orientation().w(), p.orientation().x(), p.orientation().y(),
@@ -193,6 +197,15 @@ void write_deployment(const Variant& v, const std::string& dir, const std::strin
   }
 }
 
+// The highest glove sample among `samples` (a restarted stage may repeat
+// some, so this, not their count, says how far a run got).
+template <class T>
+std::uint64_t highest_sequence(const std::vector<T>& samples) {
+  std::uint64_t last = 0;
+  for (const auto& s : samples) last = std::max(last, s.header().sequence_number());
+  return last;
+}
+
 // Everything the test reads during a run, filled by the readers' callbacks.
 struct Recording {
   std::mutex mutex;
@@ -210,9 +223,7 @@ struct Recording {
   // may repeat some, so this, not the count, says how far the run got).
   std::uint64_t last_status_sequence() {
     std::lock_guard<std::mutex> lock(mutex);
-    std::uint64_t last = 0;
-    for (const auto& s : statuses) last = std::max(last, s.header().sequence_number());
-    return last;
+    return highest_sequence(statuses);
   }
   std::size_t attached_statuses() {
     std::lock_guard<std::mutex> lock(mutex);
@@ -647,11 +658,7 @@ void expect_grasp_carry_and_put_down(const RunResult& r) {
   expect_events_numbered_without_gap_or_repeat(r);
 
   // The grasp cycle of the paper's section 6, exactly.
-  EXPECT_EQ(segments(r),
-            (std::vector<msg::Segment>{msg::SEGMENT_MOVE, msg::SEGMENT_APPROACH, msg::SEGMENT_GRASP,
-                                       msg::SEGMENT_TRANSLATE, msg::SEGMENT_PLACE,
-                                       msg::SEGMENT_RELEASE, msg::SEGMENT_MOVE}))
-      << describe(segments(r));
+  EXPECT_EQ(segments(r), kGraspCycle) << describe(segments(r));
   const auto attached = events_of(r, msg::EVENT_ATTACHED);
   const auto detached = events_of(r, msg::EVENT_DETACHED);
   ASSERT_EQ(attached.size(), 1u);
@@ -896,18 +903,11 @@ void expect_run_unchanged_by_the_kill(const RunResult& r) {
   std::cout << "events:\n";
   print_event_log(r);
   // The pipeline resumed: the last glove sample went all the way through.
-  std::uint64_t last_status = 0;
-  for (const auto& g : r.statuses)
-    last_status = std::max(last_status, g.header().sequence_number());
-  EXPECT_EQ(last_status, r.published);
+  EXPECT_EQ(highest_sequence(r.statuses), r.published);
 
   // The same grasp cycle, every event once, numbered without a gap.
   expect_events_numbered_without_gap_or_repeat(r);
-  EXPECT_EQ(segments(r),
-            (std::vector<msg::Segment>{msg::SEGMENT_MOVE, msg::SEGMENT_APPROACH, msg::SEGMENT_GRASP,
-                                       msg::SEGMENT_TRANSLATE, msg::SEGMENT_PLACE,
-                                       msg::SEGMENT_RELEASE, msg::SEGMENT_MOVE}))
-      << describe(segments(r));
+  EXPECT_EQ(segments(r), kGraspCycle) << describe(segments(r));
   const auto attached = events_of(r, msg::EVENT_ATTACHED);
   const auto detached = events_of(r, msg::EVENT_DETACHED);
   ASSERT_EQ(attached.size(), 1u);

@@ -22,7 +22,6 @@
 #include <cmath>
 #include <iostream>
 #include <mutex>
-#include <regex>
 #include <thread>
 #include <vector>
 
@@ -48,12 +47,6 @@ msg::HandCommand rogue_command(std::uint64_t sequence) {
   c.T_world_wrist().position_m().z(kRogueWristM);
   c.T_world_wrist().orientation().w(1.0);
   return c;
-}
-
-std::string summary_value(const std::string& log, const std::string& key) {
-  std::smatch m;
-  if (!std::regex_search(log, m, std::regex(" " + key + "=([0-9]+)"))) return "";
-  return m[1];
 }
 
 TEST(CommandSource, KinematicsFollowsTheGloveOnlyWhileItIsAlive) {
@@ -118,7 +111,7 @@ TEST(CommandSource, KinematicsFollowsTheGloveOnlyWhileItIsAlive) {
   EXPECT_EQ(*kinematics_status, 0) << kinematics.log();
 
   const std::string glove_log = glove.log();
-  const std::string published = summary_value(glove_log, "published");
+  const std::string published = test::summary_value(glove_log, "published");
   ASSERT_FALSE(published.empty()) << glove_log;
   std::lock_guard<std::mutex> lock(mutex);
   std::uint64_t glove_states = 0, rogue_states = 0;
@@ -143,9 +136,9 @@ TEST(CommandSource, KinematicsFollowsTheGloveOnlyWhileItIsAlive) {
   EXPECT_GT(rogue_states, 0U) << "the rogue was never followed, even after the glove's silence";
 
   const std::string kinematics_log = kinematics.log();
-  EXPECT_NE(summary_value(kinematics_log, "other_writers"), "0") << kinematics_log;
-  EXPECT_FALSE(summary_value(kinematics_log, "other_writers").empty()) << kinematics_log;
-  EXPECT_EQ(summary_value(kinematics_log, "writers_followed"), "2") << kinematics_log;
+  EXPECT_NE(test::summary_value(kinematics_log, "other_writers"), "0") << kinematics_log;
+  EXPECT_FALSE(test::summary_value(kinematics_log, "other_writers").empty()) << kinematics_log;
+  EXPECT_EQ(test::summary_value(kinematics_log, "writers_followed"), "2") << kinematics_log;
   EXPECT_NE(kinematics_log.find("is not the one followed"), std::string::npos) << kinematics_log;
   std::cout << "glove HandStates " << glove_states << " (published " << published
             << "), rogue commands while the glove ran " << rogue_written

@@ -18,7 +18,6 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
-#include <regex>
 #include <set>
 #include <thread>
 #include <vector>
@@ -56,12 +55,6 @@ msg::ContactSet contact_set(std::uint64_t sequence, std::uint64_t stamp_ns, doub
   c.T_world_object().orientation().w(1.0);
   s.contacts().push_back(c);
   return s;
-}
-
-std::string summary_value(const std::string& log, const std::string& key) {
-  std::smatch m;
-  if (!std::regex_search(log, m, std::regex(" " + key + "=([0-9]+)"))) return "";
-  return m[1];
 }
 
 TEST(ForceStamps, AFutureStampOrAnAbsurdDepthIsRejectedAndLaterSetsAreComputed) {
@@ -122,10 +115,10 @@ TEST(ForceStamps, AFutureStampOrAnAbsurdDepthIsRejectedAndLaterSetsAreComputed) 
   }
   EXPECT_EQ(sequences, expected) << log;
   EXPECT_EQ(forces.size(), expected.size()) << log;
-  EXPECT_EQ(summary_value(log, "future"), "1") << log;
-  EXPECT_EQ(summary_value(log, "too_deep"), "1") << log;
-  EXPECT_EQ(summary_value(log, "stale"), "0") << log;
-  EXPECT_EQ(summary_value(log, "processed"), std::to_string(expected.size())) << log;
+  EXPECT_EQ(test::summary_value(log, "future"), "1") << log;
+  EXPECT_EQ(test::summary_value(log, "too_deep"), "1") << log;
+  EXPECT_EQ(test::summary_value(log, "stale"), "0") << log;
+  EXPECT_EQ(test::summary_value(log, "processed"), std::to_string(expected.size())) << log;
   EXPECT_NE(log.find("ContactSet 6 rejected: source stamp"), std::string::npos) << log;
   EXPECT_NE(
       log.find("ContactSet 21 rejected: contacts[0] (index_tip/cylinder): deformation 1e+30 m "

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -76,6 +77,12 @@ std::string Process::log() const {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+std::string summary_value(const std::string& log, const std::string& key) {
+  std::smatch m;
+  if (!std::regex_search(log, m, std::regex(" " + key + "=([0-9]+)"))) return "";
+  return m[1];
 }
 
 std::string make_temp_dir(const std::string& prefix) {

@@ -37,6 +37,10 @@ class Process {
 
 // A fresh directory under /tmp for one test's files.
 std::string make_temp_dir(const std::string& prefix);
+
+// The value of ` key=<digits>` in a service's log (its summary line), e.g.
+// summary_value(log, "processed"); empty when the log has none.
+std::string summary_value(const std::string& log, const std::string& key);
 // Names of the entries of /dev/shm that Fast DDS creates.
 std::vector<std::string> fastdds_shm_entries();
 // A UDP port that was free a moment ago.
