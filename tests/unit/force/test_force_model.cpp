@@ -7,8 +7,12 @@
 #include <string>
 #include <vector>
 
+#include "press.hpp"
+
 namespace vdr::force {
 namespace {
+
+using test::press;
 
 constexpr double kPi = 3.14159265358979323846;
 // The paper's values (section 7.1), which are also the defaults.
@@ -16,20 +20,6 @@ constexpr double kT = 0.01;
 constexpr double kM = 0.1;
 constexpr double kB = 1000.0;
 constexpr double kK = 10000.0;
-
-// Exact-mode contact on a face with normal +x; the fingertip pushes along -x,
-// so theta = 0.
-ContactSample press(double time_s, double depth_m, const std::string& link = "index_tip") {
-  ContactSample s;
-  s.link = link;
-  s.object = "box";
-  s.time_s = time_s;
-  s.exact_depth_m = depth_m;
-  s.T_object_link.linear() =
-      Eigen::AngleAxisd(-kPi / 2.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  s.normal_object = Eigen::Vector3d::UnitX();
-  return s;
-}
 
 class ForceModelTest : public ::testing::Test {
  protected:

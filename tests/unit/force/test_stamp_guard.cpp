@@ -4,22 +4,12 @@
 
 #include <vector>
 
+#include "press.hpp"
+
 namespace vdr::force {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-ContactSample press(double time_s, double depth_m) {
-  ContactSample s;
-  s.link = "index_tip";
-  s.object = "box";
-  s.time_s = time_s;
-  s.exact_depth_m = depth_m;
-  s.T_object_link.linear() =
-      Eigen::AngleAxisd(-kPi / 2.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  s.normal_object = Eigen::Vector3d::UnitX();
-  return s;
-}
+using test::press;
 
 // Source stamps on the system clock: a run that starts at 1.7e9 s.
 constexpr double kStart = 1.7e9;

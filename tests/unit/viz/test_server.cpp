@@ -101,6 +101,16 @@ class VizServer : public ::testing::Test {
     return 0;
   }
 
+  // The connection still works: a subscription is taken and its samples arrive.
+  void expect_still_served(WsClient& client) {
+    client.send_text(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":7}]})");
+    ASSERT_TRUE(eventually([&] { return subscriptions_of(client.local_port()) == 1; }));
+    hub.publish(kGraspEventChannel, 9, R"({"kind":"attached"})");
+    const auto m = client.read();
+    ASSERT_TRUE(m && !m->text);
+    EXPECT_EQ(parse_message_data_frame(m->data).payload, R"({"kind":"attached"})");
+  }
+
   fs::path base = make_dir();
   Hub hub{channel_table(), 4};
   StaticFileResolver files{base / "web", base / "models"};
@@ -221,12 +231,7 @@ TEST_F(VizServer, BadOpsGetAnErrorStatusAndTheConnectionStaysUp) {
   client.send_binary(std::string("\x01\x00\x00\x00\x00", 5));
   expect_status("binary client messages are not supported");
   // Still served.
-  client.send_text(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":7}]})");
-  ASSERT_TRUE(eventually([&] { return subscriptions_of(client.local_port()) == 1; }));
-  hub.publish(kGraspEventChannel, 9, R"({"kind":"attached"})");
-  const auto m = client.read();
-  ASSERT_TRUE(m && !m->text);
-  EXPECT_EQ(parse_message_data_frame(m->data).payload, R"({"kind":"attached"})");
+  expect_still_served(client);
 }
 
 // "id":1e400 is beyond double's range: the JSON parser's out_of_range used to
@@ -242,12 +247,7 @@ TEST_F(VizServer, ANumberBeyondDoubleGetsAnErrorStatusAndTheConnectionKeepsWorki
   EXPECT_NE(s["message"].get<std::string>().find("1e400"), std::string::npos) << s.dump();
   client.send_text(R"({"op":"unsubscribe","subscriptionIds":[1e400]})");
   EXPECT_EQ(client.read_json()["op"], "status");
-  client.send_text(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":7}]})");
-  ASSERT_TRUE(eventually([&] { return subscriptions_of(client.local_port()) == 1; }));
-  hub.publish(kGraspEventChannel, 9, R"({"kind":"attached"})");
-  const auto m = client.read();
-  ASSERT_TRUE(m && !m->text);
-  EXPECT_EQ(parse_message_data_frame(m->data).payload, R"({"kind":"attached"})");
+  expect_still_served(client);
 }
 
 TEST_F(VizServer, AClientThatNeverReadsLosesOnlyItsOwnFrames) {
