@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -123,6 +124,63 @@ std::string size_limit_message(const std::string& source_name, std::uintmax_t by
          std::to_string(kMaxUrdfBytes) + " bytes";
 }
 
+// The text must be UTF-8, as TinyXML reads it: its name reader takes a lead
+// byte's length from a table and steps over that many bytes without looking,
+// so a lead byte cut off at the end of the text made it read past the buffer
+// (found by fuzz_urdf). Checked whatever the XML declaration says: every hand
+// description we know is ASCII or UTF-8. Refuses overlong forms, surrogates
+// and code points above U+10FFFF too, naming the line and byte.
+void check_utf8(const std::string& xml, const std::string& source_name) {
+  const std::size_t n = xml.size();
+  int line = 1;
+  std::size_t line_start = 0;
+  for (std::size_t i = 0; i < n;) {
+    const auto byte = static_cast<unsigned char>(xml[i]);
+    if (byte < 0x80) {
+      if (byte == '\n') {
+        ++line;
+        line_start = i + 1;
+      }
+      ++i;
+      continue;
+    }
+    std::size_t length = 0;
+    std::uint32_t code = 0;
+    std::uint32_t smallest = 0;
+    if (byte >= 0xC2 && byte <= 0xDF) {
+      length = 2;
+      code = byte & 0x1Fu;
+      smallest = 0x80;
+    } else if (byte >= 0xE0 && byte <= 0xEF) {
+      length = 3;
+      code = byte & 0x0Fu;
+      smallest = 0x800;
+    } else if (byte >= 0xF0 && byte <= 0xF4) {
+      length = 4;
+      code = byte & 0x07u;
+      smallest = 0x10000;
+    }
+    bool valid = length != 0 && i + length <= n;
+    for (std::size_t k = 1; valid && k < length; ++k) {
+      const auto next = static_cast<unsigned char>(xml[i + k]);
+      valid = (next & 0xC0u) == 0x80u;
+      code = (code << 6) | (next & 0x3Fu);
+    }
+    valid = valid && code >= smallest && code <= 0x10FFFF && (code < 0xD800 || code > 0xDFFF);
+    if (!valid) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned>(byte));
+      const char* why = length == 0       ? "is not a UTF-8 lead byte"
+                        : i + length > n ? "starts a character the text ends inside"
+                                         : "starts an invalid UTF-8 sequence";
+      throw ModelError(source_name + ":" + std::to_string(line) + ": byte " + hex + " at column " +
+                       std::to_string(i - line_start + 1) + " " + why +
+                       " (a URDF is read as UTF-8)");
+    }
+    i += length;
+  }
+}
+
 // One pass over the text, without recursion, before any XML parser sees it:
 // TinyXML (ours and urdfdom's) recurses once per nesting level, so a deep
 // enough file overflows the stack, and urdfdom has no bound on links or
@@ -135,6 +193,7 @@ void check_text_limits(const std::string& xml, const std::string& source_name) {
   if (xml.size() > kMaxUrdfBytes) {
     throw ModelError(size_limit_message(source_name, xml.size()));
   }
+  check_utf8(xml, source_name);
   const std::size_t npos = std::string::npos;
   const std::size_t n = xml.size();
   std::size_t i = 0;

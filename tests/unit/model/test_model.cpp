@@ -607,6 +607,37 @@ TEST(ModelLimits, KinematicTreeDeeperThanTheLimitIsRefusedNamingTheLink) {
             "depth limit is 64");
 }
 
+TEST(ModelLimits, TextThatIsNotUtf8IsRefusedNamingLineColumnAndByte) {
+  const std::string head = "<robot name='r'>\n<link name='a'/>\n<joint name='j' type='fixed'>";
+  // A lead byte cut off at the end: TinyXML's name reader used to step past the text.
+  EXPECT_EQ(error_of([&] { Model::from_urdf_string(head + "<parent link='knuckl\xC8", "cut.urdf"); }),
+            "cut.urdf:3: byte 0xC8 at column 50 starts a character the text ends inside (a URDF "
+            "is read as UTF-8)");
+  EXPECT_EQ(error_of([] { Model::from_urdf_string("<robot name='r\xFF'/>", "ff.urdf"); }),
+            "ff.urdf:1: byte 0xFF at column 15 is not a UTF-8 lead byte (a URDF is read as UTF-8)");
+  // An overlong '/' and a surrogate (U+D800).
+  EXPECT_EQ(error_of([] { Model::from_urdf_string("<robot name='\xC0\xAF'/>", "o.urdf"); }),
+            "o.urdf:1: byte 0xC0 at column 14 is not a UTF-8 lead byte (a URDF is read as UTF-8)");
+  EXPECT_EQ(error_of([] { Model::from_urdf_string("<robot name='\xED\xA0\x80'/>", "s.urdf"); }),
+            "s.urdf:1: byte 0xED at column 14 starts an invalid UTF-8 sequence (a URDF is read as "
+            "UTF-8)");
+  // The fuzzer's input itself (kept as a regression input): its first bad byte is on line 12.
+  const std::filesystem::path input = std::filesystem::path(VDR_SOURCE_DIR) /
+                                      "tests/fuzz/regressions/urdf/tinyxml-readname-overread.urdf";
+  EXPECT_EQ(error_of([&] { Model::from_urdf_file(input.string()); }),
+            input.string() +
+                ":12: byte 0xFF at column 67 is not a UTF-8 lead byte (a URDF is read as UTF-8)");
+}
+
+TEST(ModelLimits, Utf8NamesLoad) {
+  const Model dut = Model::from_urdf_string(
+      "<robot name='r\xC3\xB6'><link name='\xE6\x89\x8B'/><link name='b\xF0\x9F\xA4\x96'/>"
+      "<joint name='j' type='fixed'><parent link='\xE6\x89\x8B'/><child link='b\xF0\x9F\xA4\x96'/>"
+      "</joint></robot>",
+      "utf8.urdf");
+  EXPECT_EQ(dut.links().size(), 2u);
+}
+
 // Records what reaches the console through console_bridge.
 class RecordingHandler : public console_bridge::OutputHandler {
  public:
