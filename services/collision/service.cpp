@@ -4,6 +4,7 @@
 
 #include "bodies.hpp"
 #include "conversions.hpp"
+#include "feedback_gate.hpp"
 
 #include <vdr/cli/checks.hpp>
 #include <vdr/collision/collision_scene.hpp>
@@ -42,6 +43,14 @@ int run(int argc, char** argv) {
                   "is), s")
       ->check(cli::finite_range(0.0, 60.0))
       ->capture_default_str();
+  std::optional<double> feedback_wait_option;
+  svc.cli()
+      .add_option("--feedback-wait", feedback_wait_option,
+                  "Before each HandState, wait up to this long for the objects' owner's "
+                  "ObjectState derived from the previous HandState handled, while the owner is "
+                  "alive (0: never wait), s. Default: 0.25 with --qos lockstep, 0.01 with stream "
+                  "(a lost sample costs one wait)")
+      ->check(cli::finite_range(0.0, 60.0));
   if (const int code = svc.parse(argc, argv); code >= 0) return code;
 
   return svc.run([&] {
@@ -62,6 +71,15 @@ int run(int argc, char** argv) {
     std::uint64_t processed = 0, rejected = 0, with_contact = 0, truncated = 0;
     std::atomic<std::uint64_t> ignored_states{0};  // written by the ObjectState listener
     std::atomic<bool> have_state{false};           // an owner's ObjectState was applied
+    constexpr double kLockstepFeedbackWaitS = 0.25, kStreamFeedbackWaitS = 0.01;
+    const double feedback_wait_s = feedback_wait_option.value_or(
+        svc.stream_class() == dds::QosClass::kLockstep ? kLockstepFeedbackWaitS
+                                                       : kStreamFeedbackWaitS);
+    FeedbackGate feedback;
+    std::optional<std::uint64_t> last_handled;  // the last HandState's sequence number
+    std::uint64_t feedback_waits = 0, feedback_timeouts = 0;
+    const auto feedback_timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::duration<double>(feedback_wait_s));
 
     service::Listener<msg::ObjectState> object_states(
         svc, topics::kObjectState, [&](const msg::ObjectState& s, const dds::SampleInfo&) {
@@ -80,6 +98,7 @@ int run(int argc, char** argv) {
                         service::from_msg(s.T_parent_object()));
             have_state = true;
           }
+          feedback.applied(s.header().sequence_number());
         });
     service::Output<msg::ContactSet> writer(svc, topics::kContactSet);
     service::Input<msg::HandState> states(svc, topics::kHandState, [&](const msg::HandState& s) {
@@ -89,6 +108,23 @@ int run(int argc, char** argv) {
                 " rejected: " + *error);
         return;
       }
+      // The owner's answer to the previous HandState first (feedback_gate.hpp);
+      // only while it is alive, so that a dead or stopped owner costs at most
+      // its liveliness lease.
+      if (feedback_wait_s > 0.0 && last_handled && bodies.num_objects > 0) {
+        const auto latest = feedback.latest();
+        if ((!latest || *latest < *last_handled) && object_states.stats().alive_writers > 0) {
+          ++feedback_waits;
+          if (!feedback.wait_for(*last_handled, feedback_timeout) &&
+              feedback_timeouts++ % 100 == 0) {
+            svc.log("HandState " + std::to_string(s.header().sequence_number()) +
+                    ": no ObjectState for HandState " + std::to_string(*last_handled) + " within " +
+                    std::to_string(feedback_wait_s) +
+                    " s; the objects are placed from the latest (logged once per 100)");
+          }
+        }
+      }
+      last_handled = s.header().sequence_number();
       objects.place(ws, T_world_body);
       dut.update(ws, T_world_body);
       dut.find_contacts(contacts);
@@ -139,7 +175,8 @@ int run(int argc, char** argv) {
       std::ostringstream line;
       line << "processed=" << processed << " rejected=" << rejected
            << " with_contact=" << with_contact << " truncated=" << truncated
-           << " ignored_object_states=" << ignored_states.load();
+           << " ignored_object_states=" << ignored_states.load()
+           << " feedback_waits=" << feedback_waits << " feedback_timeouts=" << feedback_timeouts;
       return line.str();
     });
     svc.spin();

@@ -53,9 +53,22 @@ struct Options {
   int wait_readers{0};
   double wait_timeout_s{10.0};
   double report_period_s{1.0};
-  double linger_s{2.0};
+  // nullopt: kLingerS plus two round trips of the participant's link.
+  std::optional<double> linger_s;
   std::string state_file;
 };
+
+constexpr double kLingerS = 2.0;
+
+// How long the readers get to acknowledge at the natural end. Across a space
+// link an acknowledgement takes a round trip, and a sample lost near the end
+// one more (the reader's negative acknowledgement, then the repair): a fixed
+// 2 s cut off the last commands of a Moon-link run (2.56 s round trip).
+double linger_for(const std::optional<vdr::link::LinkConfig>& link) {
+  if (!link) return kLingerS;
+  const double round_trip_s = 2.0 * (link->one_way_delay_s + link->jitter_s);
+  return kLingerS + 2.0 * round_trip_s;
+}
 
 std::unique_ptr<vdr::glove::Source> make_source(const Options& o) {
   using namespace vdr::glove;
@@ -152,9 +165,10 @@ int run(int argc, char** argv) {
       ->check(cli::finite_range(0.0, cli::kMaxSeconds))
       ->capture_default_str();
   app.add_option("--linger", o.linger_s,
-                 "At the end, seconds to wait for readers to acknowledge (reliable QoS)")
-      ->check(cli::finite_range(0.0, cli::kMaxSeconds))
-      ->capture_default_str();
+                 "At the end, seconds to wait for readers to acknowledge (reliable QoS). "
+                 "Default: 2, plus two round trips of the space link when the glove is on one "
+                 "(Moon: 7.2)")
+      ->check(cli::finite_range(0.0, cli::kMaxSeconds));
   app.add_option("--state-file", o.state_file,
                  "Progress of the run, rewritten every tick: a glove started again with it "
                  "resumes a scenario or recording on the same timeline, with the sequence "
@@ -371,7 +385,8 @@ int run(int argc, char** argv) {
     if (dds::shutdown_requested()) {
       svc.finish();
     } else {
-      svc.finish(std::chrono::milliseconds(static_cast<long>(o.linger_s * 1000)));
+      const double linger_s = o.linger_s.value_or(linger_for(svc.participant().link()));
+      svc.finish(std::chrono::milliseconds(static_cast<long>(linger_s * 1000)));
     }
   });
 }

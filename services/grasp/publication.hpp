@@ -34,7 +34,8 @@ class Publication {
   // periodically (the skeleton's every()).
   void check();
 
-  bool active() const { return active_; }
+  // Any thread (the grasp service's ObjectState listener asks it).
+  bool active() const { return active_.load(); }
   // The highest event number the primary published (standby), 0 otherwise.
   std::uint64_t primary_last_event() const { return primary_last_.load(); }
   std::uint64_t held() const { return held_.size(); }
@@ -44,7 +45,7 @@ class Publication {
 
   service::Service& svc_;
   bool standby_;
-  bool active_;
+  std::atomic<bool> active_;
   std::chrono::steady_clock::time_point started_;
   std::chrono::nanoseconds primary_wait_;
   bool seen_primary_{false};

@@ -17,6 +17,7 @@
 
 #include <vdr_idl/hand.h>
 
+#include <atomic>
 #include <cstdint>
 #include <cstdlib>
 #include <optional>
@@ -191,6 +192,31 @@ int run(int argc, char** argv) {
                             std::chrono::duration_cast<std::chrono::nanoseconds>(
                                 std::chrono::duration<double>(primary_wait_s)));
     if (standby) svc.every(std::chrono::milliseconds(20), [&] { publication.check(); });
+    // This service owns the object's state (exclusive ownership, strength 10;
+    // docs/qos.md). Its own reader of ObjectState gets only the strongest
+    // live writer's samples: any other writer's reaching it outranks this
+    // service, and collision then follows that writer, not the grasp logic.
+    // Ownership cannot refuse a stronger writer; DDS Security permissions on
+    // the topic can. Said loudly and counted. A listener, not an Input: its
+    // own samples, every cycle, must not wake the service's thread.
+    const dds::WriterGuid own_object_writer = object_writer.writer().guid();
+    std::atomic<std::uint64_t> overridden{0};
+    service::Listener<msg::ObjectState> object_echo(
+        svc, topics::kObjectState, [&](const msg::ObjectState& s, const dds::SampleInfo& info) {
+          if (info.writer == own_object_writer || s.object_id() != target.name) return;
+          // A standby's state is outranked by the primary's by design.
+          if (!publication.active()) return;
+          if (overridden++ % 100 == 0) {
+            svc.log("warning: ObjectState of '" + target.name + "' from another writer (" +
+                    dds::to_hex(info.writer) + ", source_id '" + s.source_id().to_string() +
+                    "', parent '" + s.parent_frame().to_string() +
+                    "') outranks this service's: its ownership strength is higher, so collision "
+                    "places the object where that writer says, not where the grasp logic "
+                    "does; keep other writers off ObjectState (DDS Security permissions, "
+                    "docs/qos.md) (" +
+                    std::to_string(overridden.load()) + " such samples, logged once per 100)");
+          }
+        });
     service::Input<msg::ContactForces> forces(
         svc, topics::kContactForces, [&](const msg::ContactForces& f) {
           const std::uint64_t stamp_ns = f.header().source_stamp_ns();
@@ -291,7 +317,8 @@ int run(int argc, char** argv) {
       std::ostringstream line;
       line << "processed=" << processed << " rejected=" << rejected << " events=" << saved.events
            << " segment=" << core::to_string(dut.segment()) << " repeated=" << repeated
-           << " palm_passed=" << palm_passed << " palm_latest=" << palm_latest;
+           << " palm_passed=" << palm_passed << " palm_latest=" << palm_latest
+           << " overridden=" << overridden.load();
       if (!state_file.empty()) {
         line << " checkpoints=" << checkpoints << " checkpoint_failures=" << checkpoint_failures;
       }

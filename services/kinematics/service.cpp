@@ -11,21 +11,6 @@
 #include <sstream>
 
 namespace vdr::kinematics_service {
-namespace {
-
-// The writer's GUID in hex, as 12 bytes of prefix and 4 of entity id.
-std::string writer_text(const dds::WriterGuid& guid) {
-  static const char* const kHex = "0123456789abcdef";
-  std::string out;
-  for (std::size_t i = 0; i < guid.size(); ++i) {
-    if (i == 12) out += '.';
-    out += kHex[guid[i] >> 4];
-    out += kHex[guid[i] & 0xf];
-  }
-  return out;
-}
-
-}  // namespace
 
 // The whole service; main.cpp calls it, and vdr-compose runs it in a thread
 // beside others (docs/performance.md, "Composition").
@@ -69,14 +54,14 @@ int run(int argc, char** argv) {
               if (gate.writers_followed() > 1 && gate.writers_followed() != followed) {
                 svc.log("the followed HandCommand writer was silent for " +
                         std::to_string(source_timeout_s) + " s: following writer " +
-                        writer_text(info.writer) + " ('" + cmd.source_id().to_string() + "')");
+                        dds::to_hex(info.writer) + " ('" + cmd.source_id().to_string() + "')");
               }
               break;
             case CommandSourceGate::Verdict::kOtherWriter:
               if (foreign++ % 100 == 0) {
                 svc.log("command " + std::to_string(cmd.header().sequence_number()) + " from '" +
                         cmd.source_id().to_string() + "' rejected: writer " +
-                        writer_text(info.writer) +
+                        dds::to_hex(info.writer) +
                         " is not the one followed (one commanding source; logged once per 100)");
               }
               return;

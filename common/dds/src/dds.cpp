@@ -178,7 +178,8 @@ struct Participant::Impl {
   bool link_active{false};
   // The QoS tier of the link (qos_tier()); empty without a link.
   std::string qos_tier;
-  std::mutex mutex;  // guards topics and the type registrations
+  std::optional<link::LinkConfig> link;  // link()
+  std::mutex mutex;                      // guards topics and the type registrations
   std::map<std::string, fdds::Topic*> topics;
 
   fdds::Topic* topic(const detail::TypeHandle& type, const std::string& name) {
@@ -259,6 +260,7 @@ Participant::Participant(const ParticipantConfig& config) : impl_(std::make_uniq
     detail::apply_link_setup(link, config.name, qos);
     impl_->link_active = link.link.has_value();
     if (link.link) impl_->qos_tier = std::string(link::qos_tier(*link.link, "the link").name);
+    impl_->link = link.link;
   } catch (const link::LinkError& e) {
     throw DdsError(std::string("participant '") + config.name + "': " + e.what());
   }
@@ -287,6 +289,8 @@ Participant::~Participant() {
 int Participant::domain_id() const { return impl_->domain_id; }
 const std::string& Participant::profiles_file() const { return impl_->profiles_file; }
 const std::string& Participant::qos_tier() const { return impl_->qos_tier; }
+
+const std::optional<link::LinkConfig>& Participant::link() const { return impl_->link; }
 
 namespace detail {
 
@@ -375,18 +379,26 @@ bool WriterBase::wait_for_acknowledgments(std::chrono::milliseconds timeout) con
 const std::string& WriterBase::topic() const { return impl_->topic; }
 const std::string& WriterBase::profile() const { return impl_->profile; }
 
+namespace {
+WriterGuid to_writer_guid(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  WriterGuid out{};
+  static_assert(sizeof(guid.guidPrefix.value) + sizeof(guid.entityId.value) ==
+                std::tuple_size_v<WriterGuid>);
+  std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), out.begin());
+  std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value),
+            out.begin() + sizeof(guid.guidPrefix.value));
+  return out;
+}
+}  // namespace
+
+WriterGuid WriterBase::guid() const { return to_writer_guid(impl_->writer->guid()); }
+
 // ------------------------------------------------------------------- Reader
 
 namespace {
 SampleInfo to_sample_info(const fdds::SampleInfo& info) {
-  SampleInfo out{to_ns(info.source_timestamp), to_ns(info.reception_timestamp), {}};
-  const auto& guid = info.sample_identity.writer_guid();
-  static_assert(sizeof(guid.guidPrefix.value) + sizeof(guid.entityId.value) ==
-                std::tuple_size_v<WriterGuid>);
-  std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), out.writer.begin());
-  std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value),
-            out.writer.begin() + sizeof(guid.guidPrefix.value));
-  return out;
+  return {to_ns(info.source_timestamp), to_ns(info.reception_timestamp),
+          to_writer_guid(info.sample_identity.writer_guid())};
 }
 }  // namespace
 
@@ -504,6 +516,17 @@ const std::string& ReaderBase::topic() const { return impl_->topic; }
 const std::string& ReaderBase::profile() const { return impl_->profile; }
 
 }  // namespace detail
+
+std::string to_hex(const WriterGuid& guid) {
+  static const char* const kHex = "0123456789abcdef";
+  std::string out;
+  for (std::size_t i = 0; i < guid.size(); ++i) {
+    if (i == 12) out += '.';
+    out += kHex[guid[i] >> 4];
+    out += kHex[guid[i] & 0xf];
+  }
+  return out;
+}
 
 struct WaitSet::Impl {
   fdds::WaitSet waitset;

@@ -170,7 +170,7 @@ void check_utf8(const std::string& xml, const std::string& source_name) {
     if (!valid) {
       char hex[8];
       std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned>(byte));
-      const char* why = length == 0       ? "is not a UTF-8 lead byte"
+      const char* why = length == 0      ? "is not a UTF-8 lead byte"
                         : i + length > n ? "starts a character the text ends inside"
                                          : "starts an invalid UTF-8 sequence";
       throw ModelError(source_name + ":" + std::to_string(line) + ": byte " + hex + " at column " +

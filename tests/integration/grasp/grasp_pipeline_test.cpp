@@ -105,6 +105,11 @@ struct Variant {
   // A service stopped with SIGSTOP mid-carry (when `kill` would be killed)
   // and continued with SIGCONT kStopFor later.
   std::string stop{};
+  // The deployment's space link (docs/space_link.md), none when empty.
+  std::string link{};
+  // The link taken down mid-carry (when `kill` would be killed) for
+  // kStopFor, by its control file (VDR_LINK_CONTROL).
+  bool outage{false};
 };
 
 constexpr auto kStopFor = std::chrono::seconds(2);
@@ -112,6 +117,16 @@ constexpr auto kStopFor = std::chrono::seconds(2);
 constexpr std::size_t kKillAfterAttachedCycles = 40;
 
 constexpr const char* kComposedService = "stages";
+
+// The file that takes the variant's link down ("down") and up again.
+std::string link_control_file(const std::string& dir) { return dir + "/link-control"; }
+
+// Replaced atomically (docs/space_link.md, "Outages").
+void set_link(const std::string& dir, const std::string& word) {
+  const std::string path = link_control_file(dir);
+  std::ofstream(path + ".tmp") << word << "\n";
+  std::filesystem::rename(path + ".tmp", path);
+}
 
 // The demo deployment with the variant's scenario and friction, written to
 // `path`. The glove is neither critical nor the end of the deployment: the
@@ -183,6 +198,8 @@ void write_deployment(const Variant& v, const std::string& dir, const std::strin
   }
   std::ofstream f(path);
   f << "name: " << spec.name << "-test\ndomain: " << v.domain << "\n";
+  if (!v.link.empty()) f << "link: " << quoted(v.link) << "\n";
+  if (v.outage) f << "env: {VDR_LINK_CONTROL: " << quoted(link_control_file(dir)) << "}\n";
   f << "services:\n";
   for (const auto& s : spec.services) {
     f << "  - name: " << s.name << "\n    program: " << quoted(s.program.text) << "\n    args: [";
@@ -355,6 +372,16 @@ void run_variant(const Variant& v, RunResult& out) {
     glove_log = read_file(out.dir + "/run/glove.log");
     if (std::regex_search(glove_log, m, summary)) break;
     ASSERT_TRUE(launcher.running()) << "the deployment ended early:\n" << launcher.log();
+    if (v.outage && out.killed_at_sequence == 0 &&
+        rec.attached_statuses() >= kKillAfterAttachedCycles) {
+      out.killed_at_sequence = rec.last_status_sequence();
+      out.killed_at = std::chrono::steady_clock::now();
+      set_link(out.dir, "down");
+      std::cout << "link down after GraspStatus " << out.killed_at_sequence << "\n";
+      std::this_thread::sleep_for(kStopFor);
+      set_link(out.dir, "up");
+      std::cout << "link up at GraspStatus " << rec.last_status_sequence() << "\n";
+    }
     const std::string& victim_name = v.kill.empty() ? v.stop : v.kill;
     if (!victim_name.empty() && out.killed_at_sequence == 0 &&
         rec.attached_statuses() >= kKillAfterAttachedCycles) {
@@ -1008,6 +1035,9 @@ TEST(GraspFaults, StandbyTakesOverWhenThePrimaryIsKilledMidCarry) {
             std::string::npos)
       << standby_log;
   EXPECT_NE(standby_log.find("role=primary"), std::string::npos) << standby_log;
+  // The primary's ObjectState outranked the standby's by design: no warning.
+  EXPECT_EQ(standby_log.find("outranks this service's"), std::string::npos) << standby_log;
+  EXPECT_NE(standby_log.find("overridden=0"), std::string::npos) << standby_log;
   // How long the pipeline's output stopped: from the kill to the first
   // GraspStatus after it (the standby's, once it took over).
   for (std::size_t i = 0; i < r.statuses.size(); ++i) {
@@ -1050,6 +1080,27 @@ TEST(GraspFaults, CollisionStoppedForTwoSecondsMidCarryCatchesUp) {
   v.stop = "collision";
   run_variant(v, r);
   expect_survives_stop(r);
+}
+
+// --- Faults: the space link down for 2 s mid-carry -------------------------
+
+// The glove on the ground, the virtual environment in space, the Moon link
+// (1.28 s each way) down for 2 s during the carry: the commands sent meanwhile
+// are repaired once it is back, every stage handles every one of them, and
+// the run ends as an uninterrupted one.
+TEST(GraspFaults, MoonLinkDownForTwoSecondsMidCarryCatchesUp) {
+  RunResult r;
+  Variant v{"scenario_cylinder.yaml", std::nullopt, VDR_TEST_DOMAIN_FAULTS + 8};
+  v.link = "moon";
+  v.outage = true;
+  run_variant(v, r);
+  SCOPED_TRACE("logs in " + r.dir);
+  ASSERT_FALSE(HasFatalFailure());
+  EXPECT_NE(r.log("kinematics").find("space link down"), std::string::npos) << r.log("kinematics");
+  EXPECT_NE(r.log("kinematics").find("space link up again"), std::string::npos);
+  expect_survives_stop(r);
+  // Every command reached kinematics once, in order, across the outage.
+  expect_every_stage_complete(r);
 }
 
 }  // namespace

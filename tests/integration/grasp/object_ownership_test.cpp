@@ -10,6 +10,7 @@
 //   by the reader, gets none of them through while the grasp service lives.
 // - A stronger rival (strength 20) does get through: the control that shows
 //   the reader would see a rival's samples if ownership did not stop them.
+//   The grasp service sees them too, and warns that a writer outranks it.
 
 #include "process.hpp"
 
@@ -63,11 +64,12 @@ std::string write_profiles_with_strength(const std::string& dir, int strength) {
   std::string profile = xml.substr(begin, end + std::string("</data_writer>").size() - begin);
   profile.replace(0, open.size(), "<data_writer profile_name=\"ObjectState.state.writer\">");
   const std::regex strength_value("<ownershipStrength><value>[0-9]+</value></ownershipStrength>");
-  EXPECT_TRUE(std::regex_search(profile, strength_value)) << base_file << ": state.writer has no "
+  EXPECT_TRUE(std::regex_search(profile, strength_value)) << base_file
+                                                          << ": state.writer has no "
                                                              "ownershipStrength";
-  profile = std::regex_replace(profile, strength_value,
-                               "<ownershipStrength><value>" + std::to_string(strength) +
-                                   "</value></ownershipStrength>");
+  profile = std::regex_replace(
+      profile, strength_value,
+      "<ownershipStrength><value>" + std::to_string(strength) + "</value></ownershipStrength>");
   xml.insert(xml.find("</profiles>"), profile + "\n");
   const std::string path = dir + "/profiles_strength_" + std::to_string(strength) + ".xml";
   std::ofstream(path) << xml;
@@ -90,11 +92,11 @@ class ObjectOwnershipTest : public ::testing::Test {
   // that it matched the test's reader (so its samples were offered to it).
   int run_rival(int strength, const std::string& source_id, double x_m) {
     const std::string log = dir_ + "/rival_" + std::to_string(strength) + ".log";
-    test::Process rival({std::string(VDR_BIN_DIR) + "/object-state-rival", "--domain",
-                         std::to_string(kDomain), "--qos-file",
-                         write_profiles_with_strength(dir_, strength), "--source-id", source_id,
-                         "--x", std::to_string(x_m), "--rate", "100", "--duration", "2"},
-                        log);
+    test::Process rival(
+        {std::string(VDR_BIN_DIR) + "/object-state-rival", "--domain", std::to_string(kDomain),
+         "--qos-file", write_profiles_with_strength(dir_, strength), "--source-id", source_id,
+         "--x", std::to_string(x_m), "--rate", "100", "--duration", "2"},
+        log);
     const auto code = rival.wait(30s);
     EXPECT_EQ(code, std::optional<int>(0)) << rival.log();
     std::smatch m;
@@ -113,11 +115,11 @@ class ObjectOwnershipTest : public ::testing::Test {
 };
 
 TEST_F(ObjectOwnershipTest, OnlyTheGraspServiceOwnsTheObjectState) {
-  test::Process grasp({std::string(VDR_BIN_DIR) + "/vdr-grasp", "--scene",
-                       kDeploy + "/scenes/cylinder_on_table.yaml", "--models-dir",
-                       kDeploy + "/models", "--config", kDeploy + "/config/grasp.yaml",
-                       "--domain", std::to_string(kDomain)},
-                      dir_ + "/grasp.log");
+  test::Process grasp(
+      {std::string(VDR_BIN_DIR) + "/vdr-grasp", "--scene",
+       kDeploy + "/scenes/cylinder_on_table.yaml", "--models-dir", kDeploy + "/models", "--config",
+       kDeploy + "/config/grasp.yaml", "--domain", std::to_string(kDomain)},
+      dir_ + "/grasp.log");
   // The service logs this line after writing the object's initial state.
   const auto deadline = std::chrono::steady_clock::now() + 20s;
   while (grasp.log().find("object 'cylinder' at world") == std::string::npos) {
@@ -162,6 +164,9 @@ TEST_F(ObjectOwnershipTest, OnlyTheGraspServiceOwnsTheObjectState) {
   std::this_thread::sleep_for(300ms);
   EXPECT_EQ(count_from("weak-rival"), 0)
       << "samples of a weaker second writer reached the reader while the owner lives";
+  EXPECT_EQ(grasp.log().find("outranks this service's"), std::string::npos)
+      << "a weaker writer reported as outranking the owner:\n"
+      << grasp.log();
 
   const int strong_written = run_rival(20, "strong-rival", 2.0);
   EXPECT_EQ(strong_written, 200);
@@ -177,9 +182,22 @@ TEST_F(ObjectOwnershipTest, OnlyTheGraspServiceOwnsTheObjectState) {
     }
   }
   EXPECT_EQ(count_from("grasp"), 1);
+  // Ownership cannot refuse a stronger writer: the owner says so, naming it.
+  const std::string log = grasp.log();
+  EXPECT_NE(log.find("warning: ObjectState of 'cylinder' from another writer"), std::string::npos)
+      << log;
+  EXPECT_NE(log.find("source_id 'strong-rival', parent 'world') outranks this service's"),
+            std::string::npos)
+      << log;
 
   grasp.signal(SIGTERM);
   EXPECT_EQ(grasp.wait(20s), std::optional<int>(0)) << grasp.log();
+  // Every sample of the stronger rival that reached the owner's reader is counted.
+  std::smatch m;
+  const std::string final_log = grasp.log();
+  ASSERT_TRUE(std::regex_search(final_log, m, std::regex("overridden=([0-9]+)"))) << final_log;
+  EXPECT_GT(std::stoi(m[1]), 0);
+  EXPECT_LE(std::stoi(m[1]), strong_written);
 }
 
 }  // namespace

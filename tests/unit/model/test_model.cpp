@@ -610,9 +610,10 @@ TEST(ModelLimits, KinematicTreeDeeperThanTheLimitIsRefusedNamingTheLink) {
 TEST(ModelLimits, TextThatIsNotUtf8IsRefusedNamingLineColumnAndByte) {
   const std::string head = "<robot name='r'>\n<link name='a'/>\n<joint name='j' type='fixed'>";
   // A lead byte cut off at the end: TinyXML's name reader used to step past the text.
-  EXPECT_EQ(error_of([&] { Model::from_urdf_string(head + "<parent link='knuckl\xC8", "cut.urdf"); }),
-            "cut.urdf:3: byte 0xC8 at column 50 starts a character the text ends inside (a URDF "
-            "is read as UTF-8)");
+  EXPECT_EQ(
+      error_of([&] { Model::from_urdf_string(head + "<parent link='knuckl\xC8", "cut.urdf"); }),
+      "cut.urdf:3: byte 0xC8 at column 50 starts a character the text ends inside (a URDF "
+      "is read as UTF-8)");
   EXPECT_EQ(error_of([] { Model::from_urdf_string("<robot name='r\xFF'/>", "ff.urdf"); }),
             "ff.urdf:1: byte 0xFF at column 15 is not a UTF-8 lead byte (a URDF is read as UTF-8)");
   // An overlong '/' and a surrogate (U+D800).

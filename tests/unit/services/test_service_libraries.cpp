@@ -5,6 +5,7 @@
 
 #include "collision/bodies.hpp"
 #include "collision/conversions.hpp"
+#include "collision/feedback_gate.hpp"
 #include "force/conversions.hpp"
 #include "glove/conversions.hpp"
 #include "grasp/checkpoint.hpp"
@@ -218,6 +219,29 @@ TEST(Workspace, AnObjectStateThatIsNotFiniteOrOutsideIsIgnored) {
   s.T_world_object().position_m().x(0.1);
   s.T_parent_object().orientation().w(std::numeric_limits<double>::infinity());
   EXPECT_TRUE(collision_service::check_object_state(s));
+}
+
+TEST(FeedbackGate, WaitsForTheOwnersAnswerToTheLastHandStateThenLetsThrough) {
+  collision_service::FeedbackGate gate;
+  EXPECT_FALSE(gate.latest().has_value());
+  // Nothing applied yet: the wait runs to its bound.
+  EXPECT_FALSE(gate.wait_for(0, std::chrono::milliseconds(1)));
+  gate.applied(0);  // the owner's initial state
+  EXPECT_TRUE(gate.wait_for(0, std::chrono::milliseconds(0)));
+  EXPECT_FALSE(gate.wait_for(7, std::chrono::milliseconds(1)));
+  // Answered from another thread while waiting (the ObjectState listener).
+  std::thread owner([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    gate.applied(6);
+    gate.applied(7);
+  });
+  EXPECT_TRUE(gate.wait_for(7, std::chrono::seconds(30)));
+  owner.join();
+  // An older state arriving late (another writer, a replayed history) does not move it back.
+  gate.applied(3);
+  EXPECT_EQ(gate.latest(), 7u);
+  EXPECT_TRUE(gate.wait_for(7, std::chrono::milliseconds(0)));
+  EXPECT_FALSE(gate.wait_for(8, std::chrono::milliseconds(1)));
 }
 
 TEST(CollisionBodies, TheSceneGivesObjectsThenSupports) {

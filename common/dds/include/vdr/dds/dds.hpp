@@ -76,6 +76,8 @@ int resolve_domain_id(std::optional<int> requested);
 // The GUID of a writer (its publication handle): which writer a sample came
 // from, whatever the sample says of itself.
 using WriterGuid = std::array<std::uint8_t, 16>;
+// In hex, the 12 bytes of the prefix, a dot, the 4 of the entity id.
+std::string to_hex(const WriterGuid& guid);
 
 struct SampleInfo {
   std::int64_t source_stamp_ns{0};     // writer's clock, ns since the Unix epoch
@@ -140,6 +142,7 @@ class WriterBase {
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) const;
   const std::string& topic() const;
   const std::string& profile() const;
+  WriterGuid guid() const;
 
  private:
   struct Impl;
@@ -187,6 +190,8 @@ class WriterEndpoint {
   std::optional<std::chrono::nanoseconds> manual_liveliness_lease() const {
     return base_.manual_liveliness_lease();
   }
+  // The writer's GUID, as readers see it in SampleInfo::writer.
+  WriterGuid guid() const { return base_.guid(); }
 
  protected:
   WriterEndpoint(Participant& participant, const TypeHandle& type, const std::string& topic,
@@ -300,6 +305,9 @@ class Participant {
   // first profile the file has of "<Topic>.<class>.<tier>.<role>",
   // "<class>.<tier>.<role>", "<Topic>.<class>.<role>", "<class>.<role>".
   const std::string& qos_tier() const;
+  // The link the participant applies to what it receives from the other
+  // segment; nullopt outside the link or when the link changes nothing.
+  const std::optional<link::LinkConfig>& link() const;
 
   struct Impl;
   Impl& impl() { return *impl_; }
