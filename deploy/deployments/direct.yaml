@@ -22,25 +22,30 @@ services:
   - name: grasp
     program: vdr-grasp
     args: ["--scene", "${VDR_DEPLOY}/scenes/cylinder_on_table.yaml", "--models-dir", "${VDR_MODELS}",
-           "--config", "${VDR_DEPLOY}/config/grasp.yaml", "--qos", "stream"]
+           "--config", "${VDR_DEPLOY}/config/grasp.yaml", "--qos", "stream",
+           "--state-file", "${VDR_RUN_DIR}/grasp-state.json"]
     segment: space
+    restart: on-failure
 
   - name: force
     program: vdr-force
     args: ["--object", "${VDR_MODELS}/cylinder.urdf", "--config", "${VDR_DEPLOY}/config/force.yaml",
            "--qos", "stream"]
     segment: space
+    restart: on-failure
 
   - name: collision
     program: vdr-collision
     args: ["--scene", "${VDR_DEPLOY}/scenes/cylinder_on_table.yaml", "--models-dir", "${VDR_MODELS}",
            "--qos", "stream"]
     segment: space
+    restart: on-failure
 
   - name: kinematics
     program: vdr-kinematics
     args: ["--model", "${VDR_MODELS}/vdr_hand.urdf", "--qos", "stream", "--report-period", "0"]
     segment: space
+    restart: on-failure
 
   # Discovery crosses the link too (several round trips at 3.5 s one way): a generous wait.
   - name: glove

@@ -1,8 +1,9 @@
 # The space-link experiment (docs/experiments.md). vdr_experiment_lib: the figures of a run, the
-# sweep's plan, summary, CSV files and plots, the topologies and each run's vdr-launch command,
-# without DDS or processes (unit-tested in tests/unit/experiment);
+# sweep's plan, summary, CSV files and plots, the chaos sweep's kill schedules, the topologies and
+# each run's vdr-launch command, without DDS or processes (unit-tested in tests/unit/experiment);
 # vdr-experiment: the program that runs the deployments with vdr-launch and records them.
 add_library(vdr_experiment_lib STATIC
+  src/chaos.cpp
   src/metrics.cpp
   src/sweep.cpp
   src/topology.cpp)

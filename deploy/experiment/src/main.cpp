@@ -7,11 +7,13 @@
 #include "recorder.hpp"
 
 #include <vdr/dds/shutdown.hpp>
+#include <vdr/experiment/chaos.hpp>
 #include <vdr/experiment/metrics.hpp>
 #include <vdr/experiment/sweep.hpp>
 #include <vdr/experiment/topology.hpp>
 #include <vdr/launcher/deployment.hpp>
 #include <vdr/launcher/process.hpp>
+#include <vdr/launcher/state.hpp>
 #include <vdr/link/link.hpp>
 #include <vdr/topics/topics.hpp>
 
@@ -22,6 +24,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -53,6 +56,10 @@ struct Options {
   std::string models_dir;
   int domain_base{100};
   double timeout_s{240.0};
+  int chaos{0};  // kills per run
+  std::string chaos_services_text{experiment::kDefaultChaosServices};
+  std::vector<std::string> chaos_services;
+  std::uint64_t chaos_seed{0};
 };
 
 std::string read_text(const fs::path& path) {
@@ -81,6 +88,96 @@ experiment::Folders folders_of(const Options& o, const fs::path& bin_dir) {
   return {o.deploy_dir, o.models_dir, bin_dir, o.out};
 }
 
+// Sends SIGKILL to `service`'s current process, as the launcher's state.json
+// names it, if that process is running (between an exit and its restart
+// there is none). Fills `kill` when it was sent.
+bool kill_service(const fs::path& run_dir, const std::string& service,
+                  experiment::KillRecord& kill) {
+  launcher::RunState state;
+  try {
+    state = launcher::read_state_file(run_dir);
+  } catch (const std::exception& e) {
+    kill.note = e.what();
+    return false;
+  }
+  const auto it = std::find_if(state.services.begin(), state.services.end(),
+                               [&](const launcher::ServiceState& s) { return s.name == service; });
+  if (it == state.services.end()) {
+    kill.note = "no service " + service + " in the launcher's state";
+    return false;
+  }
+  if (it->status != launcher::ServiceStatus::kRunning || it->process.pid <= 0) {
+    kill.note = service + " was " + std::string(launcher::to_string(it->status));
+    return false;
+  }
+  // The same process the launcher started (pid and start time), not a
+  // stranger that took over a recycled pid.
+  if (!launcher::process_alive(it->process)) {
+    kill.note = service + " (pid " + std::to_string(it->process.pid) + ") had exited";
+    return false;
+  }
+  if (::kill(it->process.pid, SIGKILL) != 0) {
+    kill.note = "kill(" + std::to_string(it->process.pid) + "): " + std::strerror(errno);
+    return false;
+  }
+  kill.pid = it->process.pid;
+  kill.done = true;
+  kill.note.clear();
+  return true;
+}
+
+// The kills of one run: each at its planned time after the first fingertip
+// contact the recorder saw, retried for kChaosRetryS while its service has
+// no running process.
+class ChaosDriver {
+ public:
+  ChaosDriver(std::vector<experiment::PlannedKill> plan, fs::path run_dir)
+      : plan_(std::move(plan)), run_dir_(std::move(run_dir)) {}
+
+  // Does what is due; returns when it next needs to run.
+  Clock::time_point step(const experiment::Recorder& recorder) {
+    using namespace std::chrono_literals;
+    if (next_ >= plan_.size()) return Clock::time_point::max();
+    const auto opened = recorder.first_contact_at();
+    if (!opened) return Clock::now() + 20ms;
+    while (next_ < plan_.size()) {
+      const experiment::PlannedKill& k = plan_[next_];
+      const auto due = *opened + std::chrono::duration_cast<Clock::duration>(
+                                     std::chrono::duration<double>(k.at_s));
+      const auto now = Clock::now();
+      if (now < due) return due;
+      experiment::KillRecord record;
+      record.planned_s = k.at_s;
+      record.service = k.service;
+      record.at_s = std::chrono::duration<double>(now - *opened).count();
+      const bool sent = kill_service(run_dir_, k.service, record);
+      if (!sent && record.at_s < k.at_s + experiment::kChaosRetryS) return now + 50ms;
+      if (!sent) record.note += " for " + std::to_string(experiment::kChaosRetryS) + " s";
+      kills_.push_back(record);
+      ++next_;
+    }
+    return Clock::time_point::max();
+  }
+
+  // The kills, with those never due marked as not done (`why`).
+  std::vector<experiment::KillRecord> finish(const std::string& why) {
+    for (; next_ < plan_.size(); ++next_) {
+      experiment::KillRecord record;
+      record.planned_s = plan_[next_].at_s;
+      record.service = plan_[next_].service;
+      record.note = why;
+      kills_.push_back(record);
+    }
+    return kills_;
+  }
+
+ private:
+  std::vector<experiment::PlannedKill> plan_;
+  fs::path run_dir_;
+  std::size_t next_{0};
+  std::vector<experiment::KillRecord> kills_;
+};
+
 experiment::RunResult run_one(const experiment::PlannedRun& run, const experiment::Topology& t,
                               const Options& o, const fs::path& bin_dir) {
   experiment::RunResult result;
@@ -99,6 +196,17 @@ experiment::RunResult run_one(const experiment::PlannedRun& run, const experimen
   rc.object = t.op.object;
   rc.fingertip_links = t.op.fingertip_links;
   experiment::Recorder recorder(rc);
+
+  std::optional<ChaosDriver> chaos;
+  if (o.chaos > 0) {
+    result.planned_kills = o.chaos;
+    result.chaos_seed = experiment::chaos_seed(o.chaos_seed, run.index);
+    const double window_s = experiment::chaos_window_s(
+        t.op, t.operator_loop_crosses_link ? 2.0 * run.delay_s : 0.0);
+    chaos.emplace(experiment::plan_kills(o.chaos, o.chaos_services, window_s,
+                                         experiment::kChaosMinGapS, result.chaos_seed),
+                  run_dir);
+  }
 
   const auto started = Clock::now();
   launcher::ChildProcess launcher(experiment::launch_request(
@@ -126,7 +234,9 @@ experiment::RunResult run_one(const experiment::PlannedRun& run, const experimen
   }
   std::optional<int> status;
   while (!status && Clock::now() < deadline) {
-    status = wait_until(std::min(deadline, Clock::now() + std::chrono::milliseconds(200)));
+    auto wake = std::min(deadline, Clock::now() + std::chrono::milliseconds(200));
+    if (chaos && missing.empty()) wake = std::min(wake, chaos->step(recorder));
+    status = wait_until(wake);
     if (!status && dds::shutdown_requested()) {
       launcher.signal(SIGTERM);
       status = wait_until(Clock::now() + std::chrono::seconds(20));
@@ -145,6 +255,27 @@ experiment::RunResult run_one(const experiment::PlannedRun& run, const experimen
   if (status && *status != 0 && !result.timed_out) {
     result.note += std::string(result.note.empty() ? "" : "; ") + "vdr-launch exited with " +
                    std::to_string(*status) + " (see " + (run_dir / "launcher.log").string() + ")";
+  }
+
+  if (chaos) {
+    result.kills = chaos->finish(recorder.first_contact_at()
+                                     ? "the run ended before it was due"
+                                     : "no fingertip contact seen: the chaos window never opened");
+    experiment::write_kills_csv(run_dir / "kills.csv", result.kills);
+  }
+  // The restarts the launcher performed, whatever caused them.
+  try {
+    const launcher::RunState state = launcher::read_state_file(run_dir);
+    result.restarts = 0;
+    for (const auto& s : state.services) {
+      result.restarts += s.restarts;
+      if (s.restarts > 0) {
+        result.restarts_by_service += (result.restarts_by_service.empty() ? "" : ";") + s.name +
+                                      "=" + std::to_string(s.restarts);
+      }
+    }
+  } catch (const std::exception& e) {
+    result.note += std::string(result.note.empty() ? "" : "; ") + e.what();
   }
 
   const experiment::RunRecording recording = recorder.recording();
@@ -210,6 +341,23 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", o.timeout_s, "Hard limit of one run, s")
       ->check(CLI::Range(10.0, 3600.0))
       ->capture_default_str();
+  app.add_option("--chaos", o.chaos,
+                 "Chaos: SIGKILLs per run, each to a random service of --chaos-services at a "
+                 "random time from the first fingertip contact to the end of the carry; the "
+                 "launcher restarts it (0: none)")
+      ->check(CLI::Range(0, experiment::kMaxChaosKills))
+      ->capture_default_str();
+  auto* chaos_services_option =
+      app.add_option("--chaos-services", o.chaos_services_text,
+                     "Services --chaos may kill, comma-separated; each needs a restart policy "
+                     "in every topology (the glove is left out: the operator model cannot "
+                     "resume)")
+          ->capture_default_str();
+  auto* chaos_seed_option =
+      app.add_option("--chaos-seed", o.chaos_seed,
+                     "Seed of the kill schedules: run i uses this + i, so that a sweep is "
+                     "reproducible")
+          ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -224,14 +372,26 @@ int main(int argc, char** argv) {
   try {
     const auto delays = experiment::parse_delays(o.delays, "--delays");
     const auto names = experiment::parse_names(o.topologies, "--topologies");
+    o.chaos_services = experiment::parse_names(o.chaos_services_text, "--chaos-services");
+    if (o.chaos == 0) {
+      for (const auto* option : {chaos_services_option, chaos_seed_option}) {
+        if (option->count() > 0) {
+          throw experiment::OptionError(option->get_name() +
+                                        ": applies only with --chaos N (N > 0)");
+        }
+      }
+    }
     bin_dir =
         o.bin_dir.empty() ? launcher::self_executable().parent_path() : fs::absolute(o.bin_dir);
     if (access((bin_dir / "vdr-launch").c_str(), X_OK) != 0) {
       throw experiment::OptionError("--bin-dir: no executable vdr-launch in " + bin_dir.string());
     }
     for (const auto& n : names) {
-      topologies.emplace(
-          n, experiment::load_topology(n, folders_of(o, bin_dir), launcher::current_environment()));
+      const auto& t = topologies
+                          .emplace(n, experiment::load_topology(n, folders_of(o, bin_dir),
+                                                                launcher::current_environment()))
+                          .first->second;
+      if (o.chaos > 0) experiment::check_chaos_services(t, o.chaos_services);
     }
     runs = experiment::plan_runs(names, delays, o.repeats, o.jitter_s, o.loss, o.domain_base);
     for (const auto& r : runs) link::parse_link_config(experiment::link_string(r));
@@ -244,6 +404,11 @@ int main(int argc, char** argv) {
   std::cout << kProgram << ": " << runs.size() << " runs (" << topologies.size() << " topologies x "
             << runs.size() / topologies.size() / o.repeats << " delays x " << o.repeats
             << " repeats), results in " << fs::absolute(o.out).string() << std::endl;
+  if (o.chaos > 0) {
+    std::cout << kProgram << ": chaos: " << o.chaos << " SIGKILL" << (o.chaos == 1 ? "" : "s")
+              << " per run among " << o.chaos_services_text << ", seeds " << o.chaos_seed
+              << " + run index" << std::endl;
+  }
   std::unique_ptr<experiment::RunsCsvWriter> runs_csv;
   try {
     runs_csv = std::make_unique<experiment::RunsCsvWriter>(fs::path(o.out) / "runs.csv");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -23,6 +24,44 @@ double ContactRecord::max_depth_m() const {
   double d = 0.0;
   for (const auto& t : tips) d = std::max(d, t.depth_m);
   return d;
+}
+
+std::string EventSequence::describe() const {
+  if (events == 0) return "none";
+  std::ostringstream out;
+  out << "1.." << last;
+  if (ok()) {
+    out << " ok";
+    return out.str();
+  }
+  out << ':';
+  const char* sep = " ";
+  if (missing > 0) {
+    out << sep << missing << " missing";
+    sep = ", ";
+  }
+  if (duplicates > 0) {
+    out << sep << duplicates << (duplicates == 1 ? " duplicate" : " duplicates");
+    sep = ", ";
+  }
+  if (unnumbered > 0) out << sep << unnumbered << " numbered 0";
+  return out.str();
+}
+
+EventSequence check_event_sequence(const std::vector<EventRecord>& events) {
+  EventSequence s;
+  std::set<std::uint64_t> seen;
+  for (const auto& e : events) {
+    ++s.events;
+    if (e.event_number == 0) {
+      ++s.unnumbered;
+      continue;
+    }
+    if (!seen.insert(e.event_number).second) ++s.duplicates;
+    s.last = std::max(s.last, e.event_number);
+  }
+  s.missing = static_cast<std::size_t>(s.last) - seen.size();
+  return s;
 }
 
 RunMetrics compute_metrics(const RunRecording& recording, const RunTask& task) {
@@ -94,6 +133,7 @@ RunMetrics compute_metrics(const RunRecording& recording, const RunTask& task) {
     }
   }
   if (first_contact) m.first_contact_stamp_ns = first_contact->stamp_ns;
+  m.event_sequence = check_event_sequence(recording.events);
   m.spurious_transitions = std::max(0, m.attach_count - 1) + std::max(0, m.detach_count - 1);
   m.time_to_stable_s =
       first_contact && first_attach

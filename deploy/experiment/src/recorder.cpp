@@ -80,6 +80,9 @@ Recorder::Recorder(const RecorderConfig& config) : config_(config) {
               }
             }
             std::lock_guard<std::mutex> lock(mutex_);
+            if (!r.tips.empty() && !first_contact_at_) {
+              first_contact_at_ = std::chrono::steady_clock::now();
+            }
             recording_.contacts.push_back(r);
           }),
       dds::Reader<msg::ContactForces>(
@@ -109,6 +112,7 @@ Recorder::Recorder(const RecorderConfig& config) : config_(config) {
                                      r.stamp_ns =
                                          static_cast<std::int64_t>(s.header().source_stamp_ns());
                                      r.kind = event_kind(s.kind());
+                                     r.event_number = s.event_number();
                                      std::lock_guard<std::mutex> lock(mutex_);
                                      recording_.events.push_back(r);
                                    }),
@@ -175,6 +179,11 @@ RunRecording Recorder::recording() {
 std::size_t Recorder::statuses() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return statuses_;
+}
+
+std::optional<std::chrono::steady_clock::time_point> Recorder::first_contact_at() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return first_contact_at_;
 }
 
 double Recorder::median_command_latency_s() {

@@ -11,6 +11,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,9 @@ class Recorder {
   // What was recorded so far.
   RunRecording recording();
   std::size_t statuses() const;
+  // When the first ContactSet with a fingertip on the object arrived here;
+  // nullopt before.
+  std::optional<std::chrono::steady_clock::time_point> first_contact_at() const;
   // Median latency of HandCommand at this participant (reception - source
   // stamp), s; NaN without commands.
   double median_command_latency_s();
@@ -53,6 +57,7 @@ class Recorder {
   mutable std::mutex mutex_;  // guards the fields below
   RunRecording recording_;
   std::size_t statuses_{0};
+  std::optional<std::chrono::steady_clock::time_point> first_contact_at_;
   std::vector<double> command_latency_s_;
   std::unique_ptr<dds::Participant> participant_;  // non-null; outlives readers_
   std::unique_ptr<Readers> readers_;               // non-null

@@ -169,6 +169,23 @@ std::optional<GloveSummary> parse_glove_summary(const std::string& log_text) {
   return out;
 }
 
+std::string describe_kills(const std::vector<KillRecord>& kills) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(2);
+  bool first = true;
+  for (const auto& k : kills) {
+    if (!k.done) continue;
+    out << (first ? "" : ";") << k.service << '@' << k.at_s << "s(pid " << k.pid << ')';
+    first = false;
+  }
+  return out.str();
+}
+
+int RunResult::kills_done() const {
+  return static_cast<int>(
+      std::count_if(kills.begin(), kills.end(), [](const KillRecord& k) { return k.done; }));
+}
+
 std::string progress_line(const RunResult& r, int total_runs) {
   std::ostringstream out;
   out << '[' << r.run.index << '/' << total_runs << "] " << r.run.topology
@@ -185,6 +202,26 @@ std::string progress_line(const RunResult& r, int total_runs) {
     out << r.metrics.force_overshoot_n << " N";
   }
   out << ", " << r.wall_s << " s";
+  if (r.planned_kills > 0) {
+    out << ", kills " << r.kills_done() << '/' << r.planned_kills;
+    const char* sep = " (";
+    for (const auto& k : r.kills) {
+      if (!k.done) continue;
+      out << sep << k.service << " at " << std::setprecision(2) << k.at_s << " s";
+      sep = ", ";
+    }
+    if (r.kills_done() > 0) out << ')';
+    out << std::setprecision(1);
+    out << ", restarts ";
+    if (r.restarts < 0) {
+      out << '-';
+    } else {
+      out << r.restarts;
+    }
+  }
+  if (r.planned_kills > 0 || !r.metrics.event_sequence.ok()) {
+    out << ", events " << r.metrics.event_sequence.describe();
+  }
   if (!r.metrics.success && !r.metrics.failure.empty()) out << " (" << r.metrics.failure << ")";
   if (!r.note.empty()) out << " [" << r.note << "]";
   return out.str();
@@ -243,6 +280,9 @@ std::vector<SummaryRow> summarize(const std::vector<RunResult>& results) {
         ++row.runs;
         row.ended += r.ended ? 1 : 0;
         row.successes += r.ended && r.metrics.success ? 1 : 0;
+        row.kills += r.kills_done();
+        row.restarts += std::max(0, r.restarts);
+        row.event_sequence_faults += r.metrics.event_sequence.ok() ? 0 : 1;
         for (std::size_t k = 0; k < values.size(); ++k) {
           values[k].push_back(metric_specs()[k].value(r));
         }
@@ -313,7 +353,9 @@ std::string runs_csv_header() {
   out << "run,topology,delay_s,repeat,jitter_s,loss,seed,domain,ended,launcher_exit,timed_out,"
          "success,operator_outcome,attach_count,detach_count,force_samples,contact_samples";
   for (const auto& m : metric_specs()) out << ',' << m.key;
-  out << ",depth_at_target_mm,displacement_x_mm,displacement_y_mm,displacement_z_mm,failure,note\n";
+  out << ",depth_at_target_mm,displacement_x_mm,displacement_y_mm,displacement_z_mm,chaos_seed,"
+         "kills_planned,kills,restarts,restarts_by_service,kill_list,grasp_events,event_last,"
+         "event_missing,event_duplicates,event_sequence_ok,failure,note\n";
   return out.str();
 }
 
@@ -329,7 +371,14 @@ std::string runs_csv_row(const RunResult& r) {
   for (const auto& spec : metric_specs()) out << ',' << number(spec.value(r));
   out << ',' << number(m.depth_at_target_m * 1e3) << ',' << number(m.displacement_m.x() * 1e3)
       << ',' << number(m.displacement_m.y() * 1e3) << ',' << number(m.displacement_m.z() * 1e3)
-      << ',' << csv_field(m.failure) << ',' << csv_field(r.note) << '\n';
+      << ',';
+  if (r.planned_kills > 0) out << r.chaos_seed;
+  out << ',' << r.planned_kills << ',' << r.kills_done() << ',';
+  if (r.restarts >= 0) out << r.restarts;
+  const EventSequence& e = m.event_sequence;
+  out << ',' << csv_field(r.restarts_by_service) << ',' << csv_field(describe_kills(r.kills)) << ','
+      << e.events << ',' << e.last << ',' << e.missing << ',' << e.duplicates << ','
+      << (e.ok() ? 1 : 0) << ',' << csv_field(m.failure) << ',' << csv_field(r.note) << '\n';
   return out.str();
 }
 
@@ -377,6 +426,18 @@ void write_runs_csv(const std::filesystem::path& path, const std::vector<RunResu
   for (const auto& r : results) out.append(r);
 }
 
+void write_kills_csv(const std::filesystem::path& path, const std::vector<KillRecord>& kills) {
+  std::ofstream out = open_for_writing(path);
+  out << "kill,planned_s,at_s,service,pid,done,note\n";
+  int index = 0;
+  for (const auto& k : kills) {
+    out << ++index << ',' << number(k.planned_s) << ',' << number(k.at_s) << ','
+        << csv_field(k.service) << ',' << k.pid << ',' << (k.done ? 1 : 0) << ','
+        << csv_field(k.note) << '\n';
+  }
+  finish_writing(out, path);
+}
+
 void write_summary_csv(const std::filesystem::path& path, const std::vector<SummaryRow>& rows) {
   std::filesystem::path partial = path;
   partial += ".partial";
@@ -385,7 +446,7 @@ void write_summary_csv(const std::filesystem::path& path, const std::vector<Summ
   for (const auto& m : metric_specs()) {
     out << ',' << m.key << "_mean," << m.key << "_min," << m.key << "_max";
   }
-  out << '\n';
+  out << ",kills,restarts,event_sequence_faults\n";
   for (const auto& row : rows) {
     out << csv_field(row.topology) << ',' << number(row.delay_s) << ',' << row.runs << ','
         << row.ended << ',' << row.successes << ','
@@ -393,7 +454,7 @@ void write_summary_csv(const std::filesystem::path& path, const std::vector<Summ
     for (const auto& s : row.metrics) {
       out << ',' << number(s.mean) << ',' << number(s.min) << ',' << number(s.max);
     }
-    out << '\n';
+    out << ',' << row.kills << ',' << row.restarts << ',' << row.event_sequence_faults << '\n';
   }
   try {
     finish_writing(out, path);

@@ -62,6 +62,8 @@ Topology load_topology(const std::string& name, const Folders& folders,
   }
   if (!grasp->segment) throw OptionError(where + "service " + grasp->name + " has no segment");
   t.recorder_segment = std::string(link::to_string(*grasp->segment));
+  t.operator_loop_crosses_link = glove->segment != grasp->segment;
+  for (const auto& s : plan.services) t.services.push_back({s.name, s.restart.mode});
   for (std::size_t i = 0; i + 1 < glove->argv.size(); ++i) {
     if (glove->argv[i] == "--operator") t.operator_file = glove->argv[i + 1];
   }

@@ -42,7 +42,23 @@ struct EventRecord {
   std::uint64_t sequence{0};
   std::int64_t stamp_ns{0};
   EventKind kind{EventKind::kSegmentChanged};
+  std::uint64_t event_number{0};  // 1, 2, 3, ... per object over the run (GraspEvent)
 };
+
+// The GraspEvents' numbers against 1, 2, 3, ...: a restarted grasp service
+// continues the count, so a lost event is a gap and one published twice a
+// duplicate (docs/grasp.md, "Surviving a restart").
+struct EventSequence {
+  std::size_t events{0};          // received
+  std::uint64_t last{0};          // highest number received; 0: none
+  std::size_t missing{0};         // numbers in 1..last never received
+  std::size_t duplicates{0};      // receptions of a number received before
+  std::size_t unnumbered{0};      // numbered 0 (the count starts at 1)
+  bool ok() const { return missing == 0 && duplicates == 0 && unnumbered == 0; }
+  // "1..8 ok", "1..9: 1 missing, 2 duplicates", "none".
+  std::string describe() const;
+};
+EventSequence check_event_sequence(const std::vector<EventRecord>& events);
 
 struct ObjectRecord {
   std::uint64_t sequence{0};                            // 0: the grasp service's initial state
@@ -92,6 +108,7 @@ struct RunMetrics {
   int detach_count{0};
   // Attach and detach events beyond the one pair.
   int spurious_transitions{0};
+  EventSequence event_sequence;
   // Final object state against its initial state.
   bool object_resting{false};
   bool object_under_world{false};

@@ -73,6 +73,19 @@ struct GloveSummary {
 // nullopt if there is none.
 std::optional<GloveSummary> parse_glove_summary(const std::string& log_text);
 
+// One kill of a chaos run (docs/experiments.md, "Chaos"), as it happened.
+struct KillRecord {
+  double planned_s{0.0};  // after the chaos window opened (the first contact)
+  double at_s{0.0};       // when it was sent (or given up), after the window opened
+  std::string service;
+  int pid{0};        // the process that got SIGKILL; 0 when none did
+  bool done{false};  // SIGKILL was delivered
+  std::string note;  // why not, when not done
+};
+
+// "force@1.23s(pid 4711);grasp@3.40s(pid 4720)": the kills done.
+std::string describe_kills(const std::vector<KillRecord>& kills);
+
 struct RunResult {
   PlannedRun run;
   // The deployment ended by itself: the launcher exited 0 (the glove, its
@@ -92,9 +105,19 @@ struct RunResult {
   std::size_t contact_samples{0};
   RunMetrics metrics;
   std::string note;  // what went wrong besides the metrics, if anything
+  // Chaos: kills asked for (0: none), the schedule's seed, what each did.
+  int planned_kills{0};
+  std::uint64_t chaos_seed{0};
+  std::vector<KillRecord> kills;
+  int kills_done() const;
+  // Restarts the launcher performed in the run, all services (its final
+  // state.json); -1 when that could not be read.
+  int restarts{-1};
+  std::string restarts_by_service;  // "force=1;grasp=1": the services restarted
 };
 
-// "[3/36] direct delay=0.27 s repeat 2: success, overshoot 1.4 N, 12.3 s".
+// "[3/36] direct delay=0.27 s repeat 2: success, overshoot 1.4 N, 12.3 s"; with
+// chaos also ", kills 2/2 (force@1.23s, grasp@3.40s), restarts 2, events 1..8 ok".
 std::string progress_line(const RunResult& result, int total_runs);
 
 // A figure of a run, as plotted and summarised. NaN: no value.
@@ -117,6 +140,9 @@ struct SummaryRow {
   int ended{0};
   int successes{0};
   std::vector<Stats> metrics;  // per metric_specs()
+  int kills{0};                  // done, over the runs
+  int restarts{0};               // over the runs whose launcher state was read
+  int event_sequence_faults{0};  // runs whose GraspEvents had a gap or a duplicate
 };
 // One row per topology and delay, topologies and delays in first-seen order.
 std::vector<SummaryRow> summarize(const std::vector<RunResult>& results);
@@ -127,6 +153,9 @@ std::vector<SummaryRow> summarize(const std::vector<RunResult>& results);
 // (the columns: every fingertip that touched), the grasp events.
 void write_trace_csv(const std::filesystem::path& path, const RunRecording& recording);
 void write_runs_csv(const std::filesystem::path& path, const std::vector<RunResult>& results);
+// A chaos run's kills, one row each: planned and actual time after the first
+// contact, service, pid, whether SIGKILL was sent and why not.
+void write_kills_csv(const std::filesystem::path& path, const std::vector<KillRecord>& kills);
 
 // runs.csv as a sweep goes: the header when it opens, each run's row as soon
 // as the run is known, each written to the file at once. A sweep that dies or

@@ -9,9 +9,12 @@
 #include <vdr/glove/operator_source.hpp>
 #include <vdr/launcher/process.hpp>
 
+#include <vdr/launcher/restart.hpp>
+
 #include <filesystem>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace vdr::experiment {
 
@@ -23,6 +26,11 @@ struct Folders {
   std::filesystem::path out;         // runs/<run>/ below it
 };
 
+struct TopologyService {
+  std::string name;
+  launcher::RestartMode restart{launcher::RestartMode::kNever};
+};
+
 // What a topology's deployment says about the experiment.
 struct Topology {
   std::string name;                     // as given on the command line
@@ -31,6 +39,10 @@ struct Topology {
   std::filesystem::path operator_file;  // the glove's --operator
   glove::OperatorConfig op;
   RunTask task;
+  // The glove and the grasp service are in different segments: the
+  // operator's perception crosses the link (a round trip per perception).
+  bool operator_loop_crosses_link{false};
+  std::vector<TopologyService> services;  // in start order
 };
 
 // Resolves `name` (a name in <deploy_dir>/deployments/ or a .yaml path) and
