@@ -152,7 +152,11 @@ class ChaosDriver {
       record.at_s = std::chrono::duration<double>(now - *opened).count();
       const bool sent = kill_service(run_dir_, k.service, record);
       if (!sent && record.at_s < k.at_s + experiment::kChaosRetryS) return now + 50ms;
-      if (!sent) record.note += " for " + std::to_string(experiment::kChaosRetryS) + " s";
+      if (!sent) {
+        std::ostringstream waited;
+        waited << " for " << experiment::kChaosRetryS << " s";
+        record.note += waited.str();
+      }
       kills_.push_back(record);
       ++next_;
     }
@@ -201,8 +205,8 @@ experiment::RunResult run_one(const experiment::PlannedRun& run, const experimen
   if (o.chaos > 0) {
     result.planned_kills = o.chaos;
     result.chaos_seed = experiment::chaos_seed(o.chaos_seed, run.index);
-    const double window_s = experiment::chaos_window_s(
-        t.op, t.operator_loop_crosses_link ? 2.0 * run.delay_s : 0.0);
+    const double window_s =
+        experiment::chaos_window_s(t.op, t.operator_loop_crosses_link ? 2.0 * run.delay_s : 0.0);
     chaos.emplace(experiment::plan_kills(o.chaos, o.chaos_services, window_s,
                                          experiment::kChaosMinGapS, result.chaos_seed),
                   run_dir);

@@ -3,6 +3,7 @@
 // the test's own (planning a deployment only checks that they are
 // executable).
 
+#include <vdr/experiment/chaos.hpp>
 #include <vdr/experiment/topology.hpp>
 
 #include <gtest/gtest.h>
@@ -88,6 +89,46 @@ TEST_F(Topologies, RefusesWhatIsNoOperatorExperiment) {
               std::string::npos)
         << e.what();
   }
+}
+
+// --chaos needs every service it may kill to come back: the shipped
+// topologies restart their pipeline stages; the glove (the operator model
+// cannot resume) and a deployment without restart policies are refused.
+TEST_F(Topologies, ChaosNeedsARestartPolicyForEveryServiceItKills) {
+  const auto defaults = parse_names(kDefaultChaosServices, "--chaos-services");
+  const Topology direct = load_topology("direct", folders_, env_);
+  const Topology local = load_topology("local", folders_, env_);
+  EXPECT_NO_THROW(check_chaos_services(direct, defaults));
+  EXPECT_NO_THROW(check_chaos_services(local, defaults));
+  EXPECT_TRUE(direct.operator_loop_crosses_link);
+  EXPECT_FALSE(local.operator_loop_crosses_link);
+  const auto message = [](const Topology& t, const std::vector<std::string>& services) {
+    try {
+      check_chaos_services(t, services);
+    } catch (const OptionError& e) {
+      return std::string(e.what());
+    }
+    ADD_FAILURE() << "accepted";
+    return std::string();
+  };
+  EXPECT_EQ(message(direct, {"glove"}),
+            "--chaos-services: " + direct.file.string() +
+                ": service glove has no restart policy (restart: never); a killed glove would "
+                "stay down: give it restart: on-failure");
+  EXPECT_EQ(message(direct, {"grasp", "robot"}),
+            "--chaos-services: " + direct.file.string() + ": no service 'robot'");
+
+  // direct.yaml without its restart policies.
+  const fs::path own = root_ / "no-restarts.yaml";
+  {
+    std::ifstream in(folders_.deploy_dir / "deployments" / "direct.yaml");
+    std::ofstream out(own);
+    for (std::string line; std::getline(in, line);) {
+      if (line.find("restart:") == std::string::npos) out << line << "\n";
+    }
+  }
+  const Topology bare = load_topology(own.string(), folders_, env_);
+  EXPECT_NE(message(bare, defaults).find("service grasp has no restart policy"), std::string::npos);
 }
 
 TEST_F(Topologies, LaunchRequestCarriesTheRunsLinkDomainAndFolders) {

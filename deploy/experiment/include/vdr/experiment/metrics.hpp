@@ -49,11 +49,11 @@ struct EventRecord {
 // continues the count, so a lost event is a gap and one published twice a
 // duplicate (docs/grasp.md, "Surviving a restart").
 struct EventSequence {
-  std::size_t events{0};          // received
-  std::uint64_t last{0};          // highest number received; 0: none
-  std::size_t missing{0};         // numbers in 1..last never received
-  std::size_t duplicates{0};      // receptions of a number received before
-  std::size_t unnumbered{0};      // numbered 0 (the count starts at 1)
+  std::size_t events{0};      // received
+  std::uint64_t last{0};      // highest number received; 0: none
+  std::size_t missing{0};     // numbers in 1..last never received
+  std::size_t duplicates{0};  // receptions of a number received before
+  std::size_t unnumbered{0};  // numbered 0 (the count starts at 1)
   bool ok() const { return missing == 0 && duplicates == 0 && unnumbered == 0; }
   // "1..8 ok", "1..9: 1 missing, 2 duplicates", "none".
   std::string describe() const;

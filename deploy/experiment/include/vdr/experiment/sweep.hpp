@@ -139,7 +139,7 @@ struct SummaryRow {
   int runs{0};
   int ended{0};
   int successes{0};
-  std::vector<Stats> metrics;  // per metric_specs()
+  std::vector<Stats> metrics;    // per metric_specs()
   int kills{0};                  // done, over the runs
   int restarts{0};               // over the runs whose launcher state was read
   int event_sequence_faults{0};  // runs whose GraspEvents had a gap or a duplicate
