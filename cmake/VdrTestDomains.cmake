@@ -27,6 +27,7 @@ set(VDR_TEST_DOMAIN_TABLE
   experiment_sweep_test 201 10
   command_source_test 211 1
   force_stamps_test 212 1
+  experiment_chaos_test 213 1
   grasp_fault_test 220 8
   link_outage_test 230 1)
 

@@ -1,6 +1,7 @@
 #include <vdr/experiment/chaos.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <stdexcept>
 
@@ -28,6 +29,21 @@ class Generator {
 
 std::uint64_t chaos_seed(std::uint64_t base, int run_index) {
   return base + static_cast<std::uint64_t>(run_index);
+}
+
+std::uint64_t parse_seed(const std::string& text, const std::string& option) {
+  std::uint64_t v = 0;
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  const auto [end, ec] = std::from_chars(first, last, v);
+  if (text.empty() || ec == std::errc::invalid_argument || end != last ||
+      text.find_first_not_of("0123456789") != std::string::npos) {
+    throw OptionError(option + " '" + text + "': not a non-negative integer");
+  }
+  if (ec == std::errc::result_out_of_range) {
+    throw OptionError(option + " '" + text + "': beyond 18446744073709551615");
+  }
+  return v;
 }
 
 double chaos_window_s(const glove::OperatorConfig& op, double loop_round_trip_s) {

@@ -59,6 +59,7 @@ struct Options {
   int chaos{0};  // kills per run
   std::string chaos_services_text{experiment::kDefaultChaosServices};
   std::vector<std::string> chaos_services;
+  std::string chaos_seed_text{"0"};
   std::uint64_t chaos_seed{0};
 };
 
@@ -358,7 +359,7 @@ int main(int argc, char** argv) {
                      "resume)")
           ->capture_default_str();
   auto* chaos_seed_option =
-      app.add_option("--chaos-seed", o.chaos_seed,
+      app.add_option("--chaos-seed", o.chaos_seed_text,
                      "Seed of the kill schedules: run i uses this + i, so that a sweep is "
                      "reproducible")
           ->capture_default_str();
@@ -377,6 +378,7 @@ int main(int argc, char** argv) {
     const auto delays = experiment::parse_delays(o.delays, "--delays");
     const auto names = experiment::parse_names(o.topologies, "--topologies");
     o.chaos_services = experiment::parse_names(o.chaos_services_text, "--chaos-services");
+    o.chaos_seed = experiment::parse_seed(o.chaos_seed_text, "--chaos-seed");
     if (o.chaos == 0) {
       for (const auto* option : {chaos_services_option, chaos_seed_option}) {
         if (option->count() > 0) {

@@ -13,3 +13,25 @@ add_test(NAME ExperimentShortSweep.DirectOvershootGrowsWithDelayLocalDoesNot
          COMMAND experiment_sweep_test)
 set_tests_properties(ExperimentShortSweep.DirectOvershootGrowsWithDelayLocalDoesNot PROPERTIES
   LABELS integration TIMEOUT 300)
+
+# The chaos sweep, short: vdr-experiment --chaos 2 runs direct once at no delay (one run of about
+# 18 s, two SIGKILLs of random stages), on a DDS domain of its own; and the chaos options' refusals
+# (a few seconds). Timeout as the sweep's.
+add_executable(experiment_chaos_test experiment_chaos_test.cpp)
+target_link_libraries(experiment_chaos_test PRIVATE vdr_test_support vdr_launcher GTest::gtest
+                                                    GTest::gtest_main)
+target_compile_definitions(experiment_chaos_test PRIVATE
+  VDR_EXPERIMENT="$<TARGET_FILE:vdr_experiment>" VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+vdr_test_domains(experiment_chaos_test TARGET experiment_chaos_test DEFINE VDR_TEST_DOMAIN_BASE)
+add_dependencies(experiment_chaos_test vdr_experiment vdr_launch svc_glove svc_kinematics
+                 svc_collision svc_force svc_grasp svc_monitor)
+add_test(NAME ExperimentChaosSweep.TwoKillsPerRunAreSurvivedWithTheSameOutcome
+         COMMAND experiment_chaos_test
+                 --gtest_filter=ExperimentChaosSweep.TwoKillsPerRunAreSurvivedWithTheSameOutcome)
+set_tests_properties(ExperimentChaosSweep.TwoKillsPerRunAreSurvivedWithTheSameOutcome PROPERTIES
+  LABELS integration TIMEOUT 300)
+add_test(NAME ExperimentChaosOptions.BadValuesAreRefusedNamingTheOption
+         COMMAND experiment_chaos_test
+                 --gtest_filter=ExperimentChaosOptions.BadValuesAreRefusedNamingTheOption)
+set_tests_properties(ExperimentChaosOptions.BadValuesAreRefusedNamingTheOption PROPERTIES
+  LABELS integration TIMEOUT 120)

@@ -6,6 +6,7 @@
 // the direct topology (the operator a round trip away from it) overshoots
 // more at 0.5 s than at 0.
 
+#include "csv.hpp"
 #include "process.hpp"
 
 #include <gtest/gtest.h>
@@ -24,49 +25,8 @@ namespace {
 
 using namespace std::chrono_literals;
 
-// Fields of one CSV line; "..." fields may hold commas and "" for a quote.
-std::vector<std::string> csv_fields(const std::string& line) {
-  std::vector<std::string> out(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        out.back() += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        out.back() += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      out.emplace_back();
-    } else {
-      out.back() += c;
-    }
-  }
-  return out;
-}
-
-using Row = std::map<std::string, std::string>;
-
-std::vector<Row> read_csv(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::vector<Row> rows;
-  if (!std::getline(in, line)) return rows;
-  const auto header = csv_fields(line);
-  while (std::getline(in, line)) {
-    const auto fields = csv_fields(line);
-    EXPECT_EQ(fields.size(), header.size()) << line;
-    Row row;
-    for (std::size_t i = 0; i < header.size() && i < fields.size(); ++i) row[header[i]] = fields[i];
-    rows.push_back(row);
-  }
-  return rows;
-}
+using Row = test::CsvRow;
+using test::read_csv;
 
 double number(const Row& row, const std::string& key) {
   const auto it = row.find(key);

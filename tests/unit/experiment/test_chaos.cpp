@@ -118,6 +118,27 @@ TEST(ExperimentChaos, AWindowTooShortForTheGapsSharesItOut) {
   EXPECT_THROW(plan_kills(1, kServices, 5.0, -1.0, 1), std::invalid_argument);
 }
 
+TEST(ExperimentChaos, ParsesASeedAndRefusesAnythingElse) {
+  EXPECT_EQ(parse_seed("0", "--chaos-seed"), 0u);
+  EXPECT_EQ(parse_seed("18446744073709551615", "--chaos-seed"), 18446744073709551615ULL);
+  const auto message = [](const std::string& text) {
+    try {
+      parse_seed(text, "--chaos-seed");
+    } catch (const OptionError& e) {
+      return std::string(e.what());
+    }
+    ADD_FAILURE() << text << " accepted";
+    return std::string();
+  };
+  EXPECT_EQ(message("-3"), "--chaos-seed '-3': not a non-negative integer");
+  EXPECT_EQ(message("+3"), "--chaos-seed '+3': not a non-negative integer");
+  EXPECT_EQ(message("x"), "--chaos-seed 'x': not a non-negative integer");
+  EXPECT_EQ(message("1.5"), "--chaos-seed '1.5': not a non-negative integer");
+  EXPECT_EQ(message(""), "--chaos-seed '': not a non-negative integer");
+  EXPECT_EQ(message("18446744073709551616"),
+            "--chaos-seed '18446744073709551616': beyond 18446744073709551615");
+}
+
 TEST(ExperimentChaos, SeedsFollowTheRunIndexAndTheWindowTheOperatorFile) {
   EXPECT_EQ(chaos_seed(0, 3), 3u);
   EXPECT_EQ(chaos_seed(100, 3), 103u);

@@ -34,6 +34,10 @@ inline constexpr double kChaosRetryS = 2.0;
 // its link's seed).
 std::uint64_t chaos_seed(std::uint64_t base, int run_index);
 
+// "--chaos-seed 42": a decimal integer in [0, 2^64). Throws OptionError
+// naming `option` (a sign, blanks or anything but digits included).
+std::uint64_t parse_seed(const std::string& text, const std::string& option);
+
 // How long the chaos window of a run lasts, from the first fingertip contact
 // the recorder sees, s: the operator's perception round trip
 // (`loop_round_trip_s`: twice the one-way delay when the glove and the grasp
