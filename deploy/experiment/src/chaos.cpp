@@ -36,8 +36,8 @@ std::uint64_t parse_seed(const std::string& text, const std::string& option) {
   const char* first = text.data();
   const char* last = text.data() + text.size();
   const auto [end, ec] = std::from_chars(first, last, v);
-  if (text.empty() || ec == std::errc::invalid_argument || end != last ||
-      text.find_first_not_of("0123456789") != std::string::npos) {
+  // from_chars takes no sign, blank or base prefix for an unsigned type.
+  if (ec == std::errc::invalid_argument || end != last) {
     throw OptionError(option + " '" + text + "': not a non-negative integer");
   }
   if (ec == std::errc::result_out_of_range) {

@@ -239,6 +239,8 @@ TEST(ExperimentChaos, RunsSummaryAndKillsFilesCarryTheChaosColumns) {
   RunResult broken = chaos_result();
   broken.run.index = 2;
   broken.metrics.event_sequence = check_event_sequence(numbered({1, 2, 4}));
+  broken.restarts = 1;
+  broken.restarts_by_service = "force=1";
   write_runs_csv(dir / "runs.csv", {chaos_result(), broken});
   const auto runs = lines_of(dir / "runs.csv");
   ASSERT_EQ(runs.size(), 3u);
@@ -258,7 +260,7 @@ TEST(ExperimentChaos, RunsSummaryAndKillsFilesCarryTheChaosColumns) {
   const auto summary = lines_of(dir / "summary.csv");
   ASSERT_EQ(summary.size(), 2u);
   EXPECT_EQ(column(summary, 1, "kills"), "4");
-  EXPECT_EQ(column(summary, 1, "restarts"), "4");
+  EXPECT_EQ(column(summary, 1, "restarts"), "3");
   EXPECT_EQ(column(summary, 1, "event_sequence_faults"), "1");
 
   write_kills_csv(dir / "kills.csv", chaos_result().kills);
