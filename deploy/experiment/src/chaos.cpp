@@ -46,6 +46,12 @@ std::uint64_t parse_seed(const std::string& text, const std::string& option) {
   return v;
 }
 
+std::optional<ChaosFrom> chaos_from_string(const std::string& text) {
+  if (text == "attach") return ChaosFrom::kAttach;
+  if (text == "contact") return ChaosFrom::kContact;
+  return std::nullopt;
+}
+
 double chaos_window_s(const glove::OperatorConfig& op, double loop_round_trip_s) {
   return loop_round_trip_s + op.reaction_time_s + op.lift.duration_s + op.carry.duration_s +
          op.place_duration_s;

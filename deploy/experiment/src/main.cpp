@@ -59,6 +59,8 @@ struct Options {
   int chaos{0};  // kills per run
   std::string chaos_services_text{experiment::kDefaultChaosServices};
   std::vector<std::string> chaos_services;
+  std::string chaos_from_text{"attach"};
+  experiment::ChaosFrom chaos_from{experiment::ChaosFrom::kAttach};
   std::string chaos_seed_text{"0"};
   std::uint64_t chaos_seed{0};
 };
@@ -127,19 +129,25 @@ bool kill_service(const fs::path& run_dir, const std::string& service,
   return true;
 }
 
-// The kills of one run: each at its planned time after the first fingertip
-// contact the recorder saw, retried for kChaosRetryS while its service has
-// no running process.
+// The kills of one run: each at its planned time after the window opened
+// (the attach or the first fingertip contact the recorder saw), retried for
+// kChaosRetryS while its service has no running process.
 class ChaosDriver {
  public:
-  ChaosDriver(std::vector<experiment::PlannedKill> plan, fs::path run_dir)
-      : plan_(std::move(plan)), run_dir_(std::move(run_dir)) {}
+  ChaosDriver(std::vector<experiment::PlannedKill> plan, experiment::ChaosFrom from,
+              fs::path run_dir)
+      : plan_(std::move(plan)), from_(from), run_dir_(std::move(run_dir)) {}
+
+  std::optional<Clock::time_point> opened(const experiment::Recorder& recorder) const {
+    return from_ == experiment::ChaosFrom::kAttach ? recorder.first_attach_at()
+                                                   : recorder.first_contact_at();
+  }
 
   // Does what is due; returns when it next needs to run.
   Clock::time_point step(const experiment::Recorder& recorder) {
     using namespace std::chrono_literals;
     if (next_ >= plan_.size()) return Clock::time_point::max();
-    const auto opened = recorder.first_contact_at();
+    const auto opened = this->opened(recorder);
     if (!opened) return Clock::now() + 20ms;
     while (next_ < plan_.size()) {
       const experiment::PlannedKill& k = plan_[next_];
@@ -178,6 +186,7 @@ class ChaosDriver {
 
  private:
   std::vector<experiment::PlannedKill> plan_;
+  experiment::ChaosFrom from_;
   fs::path run_dir_;
   std::size_t next_{0};
   std::vector<experiment::KillRecord> kills_;
@@ -210,7 +219,7 @@ experiment::RunResult run_one(const experiment::PlannedRun& run, const experimen
         experiment::chaos_window_s(t.op, t.operator_loop_crosses_link ? 2.0 * run.delay_s : 0.0);
     chaos.emplace(experiment::plan_kills(o.chaos, o.chaos_services, window_s,
                                          experiment::kChaosMinGapS, result.chaos_seed),
-                  run_dir);
+                  o.chaos_from, run_dir);
   }
 
   const auto started = Clock::now();
@@ -263,9 +272,13 @@ experiment::RunResult run_one(const experiment::PlannedRun& run, const experimen
   }
 
   if (chaos) {
-    result.kills = chaos->finish(recorder.first_contact_at()
-                                     ? "the run ended before it was due"
-                                     : "no fingertip contact seen: the chaos window never opened");
+    result.kills =
+        chaos->finish(chaos->opened(recorder) ? "the run ended before it was due"
+                                              : std::string("no ") +
+                                                    (o.chaos_from == experiment::ChaosFrom::kAttach
+                                                         ? "attach"
+                                                         : "fingertip contact") +
+                                                    " seen: the chaos window never opened");
     experiment::write_kills_csv(run_dir / "kills.csv", result.kills);
   }
   // The restarts the launcher performed, whatever caused them.
@@ -348,8 +361,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--chaos", o.chaos,
                  "Chaos: SIGKILLs per run, each to a random service of --chaos-services at a "
-                 "random time from the first fingertip contact to the end of the carry; the "
-                 "launcher restarts it (0: none)")
+                 "random time of the window --chaos-from opens (it ends by the end of the "
+                 "carry); the launcher restarts the service (0: none)")
       ->check(CLI::Range(0, experiment::kMaxChaosKills))
       ->capture_default_str();
   auto* chaos_services_option =
@@ -357,6 +370,13 @@ int main(int argc, char** argv) {
                      "Services --chaos may kill, comma-separated; each needs a restart policy "
                      "in every topology (the glove is left out: the operator model cannot "
                      "resume)")
+          ->capture_default_str();
+  auto* chaos_from_option =
+      app.add_option("--chaos-from", o.chaos_from_text,
+                     "Where the chaos window opens: attach (the grasp service's first attach: "
+                     "the window is the carry, until the object is put down) or contact (the "
+                     "first fingertip contact: the closing, the attach and the lift)")
+          ->check(CLI::IsMember({"attach", "contact"}))
           ->capture_default_str();
   auto* chaos_seed_option =
       app.add_option("--chaos-seed", o.chaos_seed_text,
@@ -379,8 +399,9 @@ int main(int argc, char** argv) {
     const auto names = experiment::parse_names(o.topologies, "--topologies");
     o.chaos_services = experiment::parse_names(o.chaos_services_text, "--chaos-services");
     o.chaos_seed = experiment::parse_seed(o.chaos_seed_text, "--chaos-seed");
+    o.chaos_from = *experiment::chaos_from_string(o.chaos_from_text);
     if (o.chaos == 0) {
-      for (const auto* option : {chaos_services_option, chaos_seed_option}) {
+      for (const auto* option : {chaos_services_option, chaos_from_option, chaos_seed_option}) {
         if (option->count() > 0) {
           throw experiment::OptionError(option->get_name() +
                                         ": applies only with --chaos N (N > 0)");
@@ -412,8 +433,9 @@ int main(int argc, char** argv) {
             << " repeats), results in " << fs::absolute(o.out).string() << std::endl;
   if (o.chaos > 0) {
     std::cout << kProgram << ": chaos: " << o.chaos << " SIGKILL" << (o.chaos == 1 ? "" : "s")
-              << " per run among " << o.chaos_services_text << ", seeds " << o.chaos_seed
-              << " + run index" << std::endl;
+              << " per run among " << o.chaos_services_text << ", from the "
+              << (o.chaos_from == experiment::ChaosFrom::kAttach ? "attach" : "first contact")
+              << ", seeds " << o.chaos_seed << " + run index" << std::endl;
   }
   std::unique_ptr<experiment::RunsCsvWriter> runs_csv;
   try {

@@ -114,6 +114,9 @@ Recorder::Recorder(const RecorderConfig& config) : config_(config) {
                                      r.kind = event_kind(s.kind());
                                      r.event_number = s.event_number();
                                      std::lock_guard<std::mutex> lock(mutex_);
+                                     if (r.kind == EventKind::kAttached && !first_attach_at_) {
+                                       first_attach_at_ = std::chrono::steady_clock::now();
+                                     }
                                      recording_.events.push_back(r);
                                    }),
       dds::Reader<msg::ObjectState>(p, topics::kObjectState, QosClass::kState,
@@ -184,6 +187,11 @@ std::size_t Recorder::statuses() const {
 std::optional<std::chrono::steady_clock::time_point> Recorder::first_contact_at() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return first_contact_at_;
+}
+
+std::optional<std::chrono::steady_clock::time_point> Recorder::first_attach_at() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return first_attach_at_;
 }
 
 double Recorder::median_command_latency_s() {

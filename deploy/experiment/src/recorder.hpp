@@ -47,6 +47,8 @@ class Recorder {
   // When the first ContactSet with a fingertip on the object arrived here;
   // nullopt before.
   std::optional<std::chrono::steady_clock::time_point> first_contact_at() const;
+  // When the first ATTACHED GraspEvent of the object arrived here; nullopt before.
+  std::optional<std::chrono::steady_clock::time_point> first_attach_at() const;
   // Median latency of HandCommand at this participant (reception - source
   // stamp), s; NaN without commands.
   double median_command_latency_s();
@@ -58,6 +60,7 @@ class Recorder {
   RunRecording recording_;
   std::size_t statuses_{0};
   std::optional<std::chrono::steady_clock::time_point> first_contact_at_;
+  std::optional<std::chrono::steady_clock::time_point> first_attach_at_;
   std::vector<double> command_latency_s_;
   std::unique_ptr<dds::Participant> participant_;  // non-null; outlives readers_
   std::unique_ptr<Readers> readers_;               // non-null

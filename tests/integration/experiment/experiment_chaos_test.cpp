@@ -1,7 +1,7 @@
 // The chaos sweep through the real programs: vdr-experiment --chaos 2 runs the
 // direct topology once at no delay and sends SIGKILL twice to a random stage
-// between the first contact and the end of the carry; the launcher restarts
-// each. The test reads runs.csv, the run's kills.csv and the launcher's
+// during the carry (from the attach until the cylinder is put down); the
+// launcher restarts each. The test reads runs.csv, the run's kills.csv and the launcher's
 // state.json and asserts outcomes: the run ended by itself, both kills hit a
 // process and each killed service was restarted as often as it was killed
 // (and nothing else), the grasp succeeded (the cylinder placed 100 mm along
@@ -100,6 +100,8 @@ TEST(ExperimentChaosOptions, BadValuesAreRefusedNamingTheOption) {
       {{"--chaos", "1", "--chaos-services", "glove"},
        "service glove has no restart policy (restart: never)"},
       {{"--chaos", "1", "--chaos-services", "robot"}, "direct.yaml: no service 'robot'"},
+      {{"--chaos", "1", "--chaos-from", "release"}, "--chaos-from"},
+      {{"--chaos-from", "contact"}, "--chaos-from: applies only with --chaos N (N > 0)"},
       {{"--chaos-seed", "5"}, "--chaos-seed: applies only with --chaos N (N > 0)"},
       {{"--chaos-services", "grasp"}, "--chaos-services: applies only with --chaos N (N > 0)"},
   };
@@ -119,7 +121,7 @@ TEST(ExperimentChaosOptions, BadValuesAreRefusedNamingTheOption) {
   }
   test::Process help({VDR_EXPERIMENT, "--help"}, dir + "/help.log");
   ASSERT_EQ(help.wait(20s), std::optional<int>(0));
-  for (const char* option : {"--chaos ", "--chaos-services", "--chaos-seed"}) {
+  for (const char* option : {"--chaos ", "--chaos-services", "--chaos-from", "--chaos-seed"}) {
     EXPECT_NE(help.log().find(option), std::string::npos) << option;
   }
   if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);

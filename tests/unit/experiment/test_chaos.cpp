@@ -139,7 +139,10 @@ TEST(ExperimentChaos, ParsesASeedAndRefusesAnythingElse) {
             "--chaos-seed '18446744073709551616': beyond 18446744073709551615");
 }
 
-TEST(ExperimentChaos, SeedsFollowTheRunIndexAndTheWindowTheOperatorFile) {
+TEST(ExperimentChaos, WindowOpeningSeedsAndTheWindowsLength) {
+  EXPECT_EQ(chaos_from_string("attach"), ChaosFrom::kAttach);
+  EXPECT_EQ(chaos_from_string("contact"), ChaosFrom::kContact);
+  EXPECT_EQ(chaos_from_string("Attach"), std::nullopt);
   EXPECT_EQ(chaos_seed(0, 3), 3u);
   EXPECT_EQ(chaos_seed(100, 3), 103u);
   const auto op = glove::OperatorConfig::from_yaml_file(std::string(VDR_SOURCE_DIR) +

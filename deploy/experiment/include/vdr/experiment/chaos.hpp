@@ -38,14 +38,22 @@ std::uint64_t chaos_seed(std::uint64_t base, int run_index);
 // naming `option` (a sign, blanks or anything but digits included).
 std::uint64_t parse_seed(const std::string& text, const std::string& option);
 
-// How long the chaos window of a run lasts, from the first fingertip contact
-// the recorder sees, s: the operator's perception round trip
-// (`loop_round_trip_s`: twice the one-way delay when the glove and the grasp
-// service are in different segments, else 0), its reaction time, then the
-// lift, the carry and the place of the operator file. The same span counted
-// from the attach ends when the object is put down; the attach comes after the
-// first contact, so every kill falls between the first touch and the end of
-// the carry.
+// Where a run's chaos window opens, as the recorder (beside the grasp
+// service) sees it.
+enum class ChaosFrom {
+  kAttach,   // the first ATTACHED GraspEvent: the window covers the carry
+  kContact,  // the first fingertip contact: the closing, the attach, the lift
+};
+// "attach", "contact"; nullopt for anything else.
+std::optional<ChaosFrom> chaos_from_string(const std::string& text);
+
+// How long the chaos window of a run lasts, s: the operator's perception
+// round trip (`loop_round_trip_s`: twice the one-way delay when the glove and
+// the grasp service are in different segments, else 0), its reaction time,
+// then the lift, the carry and the place of the operator file. Counted from
+// the attach it ends when the object has been put down: every kill hits the
+// object on the palm. Counted from the first contact it ends no later (the
+// attach comes after the first contact).
 double chaos_window_s(const glove::OperatorConfig& op, double loop_round_trip_s);
 
 struct PlannedKill {
