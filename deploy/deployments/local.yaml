@@ -19,6 +19,10 @@
 #     build/<dir>/bin/vdr-monitor --domain 42 --until-quiet 5
 # The glove waits for three HandCommand readers: kinematics, the robot and one more (the monitor
 # above, or the recorder of vdr-experiment, which runs this file for every delay).
+# The stages come back from a crash or a kill (restart: on-failure), the grasp service from its
+# checkpoint in the run directory (--state-file, docs/grasp.md): `vdr-experiment --chaos N` kills
+# them at random during the carry (docs/experiments.md, "Chaos"). The glove does not restart:
+# the closed-loop operator model cannot resume, and its exit ends the deployment.
 name: local
 domain: 0
 services:
