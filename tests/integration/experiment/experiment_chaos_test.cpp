@@ -1,13 +1,15 @@
 // The chaos sweep through the real programs: vdr-experiment --chaos 2 runs the
 // direct topology once at no delay and sends SIGKILL twice to a random stage
 // during the carry (from the attach until the cylinder is put down); the
-// launcher restarts each. The test reads runs.csv, the run's kills.csv and the launcher's
-// state.json and asserts outcomes: the run ended by itself, both kills hit a
-// process and each killed service was restarted as often as it was killed
-// (and nothing else), the grasp succeeded (the cylinder placed 100 mm along
-// +x within 2 mm, attached once) and the GraspEvents are numbered with no gap
-// and no duplicate. Also: the chaos options refuse bad values naming the
-// option, exit 2.
+// launcher restarts each. The seed (2, so the run's schedule is seed 3's)
+// kills vdr-collision 0.48 s and vdr-grasp 3.94 s after the attach: the two
+// stages whose restart must take up the object's state (the grasp service
+// from its checkpoint, collision from the grasp service's ObjectState). The test reads runs.csv,
+// the run's kills.csv and the launcher's state.json and asserts outcomes: the run ended by itself,
+// both kills hit a process and each killed service was restarted as often as it was killed (and
+// nothing else), the grasp succeeded (the cylinder placed 100 mm along +x within 2 mm, attached
+// once) and the GraspEvents are numbered with no gap and no duplicate. Also: the chaos options
+// refuse bad values naming the option, exit 2.
 
 #include "csv.hpp"
 #include "process.hpp"
@@ -31,8 +33,8 @@ TEST(ExperimentChaosSweep, TwoKillsPerRunAreSurvivedWithTheSameOutcome) {
   const std::string dir = test::make_temp_dir("vdr-experiment-chaos-test");
   const std::string out = dir + "/out";
   test::Process sweep({VDR_EXPERIMENT, "--delays", "0", "--topologies", "direct", "--repeats", "1",
-                       "--chaos", "2", "--out", out, "--bin-dir", VDR_BIN_DIR, "--domain-base",
-                       std::to_string(VDR_TEST_DOMAIN_BASE), "--timeout", "120"},
+                       "--chaos", "2", "--chaos-seed", "2", "--out", out, "--bin-dir", VDR_BIN_DIR,
+                       "--domain-base", std::to_string(VDR_TEST_DOMAIN_BASE), "--timeout", "120"},
                       dir + "/experiment.log");
   const auto status = sweep.wait(280s);
   ASSERT_TRUE(status.has_value()) << "vdr-experiment did not finish:\n" << sweep.log();
@@ -45,7 +47,7 @@ TEST(ExperimentChaosSweep, TwoKillsPerRunAreSurvivedWithTheSameOutcome) {
   EXPECT_EQ(r.at("ended"), "1");
   EXPECT_EQ(r.at("launcher_exit"), "0");
   EXPECT_EQ(r.at("operator_outcome"), "completed");
-  EXPECT_EQ(r.at("chaos_seed"), "1");  // the run's index: reproducible
+  EXPECT_EQ(r.at("chaos_seed"), "3");  // --chaos-seed + the run's index: reproducible
   EXPECT_EQ(r.at("kills_planned"), "2");
   ASSERT_EQ(r.at("kills"), "2") << r.at("kill_list") << " " << r.at("note");
 
