@@ -178,6 +178,7 @@ class ChaosDriver {
       experiment::KillRecord record;
       record.planned_s = plan_[next_].at_s;
       record.service = plan_[next_].service;
+      record.at_s = std::nan("");  // never tried
       record.note = why;
       kills_.push_back(record);
     }

@@ -76,7 +76,7 @@ std::optional<GloveSummary> parse_glove_summary(const std::string& log_text);
 // One kill of a chaos run (docs/experiments.md, "Chaos"), as it happened.
 struct KillRecord {
   double planned_s{0.0};  // after the chaos window opened (the attach or the first contact)
-  double at_s{0.0};       // when it was sent (or given up), after the window opened
+  double at_s{0.0};  // when it was sent (or given up), after the window opened; NaN: never tried
   std::string service;
   int pid{0};        // the process that got SIGKILL; 0 when none did
   bool done{false};  // SIGKILL was delivered
