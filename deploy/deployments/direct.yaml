@@ -16,31 +16,40 @@
 #     build/<dir>/bin/vdr-monitor --domain 42 --until-quiet 5
 # The glove waits for two HandCommand readers: kinematics and one more (the monitor above, or the
 # recorder of vdr-experiment, which runs this file for every delay).
+# The stages come back from a crash or a kill (restart: on-failure), the grasp service from its
+# checkpoint in the run directory (--state-file, docs/grasp.md): `vdr-experiment --chaos N` kills
+# them at random during the carry (docs/experiments.md, "Chaos"). The glove does not restart:
+# the closed-loop operator model cannot resume, and its exit ends the deployment.
 name: direct
 domain: 0
 services:
   - name: grasp
     program: vdr-grasp
     args: ["--scene", "${VDR_DEPLOY}/scenes/cylinder_on_table.yaml", "--models-dir", "${VDR_MODELS}",
-           "--config", "${VDR_DEPLOY}/config/grasp.yaml", "--qos", "stream"]
+           "--config", "${VDR_DEPLOY}/config/grasp.yaml", "--qos", "stream",
+           "--state-file", "${VDR_RUN_DIR}/grasp-state.json"]
     segment: space
+    restart: on-failure
 
   - name: force
     program: vdr-force
     args: ["--object", "${VDR_MODELS}/cylinder.urdf", "--config", "${VDR_DEPLOY}/config/force.yaml",
            "--qos", "stream"]
     segment: space
+    restart: on-failure
 
   - name: collision
     program: vdr-collision
     args: ["--scene", "${VDR_DEPLOY}/scenes/cylinder_on_table.yaml", "--models-dir", "${VDR_MODELS}",
            "--qos", "stream"]
     segment: space
+    restart: on-failure
 
   - name: kinematics
     program: vdr-kinematics
     args: ["--model", "${VDR_MODELS}/vdr_hand.urdf", "--qos", "stream", "--report-period", "0"]
     segment: space
+    restart: on-failure
 
   # Discovery crosses the link too (several round trips at 3.5 s one way): a generous wait.
   - name: glove
