@@ -5,8 +5,8 @@
 # - in the main build it registers the ctest tests that build that tree (run.sh --build-only) and
 #   run each harness briefly, after replaying its regression inputs.
 # The list of targets; run.sh has the same list (checked below when the main build is configured).
-set(VDR_FUZZ_TARGETS urdf scene force_params grasp_params deployment glove_datagram glove_csv link
-                     qos viz_http viz_ws)
+set(VDR_FUZZ_TARGETS urdf scene force_params grasp_params deployment glove_datagram glove_csv
+                     glove_yaml link qos viz_http viz_ws)
 
 if(VDR_FUZZ)
   set(src ${VDR_SOURCE_DIR})
@@ -31,6 +31,8 @@ if(VDR_FUZZ)
             ${src}/common/glove/src/glove_model.cpp ${src}/common/glove/src/mapping.cpp
             ${src}/common/glove/src/pose.cpp ${src}/common/glove/src/reject.cpp
             ${src}/common/glove/src/replay_source.cpp ${src}/common/glove/src/scenario_yaml.cpp
+            ${src}/common/glove/src/scenario_source.cpp ${src}/common/glove/src/operator_source.cpp
+            ${src}/common/glove/src/profile.cpp
     INCLUDES ${src}/common/glove/include ${src}/common/glove/src ${src}/common/cli/include
     LIBS fz_yaml fz_core)
 
@@ -60,6 +62,7 @@ if(VDR_FUZZ)
                  INCLUDES ${src}/deploy/launcher/include LIBS fz_link fz_yaml fz_core)
   vdr_add_fuzzer(glove_datagram LIBS fz_glove)
   vdr_add_fuzzer(glove_csv LIBS fz_glove)
+  vdr_add_fuzzer(glove_yaml LIBS fz_glove)
   vdr_add_fuzzer(link LIBS fz_link)
   # The check alone, not the DDS layer (which needs the generated IDL types).
   vdr_add_fuzzer(qos SOURCES ${src}/common/dds/src/profiles_file.cpp

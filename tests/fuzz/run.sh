@@ -19,8 +19,8 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 BUILD="$ROOT/build/fuzz"
 HERE="$ROOT/tests/fuzz"
 # As VDR_FUZZ_TARGETS in tests/fuzz/CMakeLists.txt.
-TARGETS=(urdf scene force_params grasp_params deployment glove_datagram glove_csv link qos viz_http
-         viz_ws)
+TARGETS=(urdf scene force_params grasp_params deployment glove_datagram glove_csv glove_yaml link qos
+         viz_http viz_ws)
 
 usage() {
   cat <<USAGE
@@ -38,6 +38,7 @@ targets:
   deployment      deployment YAML and \${VAR} expansion (deploy/launcher)
   glove_datagram  the live glove's UDP datagram (common/glove, parse_datagram)
   glove_csv       glove CSV recordings (common/glove, ReplaySource::from_csv_string)
+  glove_yaml      the glove's calibration, mapping, scenario and operator YAML (common/glove)
   link            the link string (common/link, parse_link_config)
   qos             the QoS profile file check (common/dds, load_profiles_file)
   viz_http        the viewer's HTTP requests (Beast parser, StaticFileResolver)
@@ -74,6 +75,7 @@ seed_files() {
     grasp_params) echo "$ROOT/deploy/config/grasp.yaml" ;;
     deployment) ls "$ROOT"/deploy/deployments/*.yaml ;;
     glove_csv) echo "$ROOT/deploy/glove/sample_recording.csv" ;;
+    glove_yaml) ls "$ROOT"/deploy/glove/*.yaml ;;
     qos) echo "$ROOT/deploy/qos/vdr_profiles.xml"; find "$ROOT/tests" -name '*.xml' | sort ;;
   esac
   if [[ -d "$HERE/corpus/$1" ]]; then find "$HERE/corpus/$1" -type f | sort; fi
