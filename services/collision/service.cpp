@@ -48,8 +48,8 @@ int run(int argc, char** argv) {
       .add_option("--feedback-wait", feedback_wait_option,
                   "Before each HandState, wait up to this long for the objects' owner's "
                   "ObjectState derived from the previous HandState handled, while the owner is "
-                  "alive (0: never wait), s. Default: 0.25 with --qos lockstep, 0.01 with stream "
-                  "(a lost sample costs one wait)")
+                  "alive (0: never wait), s. Default: 0.25 with --qos lockstep, 0 (no wait) with "
+                  "stream")
       ->check(cli::finite_range(0.0, 60.0));
   if (const int code = svc.parse(argc, argv); code >= 0) return code;
 
@@ -71,7 +71,11 @@ int run(int argc, char** argv) {
     std::uint64_t processed = 0, rejected = 0, with_contact = 0, truncated = 0;
     std::atomic<std::uint64_t> ignored_states{0};  // written by the ObjectState listener
     std::atomic<bool> have_state{false};           // an owner's ObjectState was applied
-    constexpr double kLockstepFeedbackWaitS = 0.25, kStreamFeedbackWaitS = 0.01;
+    // Lockstep is the deterministic class: every sample is handled, so each
+    // one is handled against the state its predecessor led to. Stream is
+    // latency first: a wait would stand in every sample's way (at 1 kHz the
+    // loop collision -> force -> grasp sometimes takes longer than a period).
+    constexpr double kLockstepFeedbackWaitS = 0.25, kStreamFeedbackWaitS = 0.0;
     const double feedback_wait_s = feedback_wait_option.value_or(
         svc.stream_class() == dds::QosClass::kLockstep ? kLockstepFeedbackWaitS
                                                        : kStreamFeedbackWaitS);
