@@ -10,6 +10,7 @@
 #include <vdr/collision/collision_scene.hpp>
 #include <vdr/collision/object_placement.hpp>
 #include <vdr/scene/scene.hpp>
+#include <vdr/service/package_path_option.hpp>
 #include <vdr/service/service.hpp>
 #include <vdr/topics/topics.hpp>
 
@@ -51,6 +52,7 @@ int run(int argc, char** argv) {
                   "alive (0: never wait), s. Default: 0.25 with --qos lockstep, 0 (no wait) with "
                   "stream")
       ->check(cli::finite_range(0.0, 60.0));
+  service::add_package_path_option(svc.cli());
   if (const int code = svc.parse(argc, argv); code >= 0) return code;
 
   return svc.run([&] {

@@ -7,6 +7,7 @@
 #include <vdr/force/force_model.hpp>
 #include <vdr/force/parameters.hpp>
 #include <vdr/force/stamp_guard.hpp>
+#include <vdr/service/package_path_option.hpp>
 #include <vdr/service/service.hpp>
 #include <vdr/topics/topics.hpp>
 
@@ -44,6 +45,7 @@ int run(int argc, char** argv) {
                   "later-stamped sets are rejected (one of them would make every later one stale)")
       ->check(cli::finite_range(0.0, cli::kMaxSeconds))
       ->capture_default_str();
+  service::add_package_path_option(svc.cli());
   if (const int code = svc.parse(argc, argv); code >= 0) return code;
 
   return svc.run([&] {

@@ -12,6 +12,7 @@
 #include <vdr/grasp/parameters.hpp>
 #include <vdr/model/model.hpp>
 #include <vdr/scene/scene.hpp>
+#include <vdr/service/package_path_option.hpp>
 #include <vdr/service/service.hpp>
 #include <vdr/topics/topics.hpp>
 
@@ -79,6 +80,7 @@ int run(int argc, char** argv) {
                   "(every change of segment, parent or stability is written at once)")
       ->check(cli::finite_range(0.001, 3600.0))
       ->capture_default_str();
+  service::add_package_path_option(svc.cli());
   if (const int code = svc.parse(argc, argv); code >= 0) return code;
 
   return svc.run([&] {

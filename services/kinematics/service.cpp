@@ -4,6 +4,7 @@
 #include "conversions.hpp"
 
 #include <vdr/cli/checks.hpp>
+#include <vdr/service/package_path_option.hpp>
 #include <vdr/service/service.hpp>
 #include <vdr/topics/topics.hpp>
 
@@ -31,6 +32,7 @@ int run(int argc, char** argv) {
                   "is followed; until then other writers' commands are rejected")
       ->check(cli::finite_positive(cli::kMaxSeconds))
       ->capture_default_str();
+  service::add_package_path_option(svc.cli());
   if (const int code = svc.parse(argc, argv); code >= 0) return code;
 
   return svc.run([&] {

@@ -49,6 +49,7 @@ if(VDR_FUZZ)
 
   set(viz ${src}/services/viz)
   vdr_add_fuzzer(urdf SOURCES ${src}/common/model/src/model.cpp ${src}/common/model/src/urdf_loader.cpp
+                         ${src}/common/model/src/package_path.cpp
                  INCLUDES ${src}/common/model/include LIBS Eigen3::Eigen vdr_urdfdom ${VDR_TINYXML_LIBRARY})
   vdr_add_fuzzer(scene SOURCES ${src}/common/scene/src/scene.cpp
                  INCLUDES ${src}/common/scene/include LIBS fz_yaml fz_core)

@@ -3,6 +3,7 @@
 // axes, dangling or cyclic mimics, non-positive sizes, missing meshes).
 
 #include <vdr/model/model.hpp>
+#include <vdr/model/package_path.hpp>
 
 #include <console_bridge/console.h>
 #include <tinyxml.h>
@@ -365,9 +366,7 @@ bool starts_with(const std::string& text, const std::string& prefix) {
 std::string resolve_mesh(const std::string& uri, const std::string& base_dir,
                          const std::string& where) {
   if (starts_with(uri, "package://")) {
-    throw ModelError(where + ": mesh '" + uri +
-                     "': package:// URIs are not supported; use a path relative to the URDF "
-                     "file, an absolute path or file://");
+    return resolve_package_uri(uri, base_dir, package_search_path(), where);
   }
   std::string path_text = uri;
   if (starts_with(uri, "file://")) {

@@ -321,9 +321,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadUrdf{"mesh file missing",
                 robot(link_c("<mesh filename='/nonexistent/finger.stl'/>")),
                 {"link 'c'", "mesh file '/nonexistent/finger.stl' does not exist"}},
-        BadUrdf{"package URI",
-                robot(link_c("<mesh filename='package://vdr/finger.stl'/>")),
-                {"link 'c'", "package://vdr/finger.stl", "package:// URIs are not supported"}},
+        BadUrdf{"package URI without a path",
+                robot(link_c("<mesh filename='package://vdr'/>")),
+                {"link 'c'", "package://vdr", "a package URI is package://NAME/PATH"}},
         BadUrdf{"empty mesh filename",
                 robot(link_c("<mesh filename=''/>")),
                 {"link 'c'", "mesh has an empty filename"}},
@@ -637,6 +637,102 @@ TEST(ModelLimits, Utf8NamesLoad) {
       "</joint></robot>",
       "utf8.urdf");
   EXPECT_EQ(dut.links().size(), 2u);
+}
+
+// --- package:// URIs ---------------------------------------------------------
+
+class PackageUris : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = std::filesystem::path(::testing::TempDir()) / "vdr_model_packages";
+    std::filesystem::remove_all(root_);
+    ::unsetenv("VDR_PACKAGE_PATH");
+    ::unsetenv("ROS_PACKAGE_PATH");
+  }
+  void TearDown() override {
+    std::filesystem::remove_all(root_);
+    ::unsetenv("VDR_PACKAGE_PATH");
+    ::unsetenv("ROS_PACKAGE_PATH");
+  }
+  // A file at `relative` under the root (its folders made).
+  std::filesystem::path make_file(const std::string& relative, const std::string& text = "") {
+    const std::filesystem::path path = root_ / relative;
+    std::filesystem::create_directories(path.parent_path());
+    std::ofstream(path) << text;
+    return path;
+  }
+  void make_package(const std::string& folder, const std::string& name) {
+    make_file(folder + "/package.xml", "<?xml version='1.0'?>\n<package format='3'>\n  <name>" +
+                                           name +
+                                           "</name>\n  <version>1.0.0</version>\n</package>\n");
+  }
+  static std::string hand_with_mesh(const std::string& uri) {
+    return robot(link_c("<mesh filename='" + uri + "'/>"));
+  }
+  const Link& link_named(const Model& m, const std::string& name) {
+    for (const auto& l : m.links()) {
+      if (l.name == name) return l;
+    }
+    throw std::runtime_error("no link " + name);
+  }
+  std::string mesh_of(const Model& m) {
+    return link_named(m, "c").collisions.at(0).geometry.mesh_path;
+  }
+  std::filesystem::path root_;
+};
+
+TEST_F(PackageUris, TheUrdfsOwnPackageIsFoundAboveIt) {
+  // A vendor's description package: package.xml at its top, the URDF in urdf/.
+  make_package("ws/src/acme_hand_description", "acme_hand_description");
+  const auto mesh = make_file("ws/src/acme_hand_description/meshes/visual/palm.stl");
+  const auto urdf =
+      make_file("ws/src/acme_hand_description/urdf/hand.urdf",
+                hand_with_mesh("package://acme_hand_description/meshes/visual/palm.stl"));
+  EXPECT_EQ(mesh_of(Model::from_urdf_file(urdf.string())), mesh.string());
+}
+
+TEST_F(PackageUris, PackagesAreFoundThroughTheSearchPathsByManifestOrFolderName) {
+  // By its manifest's <name>, two levels below a VDR_PACKAGE_PATH entry (the folder's name
+  // differs).
+  make_package("shared/vendor/hand-v2", "other_hand");
+  const auto mesh = make_file("shared/vendor/hand-v2/meshes/tip.stl");
+  // By folder name, directly in a ROS_PACKAGE_PATH entry.
+  const auto plain = make_file("ros/plain_pkg/meshes/tip.stl");
+  const std::string paths = "/nonexistent/folder::" + (root_ / "shared").string();
+  ::setenv("VDR_PACKAGE_PATH", paths.c_str(), 1);
+  ::setenv("ROS_PACKAGE_PATH", (root_ / "ros").string().c_str(), 1);
+  EXPECT_EQ(mesh_of(Model::from_urdf_string(hand_with_mesh("package://other_hand/meshes/tip.stl"),
+                                            "hand.urdf", "/")),
+            mesh.string());
+  EXPECT_EQ(mesh_of(Model::from_urdf_string(hand_with_mesh("package://plain_pkg/meshes/tip.stl"),
+                                            "hand.urdf", "/")),
+            plain.string());
+}
+
+TEST_F(PackageUris, AMissingPackageOrFileNamesTheUriTheLinkAndWhatWasSearched) {
+  EXPECT_EQ(error_of([&] {
+              Model::from_urdf_string(hand_with_mesh("package://nowhere/meshes/a.stl"), "hand.urdf",
+                                      root_.string());
+            }),
+            "hand.urdf:5: link 'c': <collision> 0: mesh 'package://nowhere/meshes/a.stl': package "
+            "'nowhere' not found (searched the URDF's folder " +
+                root_.string() +
+                " and those above it; no package path is set (VDR_PACKAGE_PATH, ROS_PACKAGE_PATH "
+                "or --package-path))");
+  make_package("pkgs/here", "here");
+  ::setenv("VDR_PACKAGE_PATH", (root_ / "pkgs").string().c_str(), 1);
+  const std::string message = error_of([&] {
+    Model::from_urdf_string(hand_with_mesh("package://nowhere/meshes/a.stl"), "hand.urdf", "/");
+  });
+  EXPECT_NE(message.find("the package path: " + (root_ / "pkgs").string() + ")"), std::string::npos)
+      << message;
+  EXPECT_EQ(error_of([&] {
+              Model::from_urdf_string(hand_with_mesh("package://here/meshes/gone.stl"), "hand.urdf",
+                                      "/");
+            }),
+            "hand.urdf:5: link 'c': <collision> 0: mesh 'package://here/meshes/gone.stl': package "
+            "'here' is " +
+                (root_ / "pkgs/here").string() + ", but it has no file 'meshes/gone.stl'");
 }
 
 // Records what reaches the console through console_bridge.

@@ -16,6 +16,7 @@
 #include <vdr/glove/perception_inbox.hpp>
 #include <vdr/scene/scene.hpp>
 #include <vdr/service/common.hpp>
+#include <vdr/service/package_path_option.hpp>
 
 #include <vdr_idl/grasp.h>
 
@@ -242,6 +243,19 @@ TEST(FeedbackGate, WaitsForTheOwnersAnswerToTheLastHandStateThenLetsThrough) {
   EXPECT_EQ(gate.latest(), 7u);
   EXPECT_TRUE(gate.wait_for(7, std::chrono::milliseconds(0)));
   EXPECT_FALSE(gate.wait_for(8, std::chrono::milliseconds(1)));
+}
+
+TEST(PackagePathOption, FoldersGoBeforeTheEnvironmentsInTheOrderGiven) {
+  ::setenv("VDR_PACKAGE_PATH", "/from/vdr", 1);
+  ::setenv("ROS_PACKAGE_PATH", "/from/ros:/from/ros2", 1);
+  CLI::App app("test");
+  service::add_package_path_option(app);
+  const char* argv[] = {"test", "--package-path", "/a:/b", "--package-path", "/c"};
+  app.parse(5, const_cast<char**>(argv));
+  const std::vector<std::string> expected{"/a", "/b", "/c", "/from/vdr", "/from/ros", "/from/ros2"};
+  EXPECT_EQ(model::package_search_path(), expected);
+  ::unsetenv("VDR_PACKAGE_PATH");
+  ::unsetenv("ROS_PACKAGE_PATH");
 }
 
 TEST(CollisionBodies, TheSceneGivesObjectsThenSupports) {

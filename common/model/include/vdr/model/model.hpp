@@ -89,9 +89,9 @@ struct Joint {
 
 class Model {
  public:
-  // Loads and validates a URDF file. Mesh file names (package:// is not
-  // supported; file:// and paths relative to the URDF's folder are) are
-  // resolved to absolute paths. Throws ModelError, also for a file beyond one
+  // Loads and validates a URDF file. Mesh file names (paths relative to the
+  // URDF's folder, absolute paths, file:// and package:// URIs, the latter
+  // through package_path.hpp) are resolved to absolute paths. Throws ModelError, also for a file beyond one
   // of the limits above (naming the limit and, where there is one, the line).
   static Model from_urdf_file(const std::string& path);
   // `source_name` is used in error messages in place of a file name; relative
