@@ -123,10 +123,12 @@ int run(int argc, char** argv) {
           ++feedback_waits;
           if (!feedback.wait_for(*last_handled, feedback_timeout) &&
               feedback_timeouts++ % 100 == 0) {
-            svc.log("HandState " + std::to_string(s.header().sequence_number()) +
-                    ": no ObjectState for HandState " + std::to_string(*last_handled) + " within " +
-                    std::to_string(feedback_wait_s) +
-                    " s; the objects are placed from the latest (logged once per 100)");
+            std::ostringstream line;
+            line << "HandState " << s.header().sequence_number()
+                 << ": no ObjectState for HandState " << *last_handled << " within "
+                 << feedback_wait_s << " s; the objects are placed from the latest ("
+                 << feedback_timeouts << " such waits, logged once per 100)";
+            svc.log(line.str());
           }
         }
       }
