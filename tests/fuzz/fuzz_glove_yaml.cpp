@@ -7,6 +7,7 @@
 // channels into joint positions. The real files of deploy/glove are the seeds.
 
 #include "fuzz_support.hpp"
+#include "glove_model.hpp"
 
 #include <vdr/glove/calibration.hpp>
 #include <vdr/glove/error.hpp>
@@ -21,18 +22,6 @@
 #include <vector>
 
 namespace {
-
-const vdr::glove::Calibration& shipped_calibration() {
-  static const auto calibration =
-      vdr::glove::Calibration::from_yaml_file(VDR_SOURCE_DIR "/deploy/glove/calibration.yaml");
-  return calibration;
-}
-
-const vdr::glove::Mapping& shipped_mapping() {
-  static const auto mapping =
-      vdr::glove::Mapping::from_yaml_file(VDR_SOURCE_DIR "/deploy/glove/mapping.yaml");
-  return mapping;
-}
 
 // Every channel in the middle of its calibrated range, turned into joint positions.
 void convert_mid_range(const vdr::glove::GloveModel& model) {
@@ -56,13 +45,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace vdr::glove;
   const std::string text = vdr::fuzz::text_of(data, size);
   try {
-    convert_mid_range(
-        GloveModel(Calibration::from_yaml_string(text, "calibration.yaml"), shipped_mapping()));
+    convert_mid_range(GloveModel(Calibration::from_yaml_string(text, "calibration.yaml"),
+                                 vdr::fuzz::deploy_glove_model().mapping()));
   } catch (const GloveError&) {
   }
   try {
-    convert_mid_range(
-        GloveModel(shipped_calibration(), Mapping::from_yaml_string(text, "mapping.yaml")));
+    convert_mid_range(GloveModel(vdr::fuzz::deploy_glove_model().calibration(),
+                                 Mapping::from_yaml_string(text, "mapping.yaml")));
   } catch (const GloveError&) {
   }
   try {

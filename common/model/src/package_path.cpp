@@ -60,11 +60,10 @@ std::optional<fs::path> find_below(const fs::path& root, const std::string& name
            !error && it != end; it.increment(error)) {
         if (!it->is_directory(error) || it->is_symlink(error)) continue;
         const fs::path child = it->path();
-        if (manifest_name(child) == name) return child;
+        const auto child_name = manifest_name(child);
+        if (child_name == name) return child;
         // ROS does not descend into a package, nor into hidden folders.
-        if (!manifest_name(child) && child.filename().string().rfind('.', 0) != 0) {
-          next.push_back(child);
-        }
+        if (!child_name && child.filename().string().rfind('.', 0) != 0) next.push_back(child);
       }
     }
     level = std::move(next);

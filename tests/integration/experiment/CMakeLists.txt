@@ -2,13 +2,20 @@
 # deploy/deployments/direct.yaml and local.yaml with vdr-launch at one-way delays of 0 and 0.5 s,
 # one repeat, on DDS domains of its own (cmake/VdrTestDomains.cmake). One test case of about 80 s (four runs of 17-22 s); its
 # own timeout, longer than vdr_add_unit_test's 120 s, leaves room for a loaded machine.
-add_executable(experiment_sweep_test experiment_sweep_test.cpp)
-target_link_libraries(experiment_sweep_test PRIVATE vdr_test_support GTest::gtest GTest::gtest_main)
-target_compile_definitions(experiment_sweep_test PRIVATE
-  VDR_EXPERIMENT="$<TARGET_FILE:vdr_experiment>" VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-vdr_test_domains(experiment_sweep_test TARGET experiment_sweep_test DEFINE VDR_TEST_DOMAIN_BASE)
-add_dependencies(experiment_sweep_test vdr_experiment vdr_launch svc_glove svc_kinematics
-                 svc_collision svc_force svc_grasp svc_monitor)
+# vdr_experiment_test(<name> [LIBS ...]): program <name> from <name>.cpp, which runs vdr-experiment
+# (VDR_EXPERIMENT) with the programs it starts (VDR_BIN_DIR) on the DDS domains of row <name>.
+function(vdr_experiment_test name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE vdr_test_support ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    VDR_EXPERIMENT="$<TARGET_FILE:vdr_experiment>" VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  vdr_test_domains(${name} TARGET ${name} DEFINE VDR_TEST_DOMAIN_BASE)
+  add_dependencies(${name} vdr_experiment vdr_launch svc_glove svc_kinematics svc_collision
+                   svc_force svc_grasp svc_monitor)
+endfunction()
+
+vdr_experiment_test(experiment_sweep_test)
 add_test(NAME ExperimentShortSweep.DirectOvershootGrowsWithDelayLocalDoesNot
          COMMAND experiment_sweep_test)
 set_tests_properties(ExperimentShortSweep.DirectOvershootGrowsWithDelayLocalDoesNot PROPERTIES
@@ -17,14 +24,7 @@ set_tests_properties(ExperimentShortSweep.DirectOvershootGrowsWithDelayLocalDoes
 # The chaos sweep, short: vdr-experiment --chaos 2 runs direct once at no delay (one run of about
 # 18 s, two SIGKILLs of random stages), on a DDS domain of its own; and the chaos options' refusals
 # (a few seconds). Timeout as the sweep's.
-add_executable(experiment_chaos_test experiment_chaos_test.cpp)
-target_link_libraries(experiment_chaos_test PRIVATE vdr_test_support vdr_launcher GTest::gtest
-                                                    GTest::gtest_main)
-target_compile_definitions(experiment_chaos_test PRIVATE
-  VDR_EXPERIMENT="$<TARGET_FILE:vdr_experiment>" VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-vdr_test_domains(experiment_chaos_test TARGET experiment_chaos_test DEFINE VDR_TEST_DOMAIN_BASE)
-add_dependencies(experiment_chaos_test vdr_experiment vdr_launch svc_glove svc_kinematics
-                 svc_collision svc_force svc_grasp svc_monitor)
+vdr_experiment_test(experiment_chaos_test LIBS vdr_launcher)
 add_test(NAME ExperimentChaosSweep.TwoKillsPerRunAreSurvivedWithTheSameOutcome
          COMMAND experiment_chaos_test
                  --gtest_filter=ExperimentChaosSweep.TwoKillsPerRunAreSurvivedWithTheSameOutcome)

@@ -372,33 +372,33 @@ void run_variant(const Variant& v, RunResult& out) {
     glove_log = read_file(out.dir + "/run/glove.log");
     if (std::regex_search(glove_log, m, summary)) break;
     ASSERT_TRUE(launcher.running()) << "the deployment ended early:\n" << launcher.log();
-    if (v.outage && out.killed_at_sequence == 0 &&
-        rec.attached_statuses() >= kKillAfterAttachedCycles) {
-      out.killed_at_sequence = rec.last_status_sequence();
-      out.killed_at = std::chrono::steady_clock::now();
-      set_link(out.dir, "down");
-      std::cout << "link down after GraspStatus " << out.killed_at_sequence << "\n";
-      std::this_thread::sleep_for(kStopFor);
-      set_link(out.dir, "up");
-      std::cout << "link up at GraspStatus " << rec.last_status_sequence() << "\n";
-    }
+    // The variant's fault, once the cylinder has been held for a while.
     const std::string& victim_name = v.kill.empty() ? v.stop : v.kill;
-    if (!victim_name.empty() && out.killed_at_sequence == 0 &&
+    if ((v.outage || !victim_name.empty()) && out.killed_at_sequence == 0 &&
         rec.attached_statuses() >= kKillAfterAttachedCycles) {
-      const launcher::RunState state = launcher::read_state_file(out.dir + "/run");
-      const auto victim = std::find_if(state.services.begin(), state.services.end(),
-                                       [&](const auto& s) { return s.name == victim_name; });
-      ASSERT_NE(victim, state.services.end()) << "no service " << victim_name;
-      ASSERT_GT(victim->process.pid, 0);
       out.killed_at_sequence = rec.last_status_sequence();
       out.killed_at = std::chrono::steady_clock::now();
-      const int sig = v.kill.empty() ? SIGSTOP : SIGKILL;
-      ASSERT_EQ(::kill(victim->process.pid, sig), 0) << victim_name;
-      std::cout << (sig == SIGSTOP ? "stopped " : "killed ") << victim_name << " (pid "
-                << victim->process.pid << ") after GraspStatus " << out.killed_at_sequence << "\n";
-      if (sig == SIGSTOP) {
+      if (v.outage) {
+        set_link(out.dir, "down");
+        std::cout << "link down after GraspStatus " << out.killed_at_sequence << "\n";
         std::this_thread::sleep_for(kStopFor);
-        ASSERT_EQ(::kill(victim->process.pid, SIGCONT), 0) << victim_name;
+        set_link(out.dir, "up");
+        std::cout << "link up at GraspStatus " << rec.last_status_sequence() << "\n";
+      } else {
+        const launcher::RunState state = launcher::read_state_file(out.dir + "/run");
+        const auto victim = std::find_if(state.services.begin(), state.services.end(),
+                                         [&](const auto& s) { return s.name == victim_name; });
+        ASSERT_NE(victim, state.services.end()) << "no service " << victim_name;
+        ASSERT_GT(victim->process.pid, 0);
+        const int sig = v.kill.empty() ? SIGSTOP : SIGKILL;
+        ASSERT_EQ(::kill(victim->process.pid, sig), 0) << victim_name;
+        std::cout << (sig == SIGSTOP ? "stopped " : "killed ") << victim_name << " (pid "
+                  << victim->process.pid << ") after GraspStatus " << out.killed_at_sequence
+                  << "\n";
+        if (sig == SIGSTOP) {
+          std::this_thread::sleep_for(kStopFor);
+          ASSERT_EQ(::kill(victim->process.pid, SIGCONT), 0) << victim_name;
+        }
       }
     }
     std::this_thread::sleep_for(20ms);
