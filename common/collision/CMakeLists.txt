@@ -3,6 +3,7 @@
 # Pure library: no DDS; file I/O only when a scene is built (meshes) or a mesh is written.
 add_library(vdr_collision STATIC
   src/collision_scene.cpp
+  src/convex_hull.cpp
   src/geometry.cpp
   src/mesh.cpp
   src/mesh_io.cpp
@@ -12,4 +13,4 @@ add_library(vdr_collision STATIC
   src/tessellation.cpp)
 target_include_directories(vdr_collision PUBLIC include)
 # fcl is public: geometry.hpp hands out the FCL geometry of a shape.
-target_link_libraries(vdr_collision PUBLIC vdr_model vdr_kinematics Eigen3::Eigen fcl PRIVATE assimp::assimp)
+target_link_libraries(vdr_collision PUBLIC vdr_model vdr_kinematics Eigen3::Eigen fcl PRIVATE assimp::assimp Qhull::qhull_r)

@@ -153,6 +153,7 @@ int run(int argc, char** argv) {
             std::to_string(world.supports.size()) + " supports, " +
             std::to_string(dut.num_elements()) + " collision elements; domain " +
             std::to_string(svc.participant().domain_id()));
+    for (const std::string& note : dut.load_notes()) svc.log(note);
     // A collision service started again mid-carry must place an attached
     // object on the palm, not where the scene put it, before it handles the
     // HandStates waiting for it: the owner's current state comes at once

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -106,6 +107,7 @@ struct CollisionScene::Impl {
   SceneOptions options;
   std::vector<std::string> hand_link_names;  // every link of the hand, by model index
   std::vector<int> colliding_links;
+  std::vector<std::string> load_notes;
   std::vector<std::string> object_names;
   std::vector<ObjectRole> object_roles;
   std::vector<Body> bodies;  // never resized after construction: the FCL objects point here
@@ -350,16 +352,36 @@ CollisionScene::CollisionScene(const model::Model& hand, const std::vector<Objec
   }
   s.bodies.reserve(count);
 
+  std::set<std::string> contact_links;
+  for (const std::string& name : s.options.contact_links) {
+    const int index = hand.link_index(name);
+    if (index < 0) {
+      throw CollisionError("contact link '" + name + "' is not a link of '" + hand.source() + "'");
+    }
+    if (hand.links()[static_cast<std::size_t>(index)].collisions.empty()) {
+      throw CollisionError("contact link '" + name + "' of '" + hand.source() +
+                           "' has no collision element");
+    }
+    contact_links.insert(name);
+  }
+  const auto note = [&s](const CollisionShape& shape, const std::string& owner) {
+    if (!shape.load_note().empty()) {
+      s.load_notes.push_back(owner + ": mesh '" + shape.geometry().mesh_path +
+                             "': " + shape.load_note());
+    }
+  };
   for (const model::Link& link : hand.links()) {
     s.hand_link_names.push_back(link.name);
-    if (link.collisions.empty()) {
+    if (link.collisions.empty() ||
+        (!contact_links.empty() && contact_links.count(link.name) == 0)) {
       continue;
     }
     s.colliding_links.push_back(link.index);
+    const std::string owner = "link '" + link.name + "' of '" + hand.source() + "'";
     for (const model::Shape& shape : link.collisions) {
-      s.bodies.push_back(Body{CollisionShape::from_model_shape(
-                                  shape, "link '" + link.name + "' of '" + hand.source() + "'"),
-                              true, link.index, ObjectRole::kGraspable, nullptr});
+      s.bodies.push_back(Body{CollisionShape::from_model_shape(shape, owner), true, link.index,
+                              ObjectRole::kGraspable, nullptr});
+      note(s.bodies.back().shape, owner);
     }
   }
   for (std::size_t i = 0; i < objects.size(); ++i) {
@@ -367,11 +389,12 @@ CollisionScene::CollisionScene(const model::Model& hand, const std::vector<Objec
     const model::Model& m = *spec.model;
     s.object_names.push_back(spec.name);
     s.object_roles.push_back(spec.role);
+    const std::string owner =
+        "object '" + spec.name + "' (link '" + m.root().name + "' of '" + m.source() + "')";
     for (const model::Shape& shape : m.root().collisions) {
-      s.bodies.push_back(Body{
-          CollisionShape::from_model_shape(shape, "object '" + spec.name + "' (link '" +
-                                                      m.root().name + "' of '" + m.source() + "')"),
-          false, static_cast<int>(i), spec.role, nullptr});
+      s.bodies.push_back(Body{CollisionShape::from_model_shape(shape, owner), false,
+                              static_cast<int>(i), spec.role, nullptr});
+      note(s.bodies.back().shape, owner);
     }
   }
 
@@ -531,6 +554,8 @@ const std::vector<std::string>& CollisionScene::object_names() const { return im
 const std::vector<int>& CollisionScene::colliding_hand_links() const {
   return impl_->colliding_links;
 }
+
+const std::vector<std::string>& CollisionScene::load_notes() const { return impl_->load_notes; }
 std::size_t CollisionScene::num_elements() const { return impl_->bodies.size(); }
 std::size_t CollisionScene::last_narrow_phase_pairs() const { return impl_->narrow_phase_pairs; }
 std::size_t CollisionScene::last_cached_pairs() const { return impl_->cached_pairs; }

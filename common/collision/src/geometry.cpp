@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 namespace vdr::collision {
@@ -82,8 +83,13 @@ CollisionShape CollisionShape::from_model_shape(const model::Shape& shape,
       const std::string where = "mesh '" + g.mesh_path + "'";
       try {
         const TriangleMesh soup = read_mesh_file(g.mesh_path, g.mesh_scale);
-        out.mesh_ = std::make_unique<const MeshSignedDistance>(soup, where);
-        out.fcl_geometry_ = make_bvh(out.mesh_->mesh(), where);
+        CollisionSurface surface = make_collision_surface(soup, where);
+        out.surface_method_ = surface.method;
+        out.load_note_ = describe(surface);
+        out.num_triangles_ = static_cast<int>(surface.triangles.triangles.size());
+        out.fcl_geometry_ = make_bvh(surface.triangles, where);
+        out.mesh_ = std::make_unique<const MeshSignedDistance>(std::move(surface.distance_surface),
+                                                               surface.report);
       } catch (const CollisionError& error) {
         throw CollisionError(owner + ": " + error.what());
       }
@@ -93,9 +99,7 @@ CollisionShape CollisionShape::from_model_shape(const model::Shape& shape,
   return out;
 }
 
-int CollisionShape::num_triangles() const {
-  return mesh_ ? static_cast<int>(mesh_->mesh().triangles.size()) : 0;
-}
+int CollisionShape::num_triangles() const { return num_triangles_; }
 
 PointQuery CollisionShape::point_query(const Eigen::Vector3d& p_shape_m) const {
   switch (geometry_.kind) {

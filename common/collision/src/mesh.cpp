@@ -16,6 +16,7 @@
 #include <sstream>
 #include <unordered_map>
 #include <utility>
+#include <vector>
 
 namespace vdr::collision {
 
@@ -135,16 +136,16 @@ TriangleMesh read_mesh_file(const std::string& path, const Eigen::Vector3d& scal
   return out;
 }
 
-TriangleMesh make_closed_mesh(const TriangleMesh& soup, const std::string& source,
-                              MeshReport* report) {
-  MeshReport local;
+namespace {
+
+// Welds equal positions and drops triangles with two equal corners.
+TriangleMesh weld(const TriangleMesh& soup, const std::string& source, MeshReport& local) {
   const int n_in = static_cast<int>(soup.vertices_m.size());
   for (const Eigen::Vector3d& v : soup.vertices_m) {
     if (!v.allFinite()) {
       throw CollisionError(source + ": vertex " + format_point(v) + " is not finite");
     }
   }
-  // Weld equal positions.
   TriangleMesh mesh;
   std::vector<int> remap(static_cast<std::size_t>(n_in));
   std::unordered_map<PointKey, int, PointKeyHash> index_of;
@@ -179,20 +180,125 @@ TriangleMesh make_closed_mesh(const TriangleMesh& soup, const std::string& sourc
   if (mesh.triangles.empty()) {
     throw CollisionError(source + ": no triangle with three distinct corners (empty mesh)");
   }
+  return mesh;
+}
+
+bool has_zero_area(const TriangleMesh& mesh, const Eigen::Vector3i& tri) {
+  const Eigen::Vector3d& a = mesh.vertices_m[static_cast<std::size_t>(tri[0])];
+  const Eigen::Vector3d& b = mesh.vertices_m[static_cast<std::size_t>(tri[1])];
+  const Eigen::Vector3d& c = mesh.vertices_m[static_cast<std::size_t>(tri[2])];
+  const double longest_sq =
+      std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+  return (b - a).cross(c - a).norm() <= 1e-12 * longest_sq;
+}
+
+// Turns triangles so that every edge shared by exactly two triangles is run
+// through in opposite directions, one connected piece at a time (a breadth-
+// first walk over those edges); in each piece the larger group keeps its
+// winding. Returns how many triangles were turned. A piece that cannot be
+// oriented (a Moebius strip) is left as it is for the edge check to report.
+// `piece_of` gets the piece of every triangle, numbered from 0.
+int orient_consistently(TriangleMesh& mesh, std::vector<int>& piece_of) {
+  const std::size_t n = mesh.triangles.size();
+  // Undirected edge -> the triangles holding it (up to two kept; more marks it shared).
+  struct EdgeTriangles {
+    int first{-1};
+    int second{-1};
+    int count{0};
+  };
+  std::unordered_map<std::uint64_t, EdgeTriangles> by_edge;
+  by_edge.reserve(n * 2);
+  for (std::size_t t = 0; t < n; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      EdgeTriangles& e = by_edge[edge_key(mesh.triangles[t][k], mesh.triangles[t][(k + 1) % 3])];
+      (e.count == 0 ? e.first : e.second) = static_cast<int>(t);
+      ++e.count;
+    }
+  }
+  // Whether triangle t runs from a to b.
+  const auto runs = [&mesh](int t, int a, int b) {
+    const Eigen::Vector3i& tri = mesh.triangles[static_cast<std::size_t>(t)];
+    for (int k = 0; k < 3; ++k) {
+      if (tri[k] == a && tri[(k + 1) % 3] == b) return true;
+    }
+    return false;
+  };
+  std::vector<int> flip(n, -1);  // -1 unvisited, 0 keep, 1 turn
+  std::vector<int> piece;
+  std::vector<int> queue;
+  int turned = 0;
+  int pieces = 0;
+  piece_of.assign(n, -1);
+  for (std::size_t seed = 0; seed < n; ++seed) {
+    if (flip[seed] >= 0) continue;
+    piece.clear();
+    queue.assign(1, static_cast<int>(seed));
+    flip[seed] = 0;
+    bool orientable = true;
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const int t = queue[head];
+      piece.push_back(t);
+      piece_of[static_cast<std::size_t>(t)] = pieces;
+      const Eigen::Vector3i& tri = mesh.triangles[static_cast<std::size_t>(t)];
+      for (int k = 0; k < 3; ++k) {
+        // The edge as triangle t runs through it once turned as decided.
+        int a = tri[k];
+        int b = tri[(k + 1) % 3];
+        if (flip[static_cast<std::size_t>(t)] == 1) std::swap(a, b);
+        const EdgeTriangles& e = by_edge.at(edge_key(a, b));
+        if (e.count != 2) continue;
+        const int other = e.first == t ? e.second : e.first;
+        // Kept as it is, `other` agrees when it runs from b to a.
+        const int needed = runs(other, b, a) ? 0 : 1;
+        if (flip[static_cast<std::size_t>(other)] < 0) {
+          flip[static_cast<std::size_t>(other)] = needed;
+          queue.push_back(other);
+        } else if (flip[static_cast<std::size_t>(other)] != needed) {
+          orientable = false;
+        }
+      }
+    }
+    ++pieces;
+    if (!orientable) {
+      for (int t : piece) flip[static_cast<std::size_t>(t)] = 0;
+      continue;
+    }
+    const auto to_turn =
+        static_cast<std::size_t>(std::count_if(piece.begin(), piece.end(), [&flip](int t) {
+          return flip[static_cast<std::size_t>(t)] == 1;
+        }));
+    const bool invert = 2 * to_turn > piece.size();
+    for (int t : piece) {
+      const bool turn = (flip[static_cast<std::size_t>(t)] == 1) != invert;
+      if (turn) {
+        Eigen::Vector3i& tri = mesh.triangles[static_cast<std::size_t>(t)];
+        std::swap(tri[1], tri[2]);
+        ++turned;
+      }
+    }
+  }
+  return turned;
+}
+
+}  // namespace
+
+TriangleMesh make_closed_mesh(const TriangleMesh& soup, const std::string& source,
+                              MeshReport* report) {
+  MeshReport local;
+  TriangleMesh mesh = weld(soup, source, local);
   // Zero-area triangles have no normal.
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const Eigen::Vector3i& tri = mesh.triangles[t];
-    const Eigen::Vector3d& a = mesh.vertices_m[static_cast<std::size_t>(tri[0])];
-    const Eigen::Vector3d& b = mesh.vertices_m[static_cast<std::size_t>(tri[1])];
-    const Eigen::Vector3d& c = mesh.vertices_m[static_cast<std::size_t>(tri[2])];
-    const double longest_sq =
-        std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
-    if ((b - a).cross(c - a).norm() <= 1e-12 * longest_sq) {
+    if (has_zero_area(mesh, tri)) {
       throw CollisionError(source + ": triangle " + std::to_string(t) + " with corners " +
-                           format_point(a) + ", " + format_point(b) + ", " + format_point(c) +
+                           format_point(mesh.vertices_m[static_cast<std::size_t>(tri[0])]) + ", " +
+                           format_point(mesh.vertices_m[static_cast<std::size_t>(tri[1])]) + ", " +
+                           format_point(mesh.vertices_m[static_cast<std::size_t>(tri[2])]) +
                            " has zero area");
     }
   }
+  std::vector<int> piece_of;
+  local.flipped_triangles = orient_consistently(mesh, piece_of);
   // Every edge: once in each direction.
   struct EdgeUse {
     int forward{0};  // traversed from the lower to the higher vertex index
@@ -266,15 +372,27 @@ TriangleMesh make_closed_mesh(const TriangleMesh& soup, const std::string& sourc
                            format_point(mesh.vertices_m[v]));
     }
   }
-  const double volume = enclosed_volume_m3(mesh);
-  if (!(std::abs(volume) > 0.0)) {
-    throw CollisionError(source + ": the closed surface encloses no volume");
+  // Each closed piece outward on its own (a mesh file may hold several bodies).
+  const int pieces = piece_of.empty() ? 0 : 1 + *std::max_element(piece_of.begin(), piece_of.end());
+  std::vector<double> six_volume(static_cast<std::size_t>(pieces), 0.0);
+  const Eigen::Vector3d o = mesh.vertices_m.front();
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const Eigen::Vector3i& tri = mesh.triangles[t];
+    const Eigen::Vector3d a = mesh.vertices_m[static_cast<std::size_t>(tri[0])] - o;
+    const Eigen::Vector3d b = mesh.vertices_m[static_cast<std::size_t>(tri[1])] - o;
+    const Eigen::Vector3d c = mesh.vertices_m[static_cast<std::size_t>(tri[2])] - o;
+    six_volume[static_cast<std::size_t>(piece_of[t])] += a.dot(b.cross(c));
   }
-  if (volume < 0.0) {
-    for (Eigen::Vector3i& tri : mesh.triangles) {
-      std::swap(tri[1], tri[2]);
+  for (double v : six_volume) {
+    if (!(std::abs(v) > 0.0)) {
+      throw CollisionError(source + ": the closed surface encloses no volume");
     }
-    local.reoriented = true;
+  }
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    if (six_volume[static_cast<std::size_t>(piece_of[t])] < 0.0) {
+      std::swap(mesh.triangles[t][1], mesh.triangles[t][2]);
+      local.reoriented = true;
+    }
   }
   if (report != nullptr) {
     *report = local;
@@ -296,6 +414,92 @@ double enclosed_volume_m3(const TriangleMesh& mesh) {
     six_volume += a.dot(b.cross(c));
   }
   return six_volume / 6.0;
+}
+
+CollisionSurface make_collision_surface(const TriangleMesh& soup, const std::string& source) {
+  CollisionSurface out;
+  // Slivers first: dropping one often leaves a closed surface behind.
+  MeshReport cleaning;
+  TriangleMesh welded = weld(soup, source, cleaning);
+  TriangleMesh cleaned;
+  cleaned.vertices_m = std::move(welded.vertices_m);
+  cleaned.triangles.reserve(welded.triangles.size());
+  for (const Eigen::Vector3i& tri : welded.triangles) {
+    if (has_zero_area(cleaned, tri)) {
+      ++cleaning.zero_area_triangles;
+    } else {
+      cleaned.triangles.push_back(tri);
+    }
+  }
+  if (cleaned.triangles.empty()) {
+    throw CollisionError(source + ": no triangle with area (empty mesh)");
+  }
+  const auto merge = [&cleaning](MeshReport& r) {
+    r.welded_vertices += cleaning.welded_vertices;
+    r.degenerate_triangles += cleaning.degenerate_triangles;
+    r.zero_area_triangles += cleaning.zero_area_triangles;
+  };
+  try {
+    out.distance_surface = make_closed_mesh(cleaned, source, &out.report);
+    merge(out.report);
+    out.triangles = out.distance_surface;
+    out.method = SurfaceMethod::kClosedSurface;
+    return out;
+  } catch (const CollisionError& error) {
+    out.why_not_closed = error.what();
+    // The reason names the source first; keep what follows it.
+    if (out.why_not_closed.rfind(source + ": ", 0) == 0) {
+      out.why_not_closed.erase(0, source.size() + 2);
+    }
+  }
+  out.report = cleaning;
+  out.triangles = std::move(cleaned);
+  std::vector<int> piece_of;
+  out.report.flipped_triangles = orient_consistently(out.triangles, piece_of);
+  // Only the vertices that triangles use span the hull.
+  std::vector<char> used(out.triangles.vertices_m.size(), 0);
+  for (const Eigen::Vector3i& tri : out.triangles.triangles) {
+    for (int k = 0; k < 3; ++k) used[static_cast<std::size_t>(tri[k])] = 1;
+  }
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(out.triangles.vertices_m.size());
+  for (std::size_t v = 0; v < used.size(); ++v) {
+    if (used[v] != 0) points.push_back(out.triangles.vertices_m[v]);
+  }
+  out.distance_surface = convex_hull_mesh(points, source);
+  out.method = SurfaceMethod::kConvexHull;
+  return out;
+}
+
+std::string describe(const CollisionSurface& surface) {
+  std::vector<std::string> repairs;
+  const MeshReport& r = surface.report;
+  // Welding is not listed: every STL repeats each vertex once per triangle.
+  if (r.degenerate_triangles > 0) {
+    repairs.push_back("dropped " + std::to_string(r.degenerate_triangles) +
+                      " triangles with two equal corners");
+  }
+  if (r.zero_area_triangles > 0) {
+    repairs.push_back("dropped " + std::to_string(r.zero_area_triangles) + " zero-area triangles");
+  }
+  if (r.flipped_triangles > 0) {
+    repairs.push_back("turned " + std::to_string(r.flipped_triangles) +
+                      " triangles to their neighbours' winding");
+  }
+  if (r.reoriented) repairs.push_back("turned an inside-out piece outward");
+  std::string text;
+  if (surface.method == SurfaceMethod::kConvexHull) {
+    text = surface.why_not_closed + "; contacts from its " +
+           std::to_string(surface.triangles.triangles.size()) +
+           " triangles (FCL), signed distance to its convex hull (" +
+           std::to_string(surface.distance_surface.triangles.size()) + " triangles)";
+  } else if (!repairs.empty()) {
+    text = "closed surface, exact signed distance";
+  }
+  for (std::size_t i = 0; i < repairs.size(); ++i) {
+    text += (i == 0 ? "; " : ", ") + repairs[i];
+  }
+  return text;
 }
 
 }  // namespace vdr::collision

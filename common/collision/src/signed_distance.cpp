@@ -6,6 +6,7 @@
 #include <limits>
 #include <numeric>
 #include <unordered_map>
+#include <utility>
 
 namespace vdr::collision {
 
@@ -77,6 +78,15 @@ double squared_distance(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& p
 
 MeshSignedDistance::MeshSignedDistance(const TriangleMesh& soup, const std::string& source)
     : mesh_(make_closed_mesh(soup, source, &report_)) {
+  index();
+}
+
+MeshSignedDistance::MeshSignedDistance(TriangleMesh closed_surface, const MeshReport& report)
+    : mesh_(std::move(closed_surface)), report_(report) {
+  index();
+}
+
+void MeshSignedDistance::index() {
   const std::size_t n = mesh_.triangles.size();
   face_normals_.resize(n);
   face_edges_.resize(n);

@@ -260,12 +260,8 @@ TEST(CollisionMakeClosedMesh, RejectsSurfacesWithoutAnInsideNamingTheSource) {
   EXPECT_NE(
       error_of([&] { make_closed_mesh(open, "open.stl"); }).find("open.stl: not a closed surface"),
       std::string::npos);
-  TriangleMesh flipped = box;
-  std::swap(flipped.triangles[3][1], flipped.triangles[3][2]);
-  EXPECT_NE(error_of([&] {
-              make_closed_mesh(flipped, "flip.obj");
-            }).find("flip.obj: inconsistent orientation"),
-            std::string::npos);
+  // (A triangle wound against its neighbours is turned, not refused:
+  // test_open_mesh.cpp.)
   // Two boxes sharing an edge: the edge belongs to four triangles.
   TriangleMesh two = box;
   const Eigen::Vector3d shift(0.04, 0.06, 0.0);

@@ -136,7 +136,7 @@ TEST_F(CollisionHand, InvalidObjectSpecsAreRejected) {
                          CollisionScene(hand_, {{"n", &nothing}});
                        }),
                        "link 'n' has no collision geometry"));
-  EXPECT_THROW(CollisionScene(hand_, {}, SceneOptions{BroadPhase::kDynamicAabbTree, 0.0, 16}),
+  EXPECT_THROW(CollisionScene(hand_, {}, SceneOptions{BroadPhase::kDynamicAabbTree, 0.0, 16, {}}),
                std::invalid_argument);
 }
 
@@ -234,7 +234,7 @@ TEST_F(CollisionHand, FingertipOnCylinderBarrelEveryField) {
 TEST_F(CollisionHand, NoContactAtOneMicrometreGrazingAtOnePicometre) {
   const model::Model sphere = load("sphere_r10mm.urdf");
   for (const BroadPhase mode : {BroadPhase::kDynamicAabbTree, BroadPhase::kBruteForce}) {
-    CollisionScene dut(hand_, {{"sphere", &sphere}}, SceneOptions{mode, 1e-9, 4096});
+    CollisionScene dut(hand_, {{"sphere", &sphere}}, SceneOptions{mode, 1e-9, 4096, {}});
     fk();
     const Eigen::Isometry3d& T_world_tip = pose("middle_tip");
     // The sphere straight ahead of the fingertip, along its axis (+z of the tip).
@@ -366,8 +366,8 @@ TEST_F(CollisionHand, BroadPhaseFindsExactlyWhatBruteForceFinds) {
         {"object_" + std::to_string(i), &kinds[static_cast<std::size_t>(i) % kinds.size()]});
   }
   specs.push_back({"table", &table, ObjectRole::kSupport});
-  CollisionScene tree(hand_, specs, SceneOptions{BroadPhase::kDynamicAabbTree, 1e-9, 4096});
-  CollisionScene brute(hand_, specs, SceneOptions{BroadPhase::kBruteForce, 1e-9, 4096});
+  CollisionScene tree(hand_, specs, SceneOptions{BroadPhase::kDynamicAabbTree, 1e-9, 4096, {}});
+  CollisionScene brute(hand_, specs, SceneOptions{BroadPhase::kBruteForce, 1e-9, 4096, {}});
   std::mt19937 rng(2024);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::uniform_real_distribution<double> x(0.0, 0.2);

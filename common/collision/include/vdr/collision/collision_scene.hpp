@@ -48,6 +48,10 @@ struct SceneOptions {
   // Most contacts FCL collects for one pair of elements before the deepest is
   // kept (a mesh yields one per triangle).
   std::size_t max_fcl_contacts_per_pair{4096};
+  // Hand links that may touch objects and supports (the hand description's
+  // contact_links); empty: every link with collision elements. A name the
+  // hand lacks is a CollisionError at construction.
+  std::vector<std::string> contact_links;
 };
 
 class CollisionScene {
@@ -84,8 +88,13 @@ class CollisionScene {
   void find_contacts(std::vector<Contact>& out);
 
   const std::vector<std::string>& object_names() const;
-  // Hand links with at least one collision element, by model index.
+  // Hand links with at least one collision element, by model index (only
+  // those of SceneOptions::contact_links when it is given).
   const std::vector<int>& colliding_hand_links() const;
+  // One line per mesh element that is not a closed surface or needed repair,
+  // naming the element and the file (CollisionShape::load_note()): what a
+  // service logs once at start.
+  const std::vector<std::string>& load_notes() const;
   // Collision elements in the broad phase (hand and objects).
   std::size_t num_elements() const;
   // Pairs of elements the narrow phase ran on in the last find_contacts().

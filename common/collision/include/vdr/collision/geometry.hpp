@@ -20,9 +20,11 @@ namespace vdr::collision {
 // Move-only: it owns the signed-distance tree of a mesh.
 class CollisionShape {
  public:
-  // Builds the geometry of `shape`. A mesh is read with read_mesh_file(), made
-  // a closed surface with make_closed_mesh() and gets both an FCL BVHModel and
-  // an exact signed distance. `owner` names the element in error messages,
+  // Builds the geometry of `shape`. A mesh is read with read_mesh_file() and
+  // made fit for collision with make_collision_surface(): a closed surface
+  // gets an FCL BVHModel of itself and an exact signed distance; anything else
+  // an FCL BVHModel of its repaired triangles and the signed distance to their
+  // convex hull (load_note() says which). `owner` names the element in error messages,
   // e.g. "link 'index_tip' of 'vdr_hand.urdf'". Throws CollisionError naming
   // the mesh file and `owner`, or for non-positive or non-finite sizes.
   static CollisionShape from_model_shape(const model::Shape& shape, const std::string& owner);
@@ -38,6 +40,11 @@ class CollisionShape {
   const MeshSignedDistance* mesh() const { return mesh_.get(); }
   // Number of triangles of a mesh, 0 for a primitive.
   int num_triangles() const;
+  // For a mesh: how it collides (SurfaceMethod); kClosedSurface for a primitive.
+  SurfaceMethod surface_method() const { return surface_method_; }
+  // What a log at load should say about this element: describe() of its
+  // surface, empty for a primitive and for a closed mesh needing no repair.
+  const std::string& load_note() const { return load_note_; }
 
   // Exact signed distance from `p_shape_m` (shape frame, m) to the solid. No
   // allocation.
@@ -49,6 +56,9 @@ class CollisionShape {
   Eigen::Isometry3d T_link_shape_{Eigen::Isometry3d::Identity()};
   std::shared_ptr<fcl::CollisionGeometryd> fcl_geometry_;  // never null once built
   std::unique_ptr<const MeshSignedDistance> mesh_;         // non-null iff a mesh
+  SurfaceMethod surface_method_{SurfaceMethod::kClosedSurface};
+  std::string load_note_;
+  int num_triangles_{0};
 };
 
 // Exact contact of a sphere with a shape, world frame.

@@ -25,6 +25,9 @@ class MeshSignedDistance {
   // (which throws CollisionError naming `source` if it cannot be one) and
   // builds the tree.
   MeshSignedDistance(const TriangleMesh& soup, const std::string& source);
+  // From a surface make_closed_mesh() (or convex_hull_mesh()) returned, with
+  // its report; not checked again.
+  MeshSignedDistance(TriangleMesh closed_surface, const MeshReport& report);
 
   // Exact signed distance from `p_mesh_m` (mesh frame, m) to the surface. The
   // normal is the direction between the point and its nearest surface point;
@@ -46,6 +49,7 @@ class MeshSignedDistance {
     int count{0};  // leaf: number of triangles (> 0); inner: 0, right child = first + 1
   };
   void build(int node, int begin, int end, const std::vector<Eigen::Vector3d>& centroids);
+  void index();  // everything below from mesh_
 
   TriangleMesh mesh_;
   MeshReport report_;
