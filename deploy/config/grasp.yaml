@@ -2,7 +2,8 @@
 # docs/grasp.md explains each key. Every key is optional (absent keys keep these
 # defaults); unknown keys are refused.
 
-palm_link: palm              # the object is attached to this link while grasped
+# palm_link: the link the object is attached to while grasped. Absent here: it is the hand
+# description's palm (docs/hand_model.md); set it only to override that.
 min_contact_force_n: 0.01    # a contact counts only with f_cj above this, N
 min_contacts: 2              # condition (a) needs at least this many contacts (>= 2)
 default_mu: 0.55             # mu_j of a contact that carries none (paper, section 7.1)

@@ -9,6 +9,7 @@
 #include <vdr/cli/checks.hpp>
 #include <vdr/collision/collision_scene.hpp>
 #include <vdr/collision/object_placement.hpp>
+#include <vdr/model/hand_description.hpp>
 #include <vdr/scene/scene.hpp>
 #include <vdr/service/package_path_option.hpp>
 #include <vdr/service/service.hpp>
@@ -59,7 +60,12 @@ int run(int argc, char** argv) {
     const scene::Scene world = scene::load_scene(scene_path, models_dir);
     SceneBodies bodies = load_bodies(world);
     const model::Model& hand = bodies.hand;
-    collision::CollisionScene dut(hand, bodies.specs);
+    // Which links may touch the objects: the hand description's contact links.
+    const model::HandDescription description = model::find_hand_description(hand);
+    for (const std::string& warning : description.warnings) svc.log("warning: " + warning);
+    collision::SceneOptions options;
+    options.contact_links = description.contact_links;
+    collision::CollisionScene dut(hand, bodies.specs, options);
     kinematics::Workspace ws(hand);
     HandStateReader hand_reader(hand);
     collision::ObjectPlacement objects(std::vector<Eigen::Isometry3d>(

@@ -29,12 +29,14 @@ SurfaceDistances load_surface_distances(const std::vector<std::string>& object_p
   return out;
 }
 
-bool is_fingertip(const std::string& link) {
-  return link.size() > 4 && link.compare(link.size() - 4, 4, "_tip") == 0;
+Fingertips fingertips_of(const model::HandDescription& hand) {
+  Fingertips out;
+  for (const model::Fingertip& f : hand.fingertips) out.emplace(f.link, f.push_axis_link);
+  return out;
 }
 
 void to_samples(const msg::ContactSet& set, const SurfaceDistances& surface_distances,
-                std::vector<force::ContactSample>& out) {
+                const Fingertips& fingertips, std::vector<force::ContactSample>& out) {
   // Filled in place: `out` keeps its elements (and their strings' storage)
   // from one cycle to the next; only the count changes.
   const double time_s = static_cast<double>(set.header().source_stamp_ns()) * 1e-9;
@@ -52,9 +54,10 @@ void to_samples(const msg::ContactSet& set, const SurfaceDistances& surface_dist
     const Eigen::Isometry3d T_world_object = service::from_msg(c.T_world_object());
     s.normal_object =
         (T_world_object.linear().transpose() * service::from_msg(c.normal_world())).normalized();
+    const auto tip = fingertips.find(s.link);
     s.pushing_axis_link =
-        is_fingertip(s.link)
-            ? Eigen::Vector3d::UnitZ()
+        tip != fingertips.end()
+            ? tip->second
             : Eigen::Vector3d(-(s.T_object_link.linear().transpose() * s.normal_object));
     s.object_surface_distance_m = it->second;
   }

@@ -3,6 +3,7 @@
 // the force service's only contact with the IDL types.
 
 #include <vdr/force/contact.hpp>
+#include <vdr/model/hand_description.hpp>
 #include <vdr/model/model.hpp>
 
 #include <vdr_idl/contact.h>
@@ -26,16 +27,17 @@ double surface_distance_m(const model::Model& object);
 // ContactSet). Throws what the loader throws, or as surface_distance_m.
 SurfaceDistances load_surface_distances(const std::vector<std::string>& object_paths);
 
-// A fingertip (a link whose name ends in "_tip") pushes along its own +z
-// (docs/hand_model.md); any other link is taken to push along the inward
-// contact normal, so that its friction angle is 0.
-bool is_fingertip(const std::string& link);
+// The push axis (unit, link frame) of every fingertip link, from the hand
+// description (docs/hand_model.md). Any other link is taken to push along the
+// inward contact normal, so that its friction angle is 0.
+using Fingertips = std::map<std::string, Eigen::Vector3d, std::less<>>;
+Fingertips fingertips_of(const model::HandDescription& hand);
 
 // One ContactSample per hand contact of `set` (object-support contacts are
 // skipped: they carry no operator force). Time is the set's source stamp, s.
 // Throws std::invalid_argument naming the object for an object without D_o.
 void to_samples(const msg::ContactSet& set, const SurfaceDistances& surface_distances,
-                std::vector<force::ContactSample>& out);
+                const Fingertips& fingertips, std::vector<force::ContactSample>& out);
 
 // ContactForces from the results, in the order of `samples`.
 void to_contact_forces(const msg::ContactSet& set, const std::vector<force::ContactSample>& samples,

@@ -24,6 +24,7 @@ int run(int argc, char** argv) {
   std::string config_path;
   std::string mode;
   std::vector<std::string> object_paths;
+  std::string hand_path = std::string(VDR_SOURCE_DIR) + "/deploy/models/vdr_hand.urdf";
   force::StampGuardOptions guard_options;
   svc.cli()
       .add_option("--config", config_path,
@@ -40,6 +41,12 @@ int run(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   svc.cli()
+      .add_option("--hand", hand_path,
+                  "Hand URDF; its description (<hand>.hand.yaml beside it) names the fingertips "
+                  "and the way each pushes")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  svc.cli()
       .add_option("--max-clock-skew", guard_options.max_future_s,
                   "Seconds a ContactSet's source stamp may lie ahead of this host's clock; "
                   "later-stamped sets are rejected (one of them would make every later one stale)")
@@ -54,6 +61,10 @@ int run(int argc, char** argv) {
     if (!mode.empty()) parameters.mode = *force::deformation_mode_from_string(mode);
     force::validate_parameters(parameters, config_path.empty() ? "defaults" : config_path);
     const SurfaceDistances surface_distances = load_surface_distances(object_paths);
+    const model::HandDescription hand =
+        model::find_hand_description(model::Model::from_urdf_file(hand_path));
+    for (const std::string& warning : hand.warnings) svc.log("warning: " + warning);
+    const Fingertips fingertips = fingertips_of(hand);
     force::ForceModel dut(parameters);
     force::StampGuard guard(dut, guard_options);
 
@@ -65,7 +76,7 @@ int run(int argc, char** argv) {
     service::Output<msg::ContactForces> writer(svc, topics::kContactForces);
     service::Input<msg::ContactSet> sets(svc, topics::kContactSet, [&](const msg::ContactSet& s) {
       try {
-        to_samples(s, surface_distances, samples);
+        to_samples(s, surface_distances, fingertips, samples);
         const double time_s = static_cast<double>(s.header().source_stamp_ns()) * 1e-9;
         const double now_s = static_cast<double>(service::now_ns()) * 1e-9;
         switch (guard.update(time_s, now_s, samples, results)) {
@@ -111,7 +122,8 @@ int run(int argc, char** argv) {
       ++processed;
     });
     svc.log("mode " + std::string(force::to_string(parameters.mode)) + ", " +
-            std::to_string(surface_distances.size()) + " objects, domain " +
+            std::to_string(surface_distances.size()) + " objects, " +
+            std::to_string(fingertips.size()) + " fingertips (" + hand.source + "), domain " +
             std::to_string(svc.participant().domain_id()));
     svc.summary([&] {
       std::ostringstream line;

@@ -10,11 +10,14 @@
 #include <vdr/cli/checks.hpp>
 #include <vdr/dds/shutdown.hpp>
 #include <vdr/glove/error.hpp>
+#include <vdr/glove/mapping.hpp>
 #include <vdr/glove/operator_source.hpp>
 #include <vdr/glove/perception_inbox.hpp>
 #include <vdr/glove/replay_source.hpp>
 #include <vdr/glove/scenario_source.hpp>
 #include <vdr/glove/udp_source.hpp>
+#include <vdr/model/hand_description.hpp>
+#include <vdr/model/model.hpp>
 #include <vdr/service/service.hpp>
 #include <vdr/topics/topics.hpp>
 
@@ -45,6 +48,7 @@ struct Options {
   std::string recording;
   std::string calibration;
   std::string mapping;
+  std::string hand;
   std::string udp_address{"127.0.0.1"};
   int udp_port{9870};
   double rate_hz{100.0};
@@ -110,6 +114,46 @@ std::int64_t diff_ns(const timespec& a, const timespec& b) {
          (a.tv_nsec - b.tv_nsec);
 }
 
+// With --hand: the description's glove mapping unless --mapping names one,
+// and the joints the source will publish checked against the hand's actuated
+// joints, so that a mapping for another hand stops here rather than have
+// every command refused downstream.
+void check_hand(Options& o, vdr::service::Service& svc) {
+  using vdr::glove::GloveError;
+  if (o.hand.empty()) return;
+  const vdr::model::Model hand = vdr::model::Model::from_urdf_file(o.hand);
+  const vdr::model::HandDescription description = vdr::model::find_hand_description(hand);
+  const bool mapped = o.source == "replay" || o.source == "udp";
+  if (mapped && o.mapping.empty()) {
+    if (description.glove_mapping.empty()) {
+      throw GloveError("--source " + o.source + " needs --mapping FILE: " +
+                       (description.derived ? "the hand " + o.hand + " has no description"
+                                            : description.source + " names no glove_mapping"));
+    }
+    o.mapping = description.glove_mapping;
+    svc.log("mapping " + o.mapping + " (glove_mapping of " + description.source + ")");
+  }
+  std::vector<std::string> joints;
+  std::string from;
+  if (mapped && !o.mapping.empty()) {
+    joints = vdr::glove::Mapping::from_yaml_file(o.mapping).joints();
+    from = o.mapping;
+  } else if (o.source == "scenario" && !o.scenario.empty()) {
+    joints = vdr::glove::ScenarioSource::from_yaml_file(o.scenario).joints();
+    from = o.scenario;
+  }
+  for (const std::string& joint : joints) {
+    const int index = hand.joint_index(joint);
+    if (index < 0) {
+      throw GloveError(from + ": joint '" + joint + "' is not a joint of " + o.hand);
+    }
+    if (hand.joints()[static_cast<std::size_t>(index)].q_index < 0) {
+      throw GloveError(from + ": joint '" + joint + "' of " + o.hand +
+                       " is fixed or follows another (<mimic>): it takes no command");
+    }
+  }
+}
+
 }  // namespace
 
 namespace vdr::glove_service {
@@ -132,7 +176,14 @@ int run(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--calibration", o.calibration, "Per-sensor calibration (YAML), replay and udp")
       ->check(CLI::ExistingFile);
-  app.add_option("--mapping", o.mapping, "Channel-to-joint mapping (YAML), replay and udp")
+  app.add_option("--mapping", o.mapping,
+                 "Channel-to-joint mapping (YAML), replay and udp; default with --hand: the "
+                 "hand description's glove_mapping")
+      ->check(CLI::ExistingFile);
+  app.add_option("--hand", o.hand,
+                 "Hand URDF the commands are for: every joint the source publishes must be one "
+                 "of its actuated joints (checked at start); its description "
+                 "(<hand>.hand.yaml) gives the default --mapping")
       ->check(CLI::ExistingFile);
   app.add_option("--udp-address", o.udp_address, "Address to bind, for --source udp")
       ->capture_default_str();
@@ -176,6 +227,7 @@ int run(int argc, char** argv) {
   if (const int code = svc.parse(argc, argv); code >= 0) return code;
 
   return svc.run([&] {
+    check_hand(o, svc);
     auto source = make_source(o);
     auto* const operator_model = dynamic_cast<glove::OperatorSource*>(source.get());
     // The operator's length is known only once it has finished: read it every tick.

@@ -10,6 +10,7 @@
 
 #include <vdr/cli/checks.hpp>
 #include <vdr/grasp/parameters.hpp>
+#include <vdr/model/hand_description.hpp>
 #include <vdr/model/model.hpp>
 #include <vdr/scene/scene.hpp>
 #include <vdr/service/package_path_option.hpp>
@@ -87,14 +88,22 @@ int run(int argc, char** argv) {
     const scene::Scene world = scene::load_scene(scene_path, models_dir);
     if (world.objects.empty()) throw std::invalid_argument(scene_path + ": no object to grasp");
     const scene::Body& target = world.objects.front();
-    const grasp::Parameters parameters =
-        config_path.empty() ? grasp::Parameters{} : grasp::load_parameters(config_path);
-    // A palm the hand lacks would never be seen in a HandState: say so now.
+    // The palm comes from the hand description; a config's palm_link overrides it.
     const model::Model hand = model::Model::from_urdf_file(world.hand_model_path);
+    const model::HandDescription description = model::find_hand_description(hand);
+    for (const std::string& warning : description.warnings) svc.log("warning: " + warning);
+    grasp::Parameters base;
+    base.palm_link = description.palm;
+    const grasp::Parameters parameters =
+        config_path.empty() ? base : grasp::load_parameters(config_path, base);
+    // A palm the hand lacks would never be seen in a HandState: say so now.
     if (hand.link_index(parameters.palm_link) < 0) {
-      throw std::invalid_argument(
-          (config_path.empty() ? "the default grasp parameters" : config_path) + ": palm_link '" +
-          parameters.palm_link + "' is not a link of " + world.hand_model_path);
+      throw std::invalid_argument(config_path + ": palm_link '" + parameters.palm_link +
+                                  "' is not a link of " + world.hand_model_path);
+    }
+    if (parameters.palm_link != description.palm) {
+      svc.log("palm '" + parameters.palm_link + "' from " + config_path + ", not '" +
+              description.palm + "' of " + description.source);
     }
     const Supports supports(world, floor_z_m);
     grasp::GraspController dut(parameters, object_model(target), target.T_world_body);

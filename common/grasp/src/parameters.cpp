@@ -195,6 +195,8 @@ Parameters parse_parameters(std::string_view text, std::string_view source) {
   return file().parse(text, source);
 }
 
-Parameters load_parameters(const std::string& path) { return file().load(path); }
+Parameters load_parameters(const std::string& path, const Parameters& base) {
+  return file().load(path, base);
+}
 
 }  // namespace vdr::grasp

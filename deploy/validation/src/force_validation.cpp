@@ -1,6 +1,7 @@
 #include <vdr/validation/force_validation.hpp>
 
 #include <vdr/force/force_model.hpp>
+#include <vdr/model/hand_description.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -252,9 +253,20 @@ ExperimentResult run_force_validation(const ExperimentConfig& config,
   report("loading " + config.hand_urdf + " and " + config.object_urdf);
   const model::Model hand = model::Model::from_urdf_file(config.hand_urdf);
   const model::Model object = model::Model::from_urdf_file(config.object_urdf);
-  const std::string tip_name = config.finger + "_tip";
+  // The finger's tip link from the hand description (docs/hand_model.md).
+  const model::HandDescription description = model::find_hand_description(hand);
+  for (const std::string& warning : description.warnings) report("warning: " + warning);
+  const model::Fingertip* tip = description.fingertip_of_finger(config.finger);
+  if (tip == nullptr) {
+    std::string fingers;
+    for (const model::Fingertip& f : description.fingertips) {
+      fingers += (fingers.empty() ? "'" : ", '") + f.finger + "'";
+    }
+    fail(description.source + ": no fingertip of finger '" + config.finger +
+         "' (fingers: " + (fingers.empty() ? "none" : fingers) + ")");
+  }
+  const std::string tip_name = tip->link;
   const int tip_index = hand.link_index(tip_name);
-  if (tip_index < 0) fail(hand.source() + ": no link '" + tip_name + "'");
   const int mcp_q = actuated_index(hand, config.finger + "_mcp");
   const int pip_q = actuated_index(hand, config.finger + "_pip");
   const int mcp_joint = hand.joint_index(config.finger + "_mcp");

@@ -113,7 +113,9 @@ TEST(ServiceConversions, ContactSetToForceSamples) {
   EXPECT_EQ(set.header().sequence_number(), 3u);
 
   std::vector<force::ContactSample> samples;
-  force_service::to_samples(set, {{"cylinder", 0.03}}, samples);
+  force_service::Fingertips tips;
+  for (const std::string& link : names.links) tips.emplace(link, Eigen::Vector3d::UnitZ());
+  force_service::to_samples(set, {{"cylinder", 0.03}}, tips, samples);
   ASSERT_EQ(samples.size(), 3u);  // the object on the table carries no operator force
   for (std::size_t i = 0; i < 3; ++i) {
     const auto& c = contacts.contacts[i];
@@ -152,9 +154,32 @@ TEST(ServiceConversions, ContactSetToForceSamples) {
   fewer.links_in_contact.erase(fewer.links_in_contact.begin());
   collision_service::to_contact_set(fewer, T_world_body, "collision", header, set);
   EXPECT_EQ(set.contacts().size(), 3u);
-  force_service::to_samples(set, {{"cylinder", 0.03}}, samples);
+  force_service::to_samples(set, {{"cylinder", 0.03}}, tips, samples);
   ASSERT_EQ(samples.size(), 2u);
   EXPECT_EQ(samples[0].link, "index_tip");
+}
+
+// Which links are fingertips, and the way each pushes, comes from the hand
+// description: no name rule.
+TEST(ServiceConversions, FingertipsPushAlongTheirDescribedAxisOtherLinksAlongTheNormal) {
+  const test::ContactNames names;
+  const collision::ContactSet contacts = test::contact_set(names, 0.002);
+  const std::vector<Eigen::Isometry3d> T_world_body(2, Eigen::Isometry3d::Identity());
+  msg::Header header;
+  msg::ContactSet set;
+  collision_service::to_contact_set(contacts, T_world_body, "collision", header, set);
+  model::HandDescription hand;
+  hand.fingertips.push_back({names.links[0], "thumb", Eigen::Vector3d::UnitX()});
+  const force_service::Fingertips tips = force_service::fingertips_of(hand);
+  std::vector<force::ContactSample> samples;
+  force_service::to_samples(set, {{"cylinder", 0.03}}, tips, samples);
+  ASSERT_EQ(samples.size(), 3u);
+  EXPECT_EQ(samples[0].pushing_axis_link, Eigen::Vector3d::UnitX());
+  for (std::size_t i = 1; i < 3; ++i) {  // "index_tip", "middle_tip": not in the description
+    const Eigen::Vector3d inward =
+        -(samples[i].T_object_link.linear().transpose() * samples[i].normal_object);
+    EXPECT_LT((samples[i].pushing_axis_link - inward).norm(), 1e-12) << samples[i].link;
+  }
 }
 
 // The filler skips elements it filled from the same contact last cycle: its

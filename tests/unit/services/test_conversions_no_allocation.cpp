@@ -85,6 +85,8 @@ TEST(ServiceConversionsHeap, CollisionForceAndGrasp) {
   const collision::ContactSet contacts = test::contact_set(names, 0.002);
   const std::vector<Eigen::Isometry3d> T_world_body(2, Eigen::Isometry3d::Identity());
   const force_service::SurfaceDistances distances{{names.object, 0.03}};
+  force_service::Fingertips tips;
+  for (const std::string& link : names.links) tips.emplace(link, Eigen::Vector3d::UnitZ());
   collision_service::HandStateReader reader(hand);
   kinematics::Workspace read_back(hand);
   msg::Header header;
@@ -108,7 +110,7 @@ TEST(ServiceConversionsHeap, CollisionForceAndGrasp) {
     ASSERT_FALSE(reader.read(state, read_back).has_value());
     collision_service::to_contact_set(contacts, T_world_body, source, header, set);
     filler.fill(contacts, T_world_body, source, header, filled);
-    force_service::to_samples(set, distances, samples);
+    force_service::to_samples(set, distances, tips, samples);
     ASSERT_EQ(samples.size(), 3u);
     force_service::to_contact_forces(set, samples, results, source, forces);
     grasp_service::to_contact_inputs(forces, inputs);

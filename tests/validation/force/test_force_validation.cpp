@@ -2,11 +2,13 @@
 // force error, and checks of the pieces the verdict rests on (the reference
 // law, the Jacobian, the trajectory, the experiment's geometry).
 
+#include <vdr/model/hand_description.hpp>
 #include <vdr/plot/plot.hpp>
 #include <vdr/validation/force_validation.hpp>
 #include <vdr/validation/report.hpp>
 
 #include <vdr/kinematics/forward_kinematics.hpp>
+#include <vdr/model/hand_description.hpp>
 #include <vdr/model/model.hpp>
 
 #include <gtest/gtest.h>
@@ -180,8 +182,11 @@ TEST(ExperimentConfig, RefusesBadSetupsNamingTheCause) {
   EXPECT_NE(error_of(c).find("whole number of steps"), std::string::npos) << error_of(c);
   c = paper_config();
   c.finger = "sixth";
-  EXPECT_NE(error_of(c).find("no link 'sixth_tip'"), std::string::npos) << error_of(c);
-  EXPECT_NE(error_of(c).find("vdr_hand.urdf"), std::string::npos) << error_of(c);
+  EXPECT_NE(error_of(c).find("no fingertip of finger 'sixth' (fingers: 'thumb', 'index', "
+                             "'middle', 'ring', 'little')"),
+            std::string::npos)
+      << error_of(c);
+  EXPECT_NE(error_of(c).find("vdr_hand.hand.yaml"), std::string::npos) << error_of(c);
   c = paper_config();
   c.impact.stiffness_n_per_m = 2e4;
   EXPECT_NE(error_of(c).find("impact.stiffness_n_per_m"), std::string::npos) << error_of(c);
@@ -285,7 +290,7 @@ TEST_F(ForceValidation, OnlyTheFingertipEverTouchesTheSphere) {
   const Eigen::Vector3d centre = result().T_world_object.translation();
   const int mcp_q = hand.joint(c.finger + "_mcp").q_index;
   const int pip_q = hand.joint(c.finger + "_pip").q_index;
-  const std::string tip = c.finger + "_tip";
+  const std::string tip = model::find_hand_description(hand).fingertip_of_finger(c.finger)->link;
   double closest_m = std::numeric_limits<double>::infinity();
   std::string closest_link;
   for (const Sample& s : result().samples) {

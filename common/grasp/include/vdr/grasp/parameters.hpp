@@ -37,7 +37,9 @@ std::string_view to_string(BalanceGate gate);
 std::optional<BalanceGate> balance_gate_from_string(std::string_view text);
 
 struct Parameters {
-  std::string palm_link{"palm"};  // the link the object is attached to
+  // The link the object is attached to. vdr-grasp takes it from the hand
+  // description (docs/hand_model.md); a config's palm_link overrides that.
+  std::string palm_link{"palm"};
   // A contact counts (for every condition) only with f_cj above this, N, >= 0.
   double min_contact_force_n{0.01};
   // Condition (a) needs at least this many contacts, >= 2.
@@ -106,7 +108,8 @@ void validate_parameters(const Parameters& parameters, std::string_view source);
 // values are refused. `source_name` is used in error messages.
 Parameters parse_parameters(std::string_view yaml_text, std::string_view source_name);
 
-// Reads and parses a YAML file; errors name `path`.
-Parameters load_parameters(const std::string& path);
+// Reads and parses a YAML file; errors name `path`. Absent keys keep the
+// values of `base` (a service passes the hand description's palm there).
+Parameters load_parameters(const std::string& path, const Parameters& base = Parameters{});
 
 }  // namespace vdr::grasp

@@ -135,16 +135,18 @@ class ParameterFile {
     check_fields(Reader(std::string{source}, &raise<E>), fields_, value);
   }
 
-  // T's defaults, the keys of `text` read over them, the whole checked.
-  T parse(std::string_view text, std::string_view source) const {
+  // `base` (T's defaults unless given), the keys of `text` read over it, the
+  // whole checked.
+  T parse(std::string_view text, std::string_view source, T base = T{}) const {
     const Document document = parse_document(std::string{text}, std::string{source}, &raise<E>);
-    T value;
-    read_fields(document.reader, document.root, fields_, value);
-    check_fields(document.reader, fields_, value);
-    return value;
+    read_fields(document.reader, document.root, fields_, base);
+    check_fields(document.reader, fields_, base);
+    return base;
   }
 
-  T load(const std::string& path) const { return parse(read_file(path, &raise<E>), path); }
+  T load(const std::string& path, T base = T{}) const {
+    return parse(read_file(path, &raise<E>), path, std::move(base));
+  }
 
  private:
   const std::vector<Field<T>>& fields_;

@@ -96,8 +96,9 @@ class FlexTrajectory {
 struct ExperimentConfig {
   std::string hand_urdf;    // the VDR hand (deploy/models/vdr_hand.urdf)
   std::string object_urdf;  // the sphere (deploy/models/sphere_r10mm.urdf)
-  // Finger whose <finger>_mcp and <finger>_pip joints move; its tip link
-  // <finger>_tip is the paper's fingertip frame O_f. Every other joint is 0.
+  // Finger whose <finger>_mcp and <finger>_pip joints move; its tip link,
+  // the paper's fingertip frame O_f, is the hand description's fingertip of
+  // this finger (docs/hand_model.md). Every other joint is 0.
   std::string finger{"middle"};
   // Joint positions, rad, at rest (t = 0 and t = T) and at the deepest press
   // (t = T / 2). The default posture holds the proximal phalanx level and the
