@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <fstream>
 #include <limits>
 
 namespace vdr {
@@ -141,6 +142,57 @@ TEST(GloveUdp, MalformedDatagramsAreRejectedCountedAndTheServiceKeepsRunning) {
   for (const char* reason :
        {"too_short", "bad_magic", "wrong_channel_count", "not_a_number", "out_of_range"}) {
     EXPECT_NE(log.find(reason), std::string::npos) << reason << "\n" << log;
+  }
+}
+
+}  // namespace
+}  // namespace vdr
+
+namespace vdr {
+namespace {
+
+// --hand: the description's mapping is the default, and a mapping for another
+// hand stops the glove at start, naming the joint and both files, instead of
+// publishing commands vdr-kinematics refuses one by one.
+TEST(GloveHand, TheHandsMappingIsTheDefaultAndAMappingForAnotherHandStopsAtStart) {
+  const std::string dir = test::make_temp_dir("vdr-glove-hand-test");
+  const std::string hand = std::string(VDR_SOURCE_DIR) + "/deploy/models/vdr_hand.urdf";
+  const int port = test::free_udp_port();
+  {
+    test::Process glove({VDR_GLOVE, "--source", "udp", "--udp-port", std::to_string(port),
+                         "--calibration", kCalibration, "--hand", hand, "--duration", "0.2",
+                         "--domain", std::to_string(VDR_TEST_DOMAIN), "--report-period", "0"},
+                        dir + "/own.log");
+    ASSERT_EQ(glove.wait(20s), 0) << glove.log();
+    EXPECT_NE(glove.log().find("mapping " + kMapping + " (glove_mapping of "), std::string::npos)
+        << glove.log();
+  }
+  // A gripper with one joint: the example glove's mapping is for another hand.
+  const std::string gripper = dir + "/gripper.urdf";
+  std::ofstream(gripper) << R"(<robot name="gripper"><link name="base"/>
+    <joint name="close" type="revolute"><parent link="base"/><child link="jaw"/><axis xyz="0 0 1"/>
+      <limit lower="0" upper="1" effort="1" velocity="1"/></joint><link name="jaw"/></robot>)";
+  {
+    test::Process glove({VDR_GLOVE, "--source", "udp", "--udp-port", std::to_string(port),
+                         "--calibration", kCalibration, "--mapping", kMapping, "--hand", gripper,
+                         "--domain", std::to_string(VDR_TEST_DOMAIN)},
+                        dir + "/other.log");
+    ASSERT_EQ(glove.wait(20s), 1) << glove.log();
+    EXPECT_NE(
+        glove.log().find(kMapping + ": joint 'thumb_cmc_abduction' is not a joint of " + gripper),
+        std::string::npos)
+        << glove.log();
+  }
+  {
+    // No description beside the gripper and no --mapping: nothing to map with.
+    test::Process glove({VDR_GLOVE, "--source", "udp", "--calibration", kCalibration, "--hand",
+                         gripper, "--domain", std::to_string(VDR_TEST_DOMAIN)},
+                        dir + "/none.log");
+    ASSERT_EQ(glove.wait(20s), 1) << glove.log();
+    EXPECT_NE(glove.log().find("--source udp needs --mapping FILE: the hand " + gripper +
+                               " has no description"),
+              std::string::npos)
+        << glove.log();
   }
 }
 
