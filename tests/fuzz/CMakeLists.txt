@@ -5,8 +5,8 @@
 # - in the main build it registers the ctest tests that build that tree (run.sh --build-only) and
 #   run each harness briefly, after replaying its regression inputs.
 # The list of targets; run.sh has the same list (checked below when the main build is configured).
-set(VDR_FUZZ_TARGETS urdf scene force_params grasp_params deployment glove_datagram glove_csv
-                     glove_yaml link qos viz_http viz_ws)
+set(VDR_FUZZ_TARGETS urdf hand_yaml scene force_params grasp_params deployment glove_datagram
+                     glove_csv glove_yaml link qos viz_http viz_ws)
 
 if(VDR_FUZZ)
   set(src ${VDR_SOURCE_DIR})
@@ -51,6 +51,12 @@ if(VDR_FUZZ)
   vdr_add_fuzzer(urdf SOURCES ${src}/common/model/src/model.cpp ${src}/common/model/src/urdf_loader.cpp
                          ${src}/common/model/src/package_path.cpp
                  INCLUDES ${src}/common/model/include LIBS Eigen3::Eigen vdr_urdfdom ${VDR_TINYXML_LIBRARY})
+  vdr_add_fuzzer(hand_yaml
+                 SOURCES ${src}/common/model/src/model.cpp ${src}/common/model/src/urdf_loader.cpp
+                         ${src}/common/model/src/package_path.cpp
+                         ${src}/common/model/src/hand_description.cpp
+                 INCLUDES ${src}/common/model/include
+                 LIBS fz_yaml Eigen3::Eigen vdr_urdfdom ${VDR_TINYXML_LIBRARY})
   vdr_add_fuzzer(scene SOURCES ${src}/common/scene/src/scene.cpp
                  INCLUDES ${src}/common/scene/include LIBS fz_yaml fz_core)
   vdr_add_fuzzer(force_params SOURCES ${src}/common/force/src/parameters.cpp

@@ -19,8 +19,8 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 BUILD="$ROOT/build/fuzz"
 HERE="$ROOT/tests/fuzz"
 # As VDR_FUZZ_TARGETS in tests/fuzz/CMakeLists.txt.
-TARGETS=(urdf scene force_params grasp_params deployment glove_datagram glove_csv glove_yaml link qos
-         viz_http viz_ws)
+TARGETS=(urdf hand_yaml scene force_params grasp_params deployment glove_datagram glove_csv glove_yaml
+         link qos viz_http viz_ws)
 
 usage() {
   cat <<USAGE
@@ -32,6 +32,7 @@ build/fuzz/crashes/<target>/; the exit status is 1 when any run found something.
 
 targets:
   urdf            URDF loader (common/model, Model::from_urdf_string)
+  hand_yaml       hand descriptions against the VDR hand (common/model, load_hand_description)
   scene           scene YAML (common/scene, load_scene)
   force_params    force parameter YAML (common/force, parse_parameters)
   grasp_params    grasp parameter YAML (common/grasp, parse_parameters)
@@ -70,6 +71,7 @@ build_tree() {
 seed_files() {
   case "$1" in
     urdf) ls "$ROOT"/deploy/models/*.urdf ;;
+    hand_yaml) find "$ROOT/deploy/models" -name '*.hand.yaml' | sort ;;
     scene) ls "$ROOT"/deploy/scenes/*.yaml ;;
     force_params) echo "$ROOT/deploy/config/force.yaml" ;;
     grasp_params) echo "$ROOT/deploy/config/grasp.yaml" ;;
