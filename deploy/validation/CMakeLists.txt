@@ -11,4 +11,6 @@ target_link_libraries(vdr_validation PUBLIC vdr_force vdr_kinematics vdr_model v
 add_executable(validate_force src/validate_force_main.cpp)
 set_target_properties(validate_force PROPERTIES OUTPUT_NAME vdr-validate-force)
 target_link_libraries(validate_force PRIVATE vdr_validation CLI11::CLI11)
+# --package-path (header-only; vdr_service itself would bring DDS along).
+target_include_directories(validate_force PRIVATE ${VDR_SOURCE_DIR}/services/service/include)
 target_compile_definitions(validate_force PRIVATE VDR_MODELS_DIR="${VDR_MODELS_DIR}")

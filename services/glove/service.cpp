@@ -18,6 +18,7 @@
 #include <vdr/glove/udp_source.hpp>
 #include <vdr/model/hand_description.hpp>
 #include <vdr/model/model.hpp>
+#include <vdr/service/package_path_option.hpp>
 #include <vdr/service/service.hpp>
 #include <vdr/topics/topics.hpp>
 
@@ -185,6 +186,7 @@ int run(int argc, char** argv) {
                  "of its actuated joints (checked at start); its description "
                  "(<hand>.hand.yaml) gives the default --mapping")
       ->check(CLI::ExistingFile);
+  vdr::service::add_package_path_option(app);
   app.add_option("--udp-address", o.udp_address, "Address to bind, for --source udp")
       ->capture_default_str();
   app.add_option("--udp-port", o.udp_port, "UDP port, for --source udp (0: any free port)")

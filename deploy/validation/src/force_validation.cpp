@@ -267,10 +267,12 @@ ExperimentResult run_force_validation(const ExperimentConfig& config,
   }
   const std::string tip_name = tip->link;
   const int tip_index = hand.link_index(tip_name);
-  const int mcp_q = actuated_index(hand, config.finger + "_mcp");
-  const int pip_q = actuated_index(hand, config.finger + "_pip");
-  const int mcp_joint = hand.joint_index(config.finger + "_mcp");
-  const int pip_joint = hand.joint_index(config.finger + "_pip");
+  const std::string mcp_name = config.mcp_joint.empty() ? config.finger + "_mcp" : config.mcp_joint;
+  const std::string pip_name = config.pip_joint.empty() ? config.finger + "_pip" : config.pip_joint;
+  const int mcp_q = actuated_index(hand, mcp_name);
+  const int pip_q = actuated_index(hand, pip_name);
+  const int mcp_joint = hand.joint_index(mcp_name);
+  const int pip_joint = hand.joint_index(pip_name);
   const int dip_joint = hand.joint_index(config.finger + "_dip");  // -1: no DIP to report
 
   result.fingertip_radius_m =

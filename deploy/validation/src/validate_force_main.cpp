@@ -3,6 +3,7 @@
 // figures like Fig. 7 and 8 (SVG), prints the summary; exits non-zero when a
 // bar is missed (1) or the experiment cannot run (2).
 
+#include <vdr/service/package_path_option.hpp>
 #include <vdr/validation/force_validation.hpp>
 #include <vdr/validation/report.hpp>
 
@@ -46,6 +47,15 @@ int main(int argc, char** argv) {
   app.add_option("--hand", config.hand_urdf, "Hand URDF")
       ->capture_default_str()
       ->check(CLI::ExistingFile);
+  app.add_option("--finger", config.finger,
+                 "Finger that presses: its tip is the hand description's fingertip of this finger "
+                 "(<hand>.hand.yaml, docs/hand_model.md)")
+      ->capture_default_str();
+  app.add_option("--mcp-joint", config.mcp_joint,
+                 "Joint moved from --mcp-rest to --mcp-peak (default <finger>_mcp)");
+  app.add_option("--pip-joint", config.pip_joint,
+                 "Joint moved from --pip-rest to --pip-peak (default <finger>_pip)");
+  vdr::service::add_package_path_option(app);
   app.add_option("--object", config.object_urdf, "Sphere URDF")
       ->capture_default_str()
       ->check(CLI::ExistingFile);

@@ -100,6 +100,9 @@ struct ExperimentConfig {
   // the paper's fingertip frame O_f, is the hand description's fingertip of
   // this finger (docs/hand_model.md). Every other joint is 0.
   std::string finger{"middle"};
+  // The two joints that flex it; empty: <finger>_mcp and <finger>_pip.
+  std::string mcp_joint;
+  std::string pip_joint;
   // Joint positions, rad, at rest (t = 0 and t = T) and at the deepest press
   // (t = T / 2). The default posture holds the proximal phalanx level and the
   // middle and distal phalanges bent down, so that MCP flexion drives the
