@@ -8,6 +8,8 @@
 #include "verbs.hpp"
 
 #include <vdr/dds/shutdown.hpp>
+#include <vdr/model/hand_description.hpp>
+#include <vdr/model/model.hpp>
 #include <vdr/msg_json/msg_json.hpp>
 #include <vdr/service/common.hpp>
 #include <vdr/stats/stats.hpp>
@@ -29,6 +31,7 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 namespace {
@@ -205,6 +208,7 @@ struct StatsOptions {
   bool demo{false};
   double until_quiet_s{0.0};
   std::string json_path;
+  std::string hand{std::string(VDR_SOURCE_DIR) + "/deploy/models/vdr_hand.urdf"};
 };
 
 void add_stats_options(CLI::App& app, StatsOptions& o) {
@@ -215,6 +219,10 @@ void add_stats_options(CLI::App& app, StatsOptions& o) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_flag("--demo", o.demo, "Progress line with segment, rates and fingertip positions");
+  app.add_option("--hand", o.hand,
+                 "Hand URDF whose description (<hand>.hand.yaml) names the fingertips --demo shows")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
   app.add_option("--until-quiet", o.until_quiet_s,
                  "Stop once HandCommand has been silent this many seconds after it started")
       ->check(CLI::PositiveNumber);
@@ -230,6 +238,14 @@ void run_stats(const vdr::dds::ParticipantConfig& config, const StatsOptions& op
   const double until_quiet_s = options.until_quiet_s;
   const std::string& json_path = options.json_path;
   Monitor monitor;
+  // The fingertips --demo shows, from the hand description (no name rule).
+  std::set<std::string> fingertips;
+  if (demo) {
+    const model::HandDescription hand =
+        model::find_hand_description(model::Model::from_urdf_file(options.hand));
+    for (const std::string& warning : hand.warnings) std::cerr << "warning: " << warning << "\n";
+    for (const model::Fingertip& f : hand.fingertips) fingertips.insert(f.link);
+  }
   dds::Participant participant(config);
   // The monitor class requests nothing any writer cannot offer.
   const auto stream = dds::QosClass::kMonitor;
@@ -249,7 +265,7 @@ void run_stats(const vdr::dds::ParticipantConfig& config, const StatsOptions& op
         std::vector<std::pair<std::string, Eigen::Vector3d>> tips;
         for (const auto& l : s.links()) {
           const std::string n = l.link().to_string();
-          if (n.size() > 4 && n.compare(n.size() - 4, 4, "_tip") == 0) {
+          if (fingertips.count(n) > 0) {
             tips.emplace_back(n, service::from_msg(l.T_world_link().position_m()));
           }
         }
