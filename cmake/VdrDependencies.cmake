@@ -12,6 +12,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Qhull REQUIRED CONFIG)              # libqhull-dev: the grasp wrench-space hull
+find_package(mujoco 2.2 REQUIRED CONFIG)         # libmujoco-dev: the robot side's physics
 find_library(VDR_TINYXML_LIBRARY tinyxml REQUIRED)  # libtinyxml-dev (urdfdom's parser): URDF line numbers
 
 find_program(FASTDDSGEN fastddsgen REQUIRED)

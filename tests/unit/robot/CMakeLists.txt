@@ -1,0 +1,1 @@
+vdr_add_unit_test(test_robot_sim SOURCES test_robot_sim.cpp LIBS vdr_robot vdr_glove vdr_model)
