@@ -1,0 +1,79 @@
+#pragma once
+// The robot's safety between the link and its actuators: every command is
+// checked before it may move anything (known actuated joints, finite values
+// inside the joint limits, a proper wrist pose, newer than the last one, not
+// older than its lifespan), and the targets the physics gets move toward the
+// last accepted command at bounded joint and wrist speeds. When commands stop
+// (the deadline passes) the targets hold where they are; the next accepted
+// command resumes the motion. No DDS, no clock of its own: times come in.
+
+#include <vdr/model/model.hpp>
+
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace vdr::robot {
+
+struct SafetyLimits {
+  double max_joint_speed_rad_s{3.0};  // each actuated joint's target, rad/s (or m/s)
+  double max_wrist_speed_m_s{0.5};    // the wrist target's translation
+  double max_wrist_turn_rad_s{3.0};   // the wrist target's rotation
+  double lifespan_s{2.0};  // a command older than this (source stamp to arrival) is refused
+  double deadline_s{0.1};  // no accepted command for this long: hold
+};
+
+struct RobotCommand {
+  std::uint64_t sequence{0};
+  std::int64_t source_stamp_ns{0};
+  Eigen::Isometry3d T_world_wrist{Eigen::Isometry3d::Identity()};
+  std::vector<std::pair<std::string, double>> joints;  // URDF joint name, target
+};
+
+struct CommandVerdict {
+  bool accepted{false};
+  std::string reason;  // why it was refused; empty when accepted
+};
+
+class CommandGate {
+ public:
+  // Starts holding `q_start` (q order) and `T_world_wrist_start`. Throws
+  // std::invalid_argument for limits that are not positive and finite, or a
+  // start of the wrong size.
+  CommandGate(const model::Model& hand, const SafetyLimits& limits, Eigen::VectorXd q_start,
+              const Eigen::Isometry3d& T_world_wrist_start);
+
+  // Checks `command`, arrived at `now_ns` (same clock as its stamp); an
+  // accepted one becomes the goal. A joint the command does not name keeps its
+  // goal.
+  CommandVerdict submit(const RobotCommand& command, std::int64_t now_ns);
+
+  // Moves the targets `dt_s` toward the goal at the bounded speeds, unless
+  // holding: no command accepted within the deadline before `now_ns`.
+  void advance(std::int64_t now_ns, double dt_s);
+
+  const Eigen::VectorXd& joint_targets() const { return q_target_; }
+  const Eigen::Isometry3d& wrist_target() const { return T_wrist_target_; }
+  bool holding() const { return holding_; }
+  // Sequence number of the last accepted command (nullopt before the first).
+  std::optional<std::uint64_t> last_accepted() const { return last_sequence_; }
+  // Times holding began (a deadline missed), since construction.
+  std::uint64_t holds() const { return holds_; }
+
+ private:
+  const model::Model& hand_;
+  SafetyLimits limits_;
+  Eigen::VectorXd lower_, upper_;
+  Eigen::VectorXd q_goal_, q_target_;
+  Eigen::Isometry3d T_wrist_goal_, T_wrist_target_;
+  std::optional<std::uint64_t> last_sequence_;
+  std::int64_t last_accept_ns_{0};
+  bool holding_{true};  // nothing to follow until the first command
+  std::uint64_t holds_{0};
+};
+
+}  // namespace vdr::robot
