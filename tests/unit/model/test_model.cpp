@@ -644,8 +644,11 @@ TEST(ModelLimits, Utf8NamesLoad) {
 class PackageUris : public ::testing::Test {
  protected:
   void SetUp() override {
-    root_ = std::filesystem::path(::testing::TempDir()) / "vdr_model_packages";
-    std::filesystem::remove_all(root_);
+    // One folder per process: ctest -j runs this fixture's cases side by side.
+    std::string pattern =
+        (std::filesystem::path(::testing::TempDir()) / "vdr_model_packages_XXXXXX").string();
+    ASSERT_NE(::mkdtemp(pattern.data()), nullptr) << pattern;
+    root_ = pattern;
     ::unsetenv("VDR_PACKAGE_PATH");
     ::unsetenv("ROS_PACKAGE_PATH");
   }
