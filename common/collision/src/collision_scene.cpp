@@ -364,10 +364,24 @@ CollisionScene::CollisionScene(const model::Model& hand, const std::vector<Objec
     }
     contact_links.insert(name);
   }
-  const auto note = [&s](const CollisionShape& shape, const std::string& owner) {
-    if (!shape.load_note().empty()) {
-      s.load_notes.push_back(owner + ": mesh '" + shape.geometry().mesh_path +
-                             "': " + shape.load_note());
+  // One note per mesh file, naming every element that uses it (a hand's
+  // fingers often share one phalanx mesh).
+  struct MeshNote {
+    std::string path;
+    std::string note;
+    std::string owners;
+  };
+  std::vector<MeshNote> mesh_notes;
+  const auto note = [&mesh_notes](const CollisionShape& shape, const std::string& owner) {
+    if (shape.load_note().empty()) return;
+    const std::string& path = shape.geometry().mesh_path;
+    const auto it = std::find_if(mesh_notes.begin(), mesh_notes.end(), [&](const MeshNote& n) {
+      return n.path == path && n.note == shape.load_note();
+    });
+    if (it == mesh_notes.end()) {
+      mesh_notes.push_back({path, shape.load_note(), owner});
+    } else {
+      it->owners += ", " + owner;
     }
   };
   for (const model::Link& link : hand.links()) {
@@ -396,6 +410,10 @@ CollisionScene::CollisionScene(const model::Model& hand, const std::vector<Objec
                               static_cast<int>(i), spec.role, nullptr});
       note(s.bodies.back().shape, owner);
     }
+  }
+
+  for (const MeshNote& n : mesh_notes) {
+    s.load_notes.push_back("mesh '" + n.path + "' (" + n.owners + "): " + n.note);
   }
 
   s.hand_manager = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();

@@ -190,16 +190,20 @@ TEST(CollisionSceneConstruction, OpenMeshesAreNotedOnceAndContactLinksLimitTheHa
   const model::Model hand = model::Model::from_urdf_string(
       R"(<robot name="probe"><link name="base"><collision><geometry><box size="0.02 0.02 0.02"/></geometry></collision></link>
          <joint name="j" type="fixed"><parent link="base"/><child link="finger"/><origin xyz="0 0 0.05"/></joint>
-         <link name="finger"><collision><geometry><mesh filename="phalanx.stl"/></geometry></collision></link>
+         <link name="finger"><collision><geometry><mesh filename="phalanx.stl"/></geometry></collision>
+           <collision><origin xyz="0 0 0.03"/><geometry><mesh filename="phalanx.stl"/></geometry></collision></link>
          </robot>)",
       "probe.urdf", dir.path());
   const model::Model sphere = test::object_model("ball", "<sphere radius=\"0.01\"/>");
   CollisionScene all(hand, {{"ball", &sphere}});
-  ASSERT_EQ(all.load_notes().size(), 1u);
+  ASSERT_EQ(all.load_notes().size(), 1u);  // one file, two elements: one line
+  EXPECT_TRUE(contains(all.load_notes()[0], "(link 'finger' of 'probe.urdf', link 'finger' of"))
+      << all.load_notes()[0];
   EXPECT_TRUE(contains(all.load_notes()[0], "link 'finger' of 'probe.urdf'"))
       << all.load_notes()[0];
   EXPECT_TRUE(contains(all.load_notes()[0], dir.file("phalanx.stl"))) << all.load_notes()[0];
   EXPECT_EQ(all.colliding_hand_links().size(), 2u);
+  EXPECT_EQ(all.num_elements(), 4u);
 
   // The ball touching the tube's side: a contact with the open mesh.
   kinematics::Workspace ws(hand);

@@ -91,9 +91,9 @@ class CollisionScene {
   // Hand links with at least one collision element, by model index (only
   // those of SceneOptions::contact_links when it is given).
   const std::vector<int>& colliding_hand_links() const;
-  // One line per mesh element that is not a closed surface or needed repair,
-  // naming the element and the file (CollisionShape::load_note()): what a
-  // service logs once at start.
+  // One line per mesh file that is not a closed surface or needed repair,
+  // naming the file and every element using it (CollisionShape::load_note()):
+  // what a service logs once at start.
   const std::vector<std::string>& load_notes() const;
   // Collision elements in the broad phase (hand and objects).
   std::size_t num_elements() const;
