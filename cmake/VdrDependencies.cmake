@@ -11,6 +11,7 @@ find_package(nlohmann_json 3 REQUIRED)
 # Boost.Beast and Boost.Asio (libboost-dev, header-only): the viz service's HTTP + WebSocket.
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL 3 REQUIRED)                 # libssl-dev: the up-front checks of DDS Security files
 find_package(Qhull REQUIRED CONFIG)              # libqhull-dev: the grasp wrench-space hull
 find_library(VDR_TINYXML_LIBRARY tinyxml REQUIRED)  # libtinyxml-dev (urdfdom's parser): URDF line numbers
 

@@ -2,6 +2,7 @@
 #include <vdr/dds/profiles_file.hpp>
 
 #include "link_transport.hpp"
+#include "security_properties.hpp"
 #include "type_handle.hpp"
 
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
@@ -178,8 +179,9 @@ struct Participant::Impl {
   bool link_active{false};
   // The QoS tier of the link (qos_tier()); empty without a link.
   std::string qos_tier;
-  std::optional<link::LinkConfig> link;  // link()
-  std::mutex mutex;                      // guards topics and the type registrations
+  std::optional<link::LinkConfig> link;   // link()
+  std::optional<SecurityFiles> security;  // security(); set iff secured
+  std::mutex mutex;                       // guards topics and the type registrations
   std::map<std::string, fdds::Topic*> topics;
 
   fdds::Topic* topic(const detail::TypeHandle& type, const std::string& name) {
@@ -264,12 +266,25 @@ Participant::Participant(const ParticipantConfig& config) : impl_(std::make_uniq
   } catch (const link::LinkError& e) {
     throw DdsError(std::string("participant '") + config.name + "': " + e.what());
   }
+  try {
+    if (const auto security = resolve_security(config.security)) {
+      impl_->security = security_files(*security);
+      check_security_files(*impl_->security);
+      detail::apply_security(*impl_->security, qos);
+    }
+  } catch (const SecurityError& e) {
+    throw DdsError(std::string("participant '") + config.name + "': " + e.what());
+  }
   impl_->participant =
       factory->create_participant(impl_->domain_id, qos, nullptr, fdds::StatusMask::none());
   if (impl_->participant == nullptr) {
     throw DdsError("cannot create a participant on domain " + std::to_string(impl_->domain_id) +
                    " with profile '" + config.participant_profile + "' of '" +
-                   impl_->profiles_file + "'");
+                   impl_->profiles_file + "'" +
+                   (impl_->security ? " (secured with identity " + impl_->security->certificate +
+                                          ": its files passed the checks; Fast DDS's messages "
+                                          "above give the reason)"
+                                    : std::string()));
   }
   impl_->publisher = impl_->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   impl_->subscriber = impl_->participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -291,6 +306,7 @@ const std::string& Participant::profiles_file() const { return impl_->profiles_f
 const std::string& Participant::qos_tier() const { return impl_->qos_tier; }
 
 const std::optional<link::LinkConfig>& Participant::link() const { return impl_->link; }
+const std::optional<SecurityFiles>& Participant::security() const { return impl_->security; }
 
 namespace detail {
 
@@ -324,6 +340,10 @@ WriterBase::WriterBase(Participant& participant, const TypeHandle& type, const s
         std::chrono::seconds(lease.seconds) + std::chrono::nanoseconds(lease.nanosec);
   }
   impl_->writer = p.publisher->create_datawriter(t, qos, nullptr, fdds::StatusMask::none());
+  if (impl_->writer == nullptr && p.security) {
+    throw DdsError("cannot create a writer on topic '" + topic + "': refused by access control (" +
+                   p.security->permissions + " does not allow publishing it?)");
+  }
   if (impl_->writer == nullptr) {
     throw DdsError("cannot create a writer on topic '" + topic + "' with QoS class " +
                    std::string(to_string(qos_class)) + " (inconsistent QoS in '" + p.profiles_file +
@@ -455,6 +475,10 @@ ReaderBase::ReaderBase(Participant& participant, const TypeHandle& type, const s
     mask = fdds::StatusMask::data_available();
   }
   impl_->reader = p.subscriber->create_datareader(t, qos, listener, mask);
+  if (impl_->reader == nullptr && p.security) {
+    throw DdsError("cannot create a reader on topic '" + topic + "': refused by access control (" +
+                   p.security->permissions + " does not allow subscribing to it?)");
+  }
   if (impl_->reader == nullptr) {
     throw DdsError("cannot create a reader on topic '" + topic + "' with QoS class " +
                    std::string(to_string(qos_class)) + " (inconsistent QoS in '" + p.profiles_file +

@@ -1,5 +1,7 @@
 #include <vdr/dds/discovery.hpp>
 
+#include "security_properties.hpp"
+
 #include <fastdds/rtps/builtin/data/ReaderProxyData.h>
 #include <fastdds/rtps/builtin/data/WriterProxyData.h>
 #include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
@@ -235,6 +237,8 @@ Discovery::Discovery(const Participant& participant, const std::string& name,
                    participant.profiles_file() + "'");
   }
   qos.name(name);
+  // The same identity as the participant it watches with.
+  if (participant.security()) detail::apply_security(*participant.security(), qos);
   // Discovery callbacks only; a participant listener that also took
   // data_on_readers would keep data from any reader of this participant.
   const fdds::StatusMask mask = fdds::StatusMask::all() >> fdds::StatusMask::data_on_readers();

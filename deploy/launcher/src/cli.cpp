@@ -47,6 +47,8 @@ struct LaunchOptions {
   bool domain_set = false;
   std::string link;
   bool link_set = false;
+  std::string security;
+  bool security_set = false;
   std::string run_dir;
   std::string bin_dir;
   std::string models_dir;
@@ -66,8 +68,8 @@ std::string set_check(const std::string& text) {
   if (!is_variable_name(key)) return "'" + key + "' (in '" + text + "') is not a variable name";
   if (is_launcher_variable(key)) {
     return "'" + key +
-           "' is set by the launcher itself (use --domain, --models-dir, --deploy-dir "
-           "or --run-dir)";
+           "' is set by the launcher itself (use --domain, --models-dir, --deploy-dir, "
+           "--run-dir or --security)";
   }
   return {};
 }
@@ -79,6 +81,9 @@ void add_launch_options(CLI::App& command, LaunchOptions& o) {
   command.add_option("--link", o.link,
                      "Space link for every service ($VDR_LINK): none, geo, iss, moon, etsvii or "
                      "custom:delay=S,jitter=S,loss=P,bw=BPS; overrides the file's 'link'");
+  command.add_option("--security", o.security,
+                     "DDS Security for every service: the directory deploy/security/vdr-pki "
+                     "wrote (overrides the file's 'security'; \"none\": off; docs/security.md)");
   command.add_option("--run-dir", o.run_dir,
                      "Folder for logs and state.json (default: a new /tmp/vdr-run-<name>-<pid>)");
   command.add_option(
@@ -134,6 +139,10 @@ LaunchSettings make_settings(const LaunchOptions& o, const fs::path& run_dir) {
   }
   if (o.domain_set) settings.domain_override = o.domain;
   if (o.link_set) settings.link_override = o.link;
+  if (o.security_set) {
+    settings.security_override =
+        o.security == "none" ? std::string() : absolute_path(o.security).string();
+  }
   settings.bin_dir = o.bin_dir.empty() ? self_executable().parent_path() : absolute_path(o.bin_dir);
   if (!o.deploy_dir.empty()) {
     settings.deploy_dir = absolute_path(o.deploy_dir);
@@ -567,6 +576,7 @@ int run_cli(int argc, char** argv) {
     CLI::App* command = o == &run_options ? run : start;
     o->domain_set = command->count("--domain") > 0;
     o->link_set = command->count("--link") > 0;
+    o->security_set = command->count("--security") > 0;
     o->timeout_set = command->count("--timeout") > 0;
   }
   if (*run) return command_run(run_options);

@@ -17,9 +17,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr std::array<std::string_view, 5> kDeploymentKeys{"name", "domain", "link", "env",
-                                                          "services"};
-constexpr std::array<std::string_view, 13> kServiceKeys{"name",
+constexpr std::array<std::string_view, 6> kDeploymentKeys{"name", "domain",   "link",
+                                                          "env",  "security", "services"};
+constexpr std::array<std::string_view, 1> kSecurityKeys{"dir"};
+constexpr std::array<std::string_view, 14> kServiceKeys{"name",
                                                         "program",
                                                         "args",
                                                         "env",
@@ -31,12 +32,13 @@ constexpr std::array<std::string_view, 13> kServiceKeys{"name",
                                                         "restart",
                                                         "restart_backoff_s",
                                                         "restart_backoff_max_s",
-                                                        "restart_limit"};
+                                                        "restart_limit",
+                                                        "identity"};
 constexpr std::array<std::string_view, 2> kRestartLimitKeys{"count", "window_s"};
 // Set by the launcher for every service; a file may neither set nor override them.
-constexpr std::array<std::string_view, 8> kReservedEnv{
-    "VDR_DEPLOYMENT", "VDR_SERVICE", "VDR_DOMAIN",  "VDR_SEGMENT",
-    "VDR_MODELS",     "VDR_DEPLOY",  "VDR_RUN_DIR", "VDR_RUN_ID"};
+constexpr std::array<std::string_view, 10> kReservedEnv{
+    "VDR_DEPLOYMENT", "VDR_SERVICE", "VDR_DOMAIN", "VDR_SEGMENT",      "VDR_MODELS",
+    "VDR_DEPLOY",     "VDR_RUN_DIR", "VDR_RUN_ID", "VDR_SECURITY_DIR", "VDR_SECURITY_IDENTITY"};
 // The supervisor's own log in the run directory is supervisor.log.
 constexpr std::string_view kReservedServiceName = "supervisor";
 
@@ -100,6 +102,17 @@ class Parser {
       spec.link = text(link, "link");
       if (spec.link->text.empty())
         r_.fail(link, "link", "expected a link preset or custom:... text");
+    }
+    if (const YAML::Node security = root["security"]; security) {
+      if (!security.IsMap()) {
+        r_.fail(security, "security", "expected a map with key dir, got " + describe(security));
+      }
+      r_.check_keys(security, "security", kSecurityKeys);
+      const YAML::Node dir = r_.require(security, "security", "dir");
+      spec.security_dir = text(dir, "security.dir");
+      if (spec.security_dir->text.empty()) {
+        r_.fail(dir, "security.dir", "expected the directory deploy/security/vdr-pki wrote");
+      }
     }
     if (const YAML::Node env = root["env"]; env) spec.env = environment(env, "env");
 
@@ -226,6 +239,14 @@ class Parser {
       service.pass_domain = r_.boolean(v, path + ".pass_domain");
     if (const YAML::Node v = node["start_after_s"]; v)
       service.start_after_s = seconds(v, path + ".start_after_s");
+    if (const YAML::Node v = node["identity"]; v) {
+      service.identity = r_.scalar(v, path + ".identity");
+      if (!is_file_name_safe(service.identity)) {
+        r_.fail(v, path + ".identity",
+                "'" + service.identity +
+                    "' is not a valid identity name (letters, digits, '_', '-', '.')");
+      }
+    }
 
     service.restart = restart_policy(node, path, service.exit_ends_deployment);
 
@@ -392,6 +413,24 @@ DeploymentPlan plan_deployment(const DeploymentSpec& spec, const LaunchSettings&
     plan.link = expand_variables(*spec.link, lookup_in(deployment_scope));
   }
   if (!plan.link.empty()) deployment_env["VDR_LINK"] = plan.link;
+  std::string security_location = spec.file + ": --security";
+  if (settings.security_override) {
+    if (!settings.security_override->empty()) plan.security_dir = *settings.security_override;
+  } else if (spec.security_dir) {
+    plan.security_dir = expand_variables(*spec.security_dir, lookup_in(deployment_scope));
+    security_location = spec.security_dir->location;
+    if (plan.security_dir.empty())
+      throw DeploymentError(security_location + ": the directory expands to nothing");
+  }
+  if (!plan.security_dir.empty()) {
+    plan.security_dir = fs::absolute(plan.security_dir).lexically_normal();
+    std::error_code ec;
+    if (!fs::is_directory(plan.security_dir, ec)) {
+      throw DeploymentError(security_location + ": " + plan.security_dir.string() +
+                            " is not a directory (create it with deploy/security/vdr-pki --out " +
+                            plan.security_dir.string() + " --deployment " + spec.file + ")");
+    }
+  }
 
   for (const ServiceSpec& service : spec.services) {
     Scope service_scope = deployment_scope;
@@ -402,6 +441,18 @@ DeploymentPlan plan_deployment(const DeploymentSpec& spec, const LaunchSettings&
     Scope full = service_scope;
     for (const auto& [key, value] : service.env)
       full[key] = expand_variables(value, lookup_in(service_scope));
+    if (!plan.security_dir.empty()) {
+      const std::string identity = service.identity.empty() ? service.name : service.identity;
+      const fs::path folder = plan.security_dir / "identities" / identity;
+      std::error_code ec;
+      if (!fs::is_directory(folder, ec)) {
+        throw DeploymentError(service.location + ": no DDS Security identity '" + identity + "': " +
+                              folder.string() + " is missing (run deploy/security/vdr-pki --out " +
+                              plan.security_dir.string() + " --deployment " + spec.file + ")");
+      }
+      full["VDR_SECURITY_DIR"] = plan.security_dir.string();
+      full["VDR_SECURITY_IDENTITY"] = identity;
+    }
 
     ServicePlan out;
     out.name = service.name;

@@ -206,8 +206,10 @@ class Supervision {
     out_.info("deployment " + plan_.name + " (" + plan_.file +
               "): " + std::to_string(plan_.services.size()) + " services, domain " +
               std::to_string(plan_.domain) +
-              (plan_.link.empty() ? std::string() : ", link " + plan_.link) + ", run dir " +
-              plan_.run_dir.string());
+              (plan_.link.empty() ? std::string() : ", link " + plan_.link) +
+              (plan_.security_dir.empty() ? std::string()
+                                          : ", secured by " + plan_.security_dir.string()) +
+              ", run dir " + plan_.run_dir.string());
 
     while (true) {
       const Clock::time_point now = Clock::now();

@@ -101,7 +101,7 @@ TEST(LauncherParseDeployment, RejectsYamlSyntaxErrors) {
 TEST(LauncherParseDeployment, RejectsNonMappingDocuments) {
   EXPECT_EQ(parse_error("- a\n- b\n"),
             "test.yaml:1:1: deployment: expected a map with keys name, domain, link, env, "
-            "services, got a list");
+            "security, services, got a list");
   EXPECT_THAT(parse_error(""),
               HasSubstr("test.yaml: deployment: expected a map with keys name, domain"));
 }
@@ -110,7 +110,7 @@ TEST(LauncherParseDeployment, RejectsUnknownTopLevelKeys) {
   EXPECT_EQ(
       parse_error("name: demo\nservics: []\n"),
       "test.yaml:2:1: deployment: unknown key 'servics' (expected one of: name, domain, link, "
-      "env, services)");
+      "env, security, services)");
 }
 
 TEST(LauncherParseDeployment, RejectsMissingNameAndServices) {
@@ -155,7 +155,7 @@ TEST(LauncherParseDeployment, RejectsUnknownServiceKeysNamingTheService) {
       "test.yaml:5:5: services[0] (a): unknown key 'argz' (expected one of: name, program, args, "
       "env, segment, "
       "critical, start_after_s, exit_ends_deployment, pass_domain, restart, restart_backoff_s, "
-      "restart_backoff_max_s, restart_limit)");
+      "restart_backoff_max_s, restart_limit, identity)");
 }
 
 TEST(LauncherParseDeployment, RejectsDuplicateKeys) {
@@ -311,6 +311,34 @@ TEST(LauncherParseDeployment, RejectsBadEnvironments) {
       "test.yaml:2:7: env: 'VDR_MODELS' is set by the launcher and cannot be set in the file");
   EXPECT_EQ(parse_error(one_service("    env: {A: [1, 2]}\n")),
             "test.yaml:5:14: services[0] (a).env.A: expected a string, got a list");
+}
+
+TEST(LauncherParseDeployment, ReadsSecurityAndIdentities) {
+  const DeploymentSpec dut = parse_deployment(
+      "name: d\nsecurity: {dir: '${VDR_RUN_DIR}/pki'}\nservices:\n"
+      "  - {name: a, program: vdr-tool}\n"
+      "  - {name: b, program: vdr-tool, identity: observer-1}\n",
+      "test.yaml");
+  ASSERT_TRUE(dut.security_dir.has_value());
+  EXPECT_EQ(dut.security_dir->text, "${VDR_RUN_DIR}/pki");
+  EXPECT_EQ(dut.services[0].identity, "");
+  EXPECT_EQ(dut.services[1].identity, "observer-1");
+}
+
+TEST(LauncherParseDeployment, RejectsBadSecurity) {
+  EXPECT_EQ(parse_error("name: d\nsecurity: /tmp/pki\nservices: [{name: a, program: x}]\n"),
+            "test.yaml:2:11: security: expected a map with key dir, got '/tmp/pki'");
+  EXPECT_THAT(parse_error("name: d\nsecurity: {}\nservices: [{name: a, program: x}]\n"),
+              HasSubstr("test.yaml:2:11: security: missing key 'dir'"));
+  EXPECT_THAT(
+      parse_error("name: d\nsecurity: {dir: x, ca: y}\nservices: [{name: a, program: x}]\n"),
+      HasSubstr("test.yaml:2:"));
+  EXPECT_THAT(parse_error("name: d\nsecurity: {dir: ''}\nservices: [{name: a, program: x}]\n"),
+              HasSubstr("security.dir: expected the directory deploy/security/vdr-pki wrote"));
+  EXPECT_THAT(parse_error(one_service("    identity: ../glove\n")),
+              HasSubstr("services[0] (a).identity: '../glove' is not a valid identity name"));
+  EXPECT_THAT(parse_error(one_service("    env: {VDR_SECURITY_IDENTITY: glove}\n")),
+              HasSubstr("'VDR_SECURITY_IDENTITY' is set by the launcher"));
 }
 
 TEST(LauncherParseDeploymentFile, NamesAMissingFile) {
@@ -627,6 +655,37 @@ TEST(LauncherParseDeployment, RejectsAnEmptyOrNonScalarLink) {
                 .find("test.yaml:2:7: link:"),
             std::string::npos)
       << error("name: d\nlink: [moon]\nservices:\n  - {name: a, program: x}\n");
+}
+
+TEST_F(LauncherPlanDeployment, SecuredServicesGetTheirIdentity) {
+  fs::create_directories(dir_ / "pki" / "identities" / "a");
+  fs::create_directories(dir_ / "pki" / "identities" / "watcher");
+  const std::string yaml = "name: d\nsecurity: {dir: '" + (dir_ / "pki").string() +
+                           "'}\nservices:\n"
+                           "  - {name: a, program: vdr-tool}\n"
+                           "  - {name: b, program: vdr-tool, identity: watcher}\n";
+  DeploymentPlan dut = plan_deployment(parse_deployment(yaml, "test.yaml"), settings_);
+  EXPECT_EQ(dut.security_dir, dir_ / "pki");
+  EXPECT_EQ(env_value(dut.services[0], "VDR_SECURITY_DIR"), (dir_ / "pki").string());
+  EXPECT_EQ(env_value(dut.services[0], "VDR_SECURITY_IDENTITY"), "a");
+  EXPECT_EQ(env_value(dut.services[1], "VDR_SECURITY_IDENTITY"), "watcher");
+
+  // --security none switches it off; --security DIR replaces the file's.
+  settings_.security_override = "";
+  dut = plan_deployment(parse_deployment(yaml, "test.yaml"), settings_);
+  EXPECT_TRUE(dut.security_dir.empty());
+  EXPECT_EQ(env_value(dut.services[0], "VDR_SECURITY_DIR"), "<unset>");
+  settings_.security_override = (dir_ / "elsewhere").string();
+  EXPECT_EQ(plan_error(yaml), "test.yaml: --security: " + (dir_ / "elsewhere").string() +
+                                  " is not a directory (create it with deploy/security/vdr-pki "
+                                  "--out " +
+                                  (dir_ / "elsewhere").string() + " --deployment test.yaml)");
+  settings_.security_override.reset();
+
+  fs::remove_all(dir_ / "pki" / "identities" / "watcher");
+  EXPECT_THAT(plan_error(yaml),
+              HasSubstr("test.yaml:5:5: services[1] (b): no DDS Security identity 'watcher': " +
+                        (dir_ / "pki" / "identities" / "watcher").string() + " is missing"));
 }
 
 }  // namespace

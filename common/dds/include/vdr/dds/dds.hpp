@@ -14,6 +14,7 @@
 #include <string>
 #include <string_view>
 
+#include <vdr/dds/security.hpp>
 #include <vdr/dds/shutdown.hpp>
 #include <vdr/link/link.hpp>
 #include <vdr/topics/topics.hpp>
@@ -66,6 +67,11 @@ struct ParticipantConfig {
   // The link applied to traffic from the other segment. nullopt: $VDR_LINK
   // (e.g. "moon"), else none. Needs a segment; see link::resolve_link_setup().
   std::optional<link::LinkConfig> link;
+  // DDS Security (docs/security.md). nullopt: $VDR_SECURITY_DIR and
+  // $VDR_SECURITY_IDENTITY (vdr-launch sets them for a deployment with
+  // `security:`), else none; a config with an empty dir: none. A secured
+  // participant's files are checked before it is created (check_security_files()).
+  std::optional<SecurityConfig> security;
 };
 
 // deploy/qos/vdr_profiles.xml of the source tree.
@@ -308,6 +314,8 @@ class Participant {
   // The link the participant applies to what it receives from the other
   // segment; nullopt outside the link or when the link changes nothing.
   const std::optional<link::LinkConfig>& link() const;
+  // The checked security files of the participant; nullopt when it is not secured.
+  const std::optional<SecurityFiles>& security() const;
 
   struct Impl;
   Impl& impl() { return *impl_; }

@@ -48,6 +48,8 @@ struct ServiceSpec {
   double start_after_s = 0.0;  // >= 0, counted from the start of the deployment
   RestartPolicy restart;       // restart, restart_backoff_s, restart_backoff_max_s, restart_limit
   std::string location;        // of the service's mapping
+  // Its DDS Security identity in the deployment's security dir; empty: the service's name.
+  std::string identity;
 };
 
 struct DeploymentSpec {
@@ -58,6 +60,10 @@ struct DeploymentSpec {
   // every service gets as $VDR_LINK (a service's own env may still set VDR_LINK). Checked by each
   // service when it creates its participant.
   std::optional<SourceText> link;
+  // `security: {dir: ...}`: DDS Security for every service (docs/security.md), the directory
+  // deploy/security/vdr-pki wrote. Each service gets $VDR_SECURITY_DIR and
+  // $VDR_SECURITY_IDENTITY (its `identity`, else its name).
+  std::optional<SourceText> security_dir;
   std::vector<std::pair<std::string, SourceText>> env;
   std::vector<ServiceSpec> services;  // in file order, at least one
 };
@@ -70,7 +76,8 @@ DeploymentSpec parse_deployment(std::string_view yaml_text, const std::string& f
 // [A-Za-z_][A-Za-z0-9_]*, the names ${...} and env keys may use.
 bool is_variable_name(const std::string& name);
 // The variables the launcher sets for every service (VDR_DEPLOYMENT, VDR_SERVICE, VDR_DOMAIN,
-// VDR_SEGMENT, VDR_MODELS, VDR_DEPLOY, VDR_RUN_DIR): neither a file nor --set may set them.
+// VDR_SEGMENT, VDR_MODELS, VDR_DEPLOY, VDR_RUN_DIR, VDR_RUN_ID, VDR_SECURITY_DIR,
+// VDR_SECURITY_IDENTITY): neither a file nor --set may set them.
 bool is_launcher_variable(const std::string& name);
 
 // Reads and parses a file; a missing or unreadable file is a DeploymentError too.
@@ -81,6 +88,8 @@ struct LaunchSettings {
   std::optional<int> domain_override;
   // Replaces the file's `link` (e.g. from `vdr-launch run --link moon`).
   std::optional<std::string> link_override;
+  // Replaces the file's `security.dir` (`vdr-launch run --security DIR`); empty: security off.
+  std::optional<std::string> security_override;
   std::filesystem::path bin_dir;     // relative programs are looked up here first
   std::filesystem::path models_dir;  // ${VDR_MODELS}
   std::filesystem::path deploy_dir;  // ${VDR_DEPLOY}
@@ -113,6 +122,8 @@ struct DeploymentPlan {
   std::string name;
   int domain = 0;
   std::string link;  // what every service gets as $VDR_LINK; empty: none set by the deployment
+  // Absolute; what every service gets as $VDR_SECURITY_DIR; empty: not secured.
+  std::filesystem::path security_dir;
   std::filesystem::path run_dir;
   // In start order: by start_after_s, ties in file order.
   std::vector<ServicePlan> services;
@@ -121,8 +132,9 @@ struct DeploymentPlan {
 // Expands variables, resolves programs and builds each service's argv and environment.
 // Environment of a service, later entries winning: the launcher's environment, the deployment's
 // env, VDR_LINK from `link` (or settings.link_override), the service's env, then VDR_DEPLOYMENT,
-// VDR_SERVICE, VDR_DOMAIN, VDR_SEGMENT (if set), VDR_MODELS, VDR_DEPLOY, VDR_RUN_DIR. The file may
-// not set those VDR_* keys itself.
+// VDR_SERVICE, VDR_DOMAIN, VDR_SEGMENT (if set), VDR_MODELS, VDR_DEPLOY, VDR_RUN_DIR, and when
+// secured VDR_SECURITY_DIR and VDR_SECURITY_IDENTITY (the identity's folder must exist in it). The
+// file may not set those VDR_* keys itself.
 DeploymentPlan plan_deployment(const DeploymentSpec& spec, const LaunchSettings& settings);
 
 // Absolute path of the program: `program` itself when absolute; else <bin_dir>/<program> when that
