@@ -272,6 +272,13 @@ Participant::Participant(const ParticipantConfig& config) : impl_(std::make_uniq
       check_security_files(*impl_->security);
       detail::apply_security(*impl_->security, qos);
     }
+    if (impl_->security && impl_->link_active) {
+      // Measured: a secured glove and kinematics on the Moon link saw 1 ms, not 1.3 s.
+      throw SecurityError(
+          "DDS Security and a space link cannot be combined: under security Fast DDS derives "
+          "the participant's GUID prefix from its certificate, which removes the segment mark "
+          "the link transport reads, so the link would silently not apply (docs/security.md)");
+    }
   } catch (const SecurityError& e) {
     throw DdsError(std::string("participant '") + config.name + "': " + e.what());
   }

@@ -13,6 +13,8 @@ vdr_test_domains(grasp_pipeline_test TARGET grasp_pipeline_test)
 vdr_test_domains(grasp_pipeline_test_composed TARGET grasp_pipeline_test
                  DEFINE VDR_TEST_DOMAIN_COMPOSED)
 vdr_test_domains(grasp_fault_test TARGET grasp_pipeline_test DEFINE VDR_TEST_DOMAIN_FAULTS)
+vdr_test_domains(grasp_pipeline_test_secured TARGET grasp_pipeline_test
+                 DEFINE VDR_TEST_DOMAIN_SECURED)
 target_compile_definitions(grasp_pipeline_test PRIVATE
   VDR_LAUNCH="$<TARGET_FILE:vdr_launch>" VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(grasp_pipeline_test vdr_launch svc_glove svc_kinematics svc_collision svc_force

@@ -110,7 +110,14 @@ struct Variant {
   // The link taken down mid-carry (when `kill` would be killed) for
   // kStopFor, by its control file (VDR_LINK_CONTROL).
   bool outage{false};
+  // DDS Security (docs/security.md): vdr-pki material for the deployment's
+  // services and the test's readers (identity grasp-test, an observer), and
+  // `security: {dir: ...}` in the deployment.
+  bool secured{false};
 };
+
+std::string pki_dir(const std::string& dir) { return dir + "/pki"; }
+constexpr const char* kTestIdentity = "grasp-test";
 
 constexpr auto kStopFor = std::chrono::seconds(2);
 
@@ -200,6 +207,7 @@ void write_deployment(const Variant& v, const std::string& dir, const std::strin
   f << "name: " << spec.name << "-test\ndomain: " << v.domain << "\n";
   if (!v.link.empty()) f << "link: " << quoted(v.link) << "\n";
   if (v.outage) f << "env: {VDR_LINK_CONTROL: " << quoted(link_control_file(dir)) << "}\n";
+  if (v.secured) f << "security: {dir: " << quoted(pki_dir(dir)) << "}\n";
   f << "services:\n";
   for (const auto& s : spec.services) {
     f << "  - name: " << s.name << "\n    program: " << quoted(s.program.text) << "\n    args: [";
@@ -292,10 +300,19 @@ void run_variant(const Variant& v, RunResult& out) {
   out.composed = v.composed;
   const std::string deployment = out.dir + "/grasp.yaml";
   write_deployment(v, out.dir, deployment);
+  if (v.secured) {
+    test::Process pki(
+        {"/bin/bash", VDR_SOURCE_DIR "/deploy/security/vdr-pki", "--out", pki_dir(out.dir),
+         "--deployment", deployment, "--identity", std::string(kTestIdentity) + "=observer"},
+        out.dir + "/pki.log");
+    const auto status = pki.wait(60s);
+    ASSERT_TRUE(status.has_value() && *status == 0) << pki.log();
+  }
 
   dds::ParticipantConfig config;
   config.domain_id = v.domain;
   config.name = "grasp-test";
+  if (v.secured) config.security = dds::SecurityConfig{pki_dir(out.dir), kTestIdentity};
   dds::Participant participant(config);
   // ObjectState (keep last 1) on a participant of its own, so that its
   // callbacks run on their own receive thread, never behind the bulky
@@ -673,6 +690,21 @@ TEST(GraspPipeline, CylinderIsGraspedCarriedAndPutDownWithThreeFingertips) {
 TEST(GraspPipeline, ComposedStagesGraspCarryAndPutDownTheSame) {
   RunResult r;
   run_variant({"scenario_cylinder.yaml", std::nullopt, VDR_TEST_DOMAIN_COMPOSED, true}, r);
+  expect_grasp_carry_and_put_down(r);
+}
+
+// The same run under DDS Security (every participant authenticated, the
+// command and state topics encrypted, the rest signed): the same outcome,
+// checked by the same assertions.
+TEST(GraspSecurity, SecuredRunGraspsCarriesAndPutsDownTheSame) {
+  RunResult r;
+  Variant v{"scenario_cylinder.yaml", std::nullopt, VDR_TEST_DOMAIN_SECURED};
+  v.secured = true;
+  run_variant(v, r);
+  ASSERT_FALSE(::testing::Test::HasFatalFailure());
+  EXPECT_NE(read_file(r.dir + "/launcher.log").find("secured by " + pki_dir(r.dir)),
+            std::string::npos)
+      << read_file(r.dir + "/launcher.log");
   expect_grasp_carry_and_put_down(r);
 }
 

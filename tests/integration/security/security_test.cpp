@@ -285,11 +285,22 @@ TEST_F(Security, TamperedPermissionsAndForeignCertificatesAreRefusedAtStart) {
   }
 }
 
+// The link transport cannot tell the segments apart under security (docs/security.md, "Limits"):
+// the combination is refused rather than run without the link.
+TEST_F(Security, ASecuredServiceOnASpaceLinkRefusesToStart) {
+  std::vector<std::string> argv = as("kinematics", kinematics(VDR_TEST_DOMAIN + 2));
+  argv.insert(argv.begin() + 1, {"VDR_LINK=moon", "VDR_SEGMENT=space"});
+  const std::string log = dir_ + "/link.log";
+  EXPECT_NE(run_to_end(argv, log, 30s), 0);
+  EXPECT_THAT(read_file(log), HasSubstr("DDS Security and a space link cannot be combined"));
+}
+
 // The payload bytes of every UDP datagram of `domain` while an authorised
 // (or, unsecured, any) probe commands kinematics for 3 s.
 struct Capture {
   std::string bytes;
   std::uint64_t hand_states{0};
+  bool not_permitted{false};  // no CAP_NET_RAW: the capture could not run
 };
 Capture capture_run(int domain, bool secured, const std::string& dir, const std::string& pki) {
   Capture out;
@@ -331,7 +342,8 @@ Capture capture_run(int domain, bool secured, const std::string& dir, const std:
                  dir + "/capture-probe-" + std::to_string(domain) + ".log");
   EXPECT_EQ(probe, 0);
   const auto status = capture.wait(30s);
-  EXPECT_TRUE(status.has_value() && *status == 0) << capture.log();
+  out.not_permitted = capture.log().find("needs CAP_NET_RAW") != std::string::npos;
+  EXPECT_TRUE(out.not_permitted || (status.has_value() && *status == 0)) << capture.log();
   out.bytes = read_file(file);
   out.hand_states = states.load();
   return out;
@@ -339,6 +351,7 @@ Capture capture_run(int domain, bool secured, const std::string& dir, const std:
 
 TEST_F(Security, TheWireCarriesNoJointNameWhenSecuredAndDoesWhenNot) {
   const Capture secured = capture_run(VDR_TEST_DOMAIN + 3, true, dir_, pki_);
+  if (secured.not_permitted) GTEST_SKIP() << "udp-capture needs CAP_NET_RAW (run as root)";
   const Capture plain = capture_run(VDR_TEST_DOMAIN + 4, false, dir_, pki_);
   // Both runs moved the hand and the capture saw their traffic.
   EXPECT_GT(secured.hand_states, 50u);
