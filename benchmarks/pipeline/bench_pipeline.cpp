@@ -12,6 +12,11 @@
 //             reading GraspStatus: end to end = reception - the glove's publish
 //             stamp, each hop from the stage stamps of the header;
 //   composed  the same with the four stages in one vdr-compose process.
+// With --security off,on each of them runs twice in a row, plain and under DDS
+// Security (docs/security.md: every participant authenticated with its own
+// identity from deploy/security/vdr-pki, HandState and the other command and
+// state topics encrypted, the rest signed; the raw hop then carries
+// vdr/HandState, encrypted, between a kinematics and an observer identity).
 // The scenario is stretched (vdr-glove --time-scale) to the run's duration, so
 // that the hand touches, grasps and carries the cylinder through the whole run.
 // Per run it prints the delivered rate, lost and reordered samples, e2e
@@ -66,6 +71,8 @@ struct Options {
   std::vector<double> rates{100, 1000, 2000, 5000};
   std::vector<std::string> classes{"stream", "lockstep"};
   std::vector<std::string> modes{"raw", "processes", "composed"};
+  std::vector<std::string> security{"off"};
+  std::string pki;  // the vdr-pki directory of the secured runs
   double duration_s{10.0};
   int domain{105};
   std::string json_path;
@@ -80,10 +87,18 @@ struct Options {
 using vdr::launcher::ChildProcess;
 
 // A program of the run, with this process's environment; argv[0] is its path.
-std::unique_ptr<ChildProcess> start(const std::vector<std::string>& argv, const std::string& log) {
-  return std::make_unique<ChildProcess>(vdr::launcher::SpawnRequest{
-      argv[0], argv, vdr::launcher::environment_entries(vdr::launcher::current_environment()),
-      log});
+// `identity` non-empty: secured with that identity of `pki`.
+std::unique_ptr<ChildProcess> start(const std::vector<std::string>& argv, const std::string& log,
+                                    const std::string& pki = {}, const std::string& identity = {}) {
+  auto env = vdr::launcher::current_environment();
+  env.erase("VDR_SECURITY_DIR");
+  env.erase("VDR_SECURITY_IDENTITY");
+  if (!identity.empty()) {
+    env["VDR_SECURITY_DIR"] = pki;
+    env["VDR_SECURITY_IDENTITY"] = identity;
+  }
+  return std::make_unique<ChildProcess>(
+      vdr::launcher::SpawnRequest{argv[0], argv, vdr::launcher::environment_entries(env), log});
 }
 
 // Peak resident set (VmHWM) in MB, and user + system CPU seconds, from /proc.
@@ -171,6 +186,7 @@ fs::path bin_dir() { return fs::read_symlink("/proc/self/exe").parent_path(); }
 
 struct RunResult {
   std::string mode, qos;
+  bool secured{false};
   double rate{0};
   std::uint64_t published{0};
   Figures figures;
@@ -181,11 +197,20 @@ struct RunResult {
   std::string note;
 };
 
-vdr::dds::ParticipantConfig config(const Options& o, const std::string& name) {
+// `identity` empty: not secured.
+vdr::dds::ParticipantConfig config(const Options& o, const std::string& name,
+                                   const std::string& identity = {}) {
   vdr::dds::ParticipantConfig c;
   c.domain_id = o.domain;
   c.name = name;
+  c.security = vdr::dds::SecurityConfig{identity.empty() ? std::string() : o.pki, identity};
   return c;
+}
+
+// Topic of the raw hop: its own, or vdr/HandState when secured (the permissions grant the
+// project's topics only).
+std::string raw_topic(bool secured) {
+  return secured ? vdr::topics::kHandState : "bench/HandState";
 }
 
 vdr::msg::HandState kinematics_output(const vdr::model::Model& hand) {
@@ -205,9 +230,10 @@ int raw_sink(const Options& o) {
   const auto qos = *vdr::dds::qos_class_from_string(o.classes.at(0));
   Stream s;
   s.reserve(o.expect);
-  vdr::dds::Participant p(config(o, "bench-raw-sink"));
+  const bool secured = !o.pki.empty();
+  vdr::dds::Participant p(config(o, "bench-raw-sink", secured ? "bench" : ""));
   vdr::dds::Reader<vdr::msg::HandState> reader(
-      p, "bench/HandState", qos, [&](const vdr::msg::HandState& m, const vdr::dds::SampleInfo& i) {
+      p, raw_topic(secured), qos, [&](const vdr::msg::HandState& m, const vdr::dds::SampleInfo& i) {
         std::lock_guard<std::mutex> lock(s.mutex);
         if (s.sequences.empty()) s.first_ns = i.reception_stamp_ns;
         s.last_ns = i.reception_stamp_ns;
@@ -225,22 +251,30 @@ int raw_sink(const Options& o) {
   return 0;
 }
 
-RunResult run_raw(const Options& o, const std::string& qos_name, double rate,
+RunResult run_raw(const Options& o, const std::string& qos_name, double rate, bool secured,
                   const vdr::model::Model& hand) {
   RunResult r;
   r.mode = "raw";
+  r.secured = secured;
   r.qos = qos_name;
   r.rate = rate;
   const auto qos = *vdr::dds::qos_class_from_string(qos_name);
   const auto n = static_cast<std::uint64_t>(std::llround(rate * o.duration_s));
-  const std::string log =
-      o.work_dir + "/raw-" + qos_name + "-" + std::to_string(int(rate)) + ".log";
-  const auto sink =
-      start({(bin_dir() / "bench_pipeline").string(), "--role", "raw-sink", "--classes", qos_name,
-             "--domain", std::to_string(o.domain), "--expect", std::to_string(n)},
-            log);
-  vdr::dds::Participant p(config(o, "bench-raw-source"));
-  vdr::dds::Writer<vdr::msg::HandState> writer(p, "bench/HandState", qos);
+  const std::string log = o.work_dir + "/raw-" + qos_name + "-" + std::to_string(int(rate)) +
+                          (secured ? "-secured" : "") + ".log";
+  std::vector<std::string> sink_argv{(bin_dir() / "bench_pipeline").string(),
+                                     "--role",
+                                     "raw-sink",
+                                     "--classes",
+                                     qos_name,
+                                     "--domain",
+                                     std::to_string(o.domain),
+                                     "--expect",
+                                     std::to_string(n)};
+  if (secured) sink_argv.insert(sink_argv.end(), {"--pki", o.pki});
+  const auto sink = start(sink_argv, log);
+  vdr::dds::Participant p(config(o, "bench-raw-source", secured ? "kinematics" : ""));
+  vdr::dds::Writer<vdr::msg::HandState> writer(p, raw_topic(secured), qos);
   if (!writer.wait_for_readers(1, 20s)) {
     r.note = "the raw reader did not match";
     return r;
@@ -298,13 +332,17 @@ std::vector<std::string> stage_args(const std::string& stage, const std::string&
 }
 
 RunResult run_pipeline(const Options& o, const std::string& mode, const std::string& qos_name,
-                       double rate) {
+                       double rate, bool secured) {
   RunResult r;
   r.mode = mode;
+  r.secured = secured;
+  const std::string pki = secured ? o.pki : std::string();
+  const auto id = [&](const std::string& identity) { return secured ? identity : std::string(); };
   r.qos = qos_name;
   r.rate = rate;
   const auto qos = *vdr::dds::qos_class_from_string(qos_name);
-  const std::string tag = mode + "-" + qos_name + "-" + std::to_string(int(rate));
+  const std::string tag =
+      mode + "-" + qos_name + "-" + std::to_string(int(rate)) + (secured ? "-secured" : "");
   const std::vector<std::string> stages{"grasp", "force", "collision", "kinematics"};
   const std::string domain = std::to_string(o.domain);
   std::vector<std::unique_ptr<ChildProcess>> children;
@@ -318,7 +356,7 @@ RunResult run_pipeline(const Options& o, const std::string& mode, const std::str
       argv.push_back("--domain");
       argv.push_back(domain);
     }
-    children.push_back(start(argv, o.work_dir + "/" + tag + "-stages.log"));
+    children.push_back(start(argv, o.work_dir + "/" + tag + "-stages.log", pki, id("stages")));
     names.push_back("stages (composed)");
   } else {
     for (const auto& s : stages) {
@@ -326,7 +364,7 @@ RunResult run_pipeline(const Options& o, const std::string& mode, const std::str
       for (auto& a : stage_args(s, qos_name)) argv.push_back(a);
       argv.push_back("--domain");
       argv.push_back(domain);
-      children.push_back(start(argv, o.work_dir + "/" + tag + "-" + s + ".log"));
+      children.push_back(start(argv, o.work_dir + "/" + tag + "-" + s + ".log", pki, id(s)));
       names.push_back(s);
     }
   }
@@ -334,7 +372,7 @@ RunResult run_pipeline(const Options& o, const std::string& mode, const std::str
   Stream s;
   const auto expected = static_cast<std::size_t>(rate * o.duration_s) + 1;
   s.reserve(expected);
-  vdr::dds::Participant p(config(o, "bench-pipeline-sink"));
+  vdr::dds::Participant p(config(o, "bench-pipeline-sink", id("bench")));
   vdr::dds::Reader<vdr::msg::GraspStatus> status(
       p, vdr::topics::kGraspStatus, qos,
       [&](const vdr::msg::GraspStatus& m, const vdr::dds::SampleInfo& i) {
@@ -370,7 +408,7 @@ RunResult run_pipeline(const Options& o, const std::string& mode, const std::str
              VDR_SOURCE_DIR "/deploy/glove/scenario_cylinder.yaml", "--rate", rate_text.str(),
              "--time-scale", scale.str(), "--qos", qos_name, "--wait-readers", "2",
              "--wait-timeout", "30", "--report-period", "0", "--domain", domain},
-            o.work_dir + "/" + tag + "-glove.log");
+            o.work_dir + "/" + tag + "-glove.log", pki, id("glove"));
 
   const auto glove_end =
       glove->wait_for(std::chrono::milliseconds(static_cast<long>((o.duration_s + 60.0) * 1000.0)));
@@ -477,11 +515,20 @@ int main(int argc, char** argv) {
   app.add_option("--domain", o.domain, "DDS domain of the runs")
       ->check(CLI::Range(0, 232))
       ->capture_default_str();
+  app.add_option("--security", o.security,
+                 "Per run: off (plain), on (DDS Security, docs/security.md), or off,on (both, "
+                 "one after the other)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"off", "on"}))
+      ->capture_default_str();
   app.add_option("--json", o.json_path, "Also write every run's figures to this file");
   app.add_option("--work-dir", o.work_dir,
                  "Folder for the processes' logs (default: a new one in /tmp)");
   app.add_option("--role", o.role)->group("");  // internal: the raw hop's reader
   app.add_option("--expect", o.expect)->group("");
+  app.add_option("--pki", o.pki,
+                 "With --security on: this deploy/security/vdr-pki directory (identities glove, "
+                 "kinematics, collision, force, grasp, stages, bench) instead of a new one");
   try {
     app.parse(argc, argv);
     o.rates = parse_rates(rates_text);
@@ -504,30 +551,49 @@ int main(int argc, char** argv) {
   }
   fs::create_directories(o.work_dir);
   std::cerr << "[" << kProgram << "] logs in " << o.work_dir << "\n";
+  if (o.pki.empty() && std::find(o.security.begin(), o.security.end(), "on") != o.security.end()) {
+    // Identities named like the stages (vdr-compose's process: "stages"), this process's
+    // readers ("bench") and the glove.
+    o.pki = o.work_dir + "/pki";
+    const auto pki =
+        start({"/bin/bash", VDR_SOURCE_DIR "/deploy/security/vdr-pki", "--out", o.pki, "--quiet",
+               "--identity", "glove=glove", "--identity", "kinematics=kinematics", "--identity",
+               "collision=collision", "--identity", "force=force", "--identity", "grasp=grasp",
+               "--identity", "stages=pipeline", "--identity", "bench=observer"},
+              o.work_dir + "/pki.log");
+    if (pki->wait_for(60s) != std::optional<int>(0)) {
+      std::cerr << kProgram << ": vdr-pki failed:\n" << pki->log();
+      return 1;
+    }
+  }
 
   const auto hand =
       vdr::model::Model::from_urdf_file(VDR_SOURCE_DIR "/deploy/models/vdr_hand.urdf");
   std::vector<RunResult> results;
-  const std::size_t total = o.rates.size() * o.classes.size() * o.modes.size();
+  const std::size_t total = o.rates.size() * o.classes.size() * o.modes.size() * o.security.size();
   std::size_t done = 0;
   try {
     for (const double rate : o.rates) {
       for (const auto& qos : o.classes) {
-        double raw_p99 = std::nan("");
+        std::map<bool, double> raw_p99{{false, std::nan("")}, {true, std::nan("")}};
         for (const auto& mode : o.modes) {
-          if (vdr::dds::shutdown_requested()) break;
-          std::cerr << "[" << kProgram << "] " << ++done << "/" << total << ": " << mode << ", "
-                    << qos << ", " << rate << " Hz, " << o.duration_s << " s" << std::endl;
-          RunResult r =
-              mode == "raw" ? run_raw(o, qos, rate, hand) : run_pipeline(o, mode, qos, rate);
-          if (mode == "raw") raw_p99 = r.figures.p99;
-          r.raw_hop_p99 = raw_p99;
-          r.holds = holds(r, o.duration_s);
-          std::cerr << "[" << kProgram << "]   delivered " << fmt(r.figures.rate_hz, 1)
-                    << " Hz, lost " << r.figures.lost << ", e2e p50/p99 " << fmt(r.figures.p50)
-                    << "/" << fmt(r.figures.p99) << " ms" << (r.note.empty() ? "" : ", " + r.note)
-                    << std::endl;
-          results.push_back(std::move(r));
+          for (const auto& security : o.security) {
+            if (vdr::dds::shutdown_requested()) break;
+            const bool secured = security == "on";
+            std::cerr << "[" << kProgram << "] " << ++done << "/" << total << ": " << mode << ", "
+                      << qos << ", " << rate << " Hz, " << o.duration_s << " s"
+                      << (secured ? ", secured" : "") << std::endl;
+            RunResult r = mode == "raw" ? run_raw(o, qos, rate, secured, hand)
+                                        : run_pipeline(o, mode, qos, rate, secured);
+            if (mode == "raw") raw_p99[secured] = r.figures.p99;
+            r.raw_hop_p99 = raw_p99[secured];
+            r.holds = holds(r, o.duration_s);
+            std::cerr << "[" << kProgram << "]   delivered " << fmt(r.figures.rate_hz, 1)
+                      << " Hz, lost " << r.figures.lost << ", e2e p50/p99 " << fmt(r.figures.p50)
+                      << "/" << fmt(r.figures.p99) << " ms" << (r.note.empty() ? "" : ", " + r.note)
+                      << std::endl;
+            results.push_back(std::move(r));
+          }
         }
       }
     }
@@ -537,23 +603,23 @@ int main(int argc, char** argv) {
   }
 
   std::cout << "\n"
-            << std::left << std::setw(10) << "mode" << std::setw(9) << "qos" << std::right
-            << std::setw(6) << "Hz" << std::setw(10) << "got Hz" << std::setw(7) << "lost"
-            << std::setw(6) << "reord" << std::setw(9) << "p50 ms" << std::setw(9) << "p99 ms"
-            << std::setw(10) << "p99.9 ms" << std::setw(8) << "ratio" << std::setw(10) << "cpu ms/s"
-            << std::setw(8) << "holds"
+            << std::left << std::setw(10) << "mode" << std::setw(9) << "qos" << std::setw(5)
+            << "sec" << std::right << std::setw(6) << "Hz" << std::setw(10) << "got Hz"
+            << std::setw(7) << "lost" << std::setw(6) << "reord" << std::setw(9) << "p50 ms"
+            << std::setw(9) << "p99 ms" << std::setw(10) << "p99.9 ms" << std::setw(8) << "ratio"
+            << std::setw(10) << "cpu ms/s" << std::setw(8) << "holds"
             << "  hops p50/p99 ms (glove>kin>col>force>grasp>reader); peak RSS MB\n";
   nlohmann::json all = nlohmann::json::array();
   for (const auto& r : results) {
     const auto& f = r.figures;
     const bool pipeline = r.mode != "raw";
     const double ratio = pipeline ? f.p99 / (kHops * r.raw_hop_p99) : std::nan("");
-    std::cout << std::left << std::setw(10) << r.mode << std::setw(9) << r.qos << std::right
-              << std::setw(6) << r.rate << std::setw(10) << fmt(f.rate_hz, 1) << std::setw(7)
-              << f.lost << std::setw(6) << f.reordered << std::setw(9) << fmt(f.p50) << std::setw(9)
-              << fmt(f.p99) << std::setw(10) << fmt(f.p999) << std::setw(8) << fmt(ratio, 2)
-              << std::setw(10) << fmt(r.cpu_ms_per_sample, 4) << std::setw(8)
-              << (r.holds ? "yes" : "no") << "  ";
+    std::cout << std::left << std::setw(10) << r.mode << std::setw(9) << r.qos << std::setw(5)
+              << (r.secured ? "on" : "off") << std::right << std::setw(6) << r.rate << std::setw(10)
+              << fmt(f.rate_hz, 1) << std::setw(7) << f.lost << std::setw(6) << f.reordered
+              << std::setw(9) << fmt(f.p50) << std::setw(9) << fmt(f.p99) << std::setw(10)
+              << fmt(f.p999) << std::setw(8) << fmt(ratio, 2) << std::setw(10)
+              << fmt(r.cpu_ms_per_sample, 4) << std::setw(8) << (r.holds ? "yes" : "no") << "  ";
     if (pipeline) {
       for (int h = 0; h < kHops; ++h) {
         std::cout << (h ? " " : "") << fmt(f.hop_p50[h]) << "/" << fmt(f.hop_p99[h]);
@@ -565,6 +631,7 @@ int main(int argc, char** argv) {
     std::cout << "\n";
     nlohmann::json j{{"mode", r.mode},
                      {"qos", r.qos},
+                     {"security", r.secured},
                      {"rate_hz", r.rate},
                      {"duration_s", o.duration_s},
                      {"published", r.published},
@@ -591,12 +658,16 @@ int main(int argc, char** argv) {
   for (const auto& mode : o.modes) {
     if (mode == "raw") continue;
     for (const auto& qos : o.classes) {
-      double best = 0;
-      for (const auto& r : results) {
-        if (r.mode == mode && r.qos == qos && r.holds) best = std::max(best, r.rate);
+      for (const auto& security : o.security) {
+        double best = 0;
+        for (const auto& r : results) {
+          if (r.mode == mode && r.qos == qos && r.secured == (security == "on") && r.holds)
+            best = std::max(best, r.rate);
+        }
+        std::cout << "  " << std::left << std::setw(10) << mode << std::setw(9) << qos
+                  << std::setw(5) << security
+                  << (best > 0 ? fmt(best, 0) + " Hz" : std::string("none of the rates")) << "\n";
       }
-      std::cout << "  " << std::left << std::setw(10) << mode << std::setw(9) << qos
-                << (best > 0 ? fmt(best, 0) + " Hz" : std::string("none of the rates")) << "\n";
     }
   }
   if (!o.json_path.empty()) {
