@@ -31,6 +31,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const vdr::launcher::DeploymentSpec spec =
         vdr::launcher::parse_deployment(vdr::fuzz::text_of(data, size), "fuzz.yaml");
     if (spec.link) expand(*spec.link);
+    if (spec.security_dir) expand(*spec.security_dir);
     for (const auto& [key, value] : spec.env) expand(value);
     for (const auto& service : spec.services) {
       expand(service.program);
