@@ -3,6 +3,7 @@
 # vdr_viz holds everything that can be tested without DDS; main.cpp wires
 # the DDS readers to it.
 add_library(vdr_viz STATIC
+  src/access.cpp
   src/channels.cpp
   src/conversions.cpp
   src/exporter.cpp

@@ -11,7 +11,9 @@
 #include <vdr/model/model.hpp>
 #include <vdr/scene/scene.hpp>
 #include <vdr/service/common.hpp>
+#include <vdr/service/package_path_option.hpp>
 #include <vdr/topics/topics.hpp>
+#include <vdr/viz/access.hpp>
 #include <vdr/viz/channels.hpp>
 #include <vdr/viz/exporter.hpp>
 #include <vdr/viz/hub.hpp>
@@ -25,8 +27,13 @@
 #include <vdr_idl/grasp.h>
 #include <vdr_idl/hand.h>
 
+#include <sys/stat.h>
+
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 namespace {
@@ -50,6 +57,42 @@ std::string shown_host(const std::string& bind) {
   if (bind.find(':') != std::string::npos) return "[" + bind + "]";
   return bind;
 }
+
+bool is_loopback(const std::string& bind) {
+  return bind.rfind("127.", 0) == 0 || bind == "::1" || bind == "localhost";
+}
+
+// The token: --token, else --token-file, else $VDR_VIZ_TOKEN; empty: none.
+// Throws std::invalid_argument naming the source and what is wrong.
+std::string find_token(const std::string& option, const std::string& file) {
+  std::string token;
+  std::string source;
+  if (!option.empty()) {
+    token = option;
+    source = "--token";
+  } else if (!file.empty()) {
+    std::ifstream in(file);
+    if (!in) throw std::invalid_argument("--token-file '" + file + "': cannot be read");
+    std::getline(in, token);
+    while (!token.empty() && (token.back() == '\r' || token.back() == ' ')) token.pop_back();
+    source = "--token-file '" + file + "'";
+    struct stat st {};
+    if (::stat(file.c_str(), &st) == 0 && (st.st_mode & (S_IRWXG | S_IRWXO)) != 0) {
+      vdr::service::log(kProgram,
+                        "warning: " + source + " can be read by other users (chmod 600 it)");
+    }
+  } else if (const char* env = std::getenv("VDR_VIZ_TOKEN"); env != nullptr) {
+    token = env;
+    source = "$VDR_VIZ_TOKEN";
+    if (token.empty()) return token;  // set but empty: as if not set
+  } else {
+    return token;
+  }
+  if (const std::string problem = vdr::viz::token_problem(token); !problem.empty()) {
+    throw std::invalid_argument(source + ": not a usable token: " + problem);
+  }
+  return token;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -67,11 +110,35 @@ int main(int argc, char** argv) {
   double max_rate_hz = 60.0;
   int queue_limit = 64;
   double report_period_s = 0.0;
+  std::string token_option;
+  std::string token_file;
+  int max_connections = 128;
+  int max_header_kib = 16;
+  double idle_timeout_s = 30.0;
   service::DdsOptions dds_options;
   app.add_option("--port", port, "HTTP and WebSocket port (0: any free one, printed at start)")
       ->check(CLI::Range(0, 65535))
       ->capture_default_str();
-  app.add_option("--bind", bind_address, "Address to listen on (0.0.0.0: every interface)")
+  app.add_option("--bind", bind_address,
+                 "Address to listen on (0.0.0.0: every interface; then give a token)")
+      ->capture_default_str();
+  app.add_option("--token", token_option,
+                 "Token every request must carry (?token=, cookie, Bearer); visible in ps: "
+                 "prefer --token-file or $VDR_VIZ_TOKEN (docs/viz.md, Security)");
+  app.add_option("--token-file", token_file,
+                 "File whose first line is the token (instead of --token)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--max-connections", max_connections,
+                 "Open HTTP and WebSocket connections at most; more are answered 503")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  app.add_option("--max-header-kib", max_header_kib,
+                 "Request line and headers at most, KiB; larger requests are answered 431")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  app.add_option("--idle-timeout", idle_timeout_s,
+                 "Seconds an HTTP connection may take to send a whole request, or stay idle")
+      ->check(CLI::Range(0.01, 3600.0))
       ->capture_default_str();
   auto* web_root_option = app.add_option("--web-root", web_root,
                                          "Folder of the web page (index.html, node_modules/three)")
@@ -96,6 +163,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   // --qos is accepted like everywhere, but the readers always use the
   // monitor class: they must not change what any writer does.
+  service::add_package_path_option(app);
   service::add_dds_options(app, dds_options, "viz");
   if (const int code = service::parse_command_line(app, argc, argv); code >= 0) return code;
 
@@ -119,7 +187,10 @@ int main(int argc, char** argv) {
     const viz::SceneBuilder scene_builder(hand, world, models_dir);
     viz::Hub hub(viz::channel_table(), static_cast<std::size_t>(queue_limit));
     viz::Exporter exporter(hub, scene_builder, static_cast<std::int64_t>(service::now_ns()));
-    const viz::StaticFileResolver files(web_root, models_dir);
+    const std::string token = find_token(token_option, token_file);
+    // The meshes outside the models folder (package:// meshes from the
+    // package path, absolute paths) are served one by one, nothing beside them.
+    const viz::StaticFileResolver files(web_root, models_dir, scene_builder.mesh_files());
 
     dds::Participant participant(dds_options.participant_config(kProgram));
     const auto qos = dds::QosClass::kMonitor;
@@ -167,14 +238,26 @@ int main(int argc, char** argv) {
     server_config.name = kProgram;
     server_config.session_id = std::to_string(service::now_ns());
     server_config.log = [](const std::string& line) { service::log(kProgram, line); };
+    server_config.token = token;
+    server_config.max_connections = static_cast<std::size_t>(max_connections);
+    server_config.max_header_bytes = static_cast<std::size_t>(max_header_kib) * 1024;
+    server_config.idle_timeout =
+        std::chrono::milliseconds(static_cast<std::int64_t>(std::llround(idle_timeout_s * 1000.0)));
     viz::Server server(server_config, hub, files);
     service::log(kProgram, "domain " + std::to_string(participant.domain_id()) + ", " +
                                std::to_string(hand.links().size()) + " hand links, " +
                                std::to_string(world.objects.size()) + " objects, " +
-                               std::to_string(world.supports.size()) + " supports, web root " +
-                               web_root);
+                               std::to_string(world.supports.size()) + " supports, " +
+                               std::to_string(scene_builder.mesh_files().size()) +
+                               " meshes outside the models folder, web root " + web_root);
+    if (token.empty() && !is_loopback(bind_address)) {
+      service::log(kProgram, "warning: listening on " + bind_address +
+                                 " without a token: whoever reaches the port sees every topic "
+                                 "(--token-file or $VDR_VIZ_TOKEN)");
+    }
     service::log(kProgram, "viewer at http://" + shown_host(bind_address) + ":" +
-                               std::to_string(server.port()) + "/");
+                               std::to_string(server.port()) + "/" +
+                               (token.empty() ? "" : " (token required: open /?token=<token>)"));
 
     auto last_report = std::chrono::steady_clock::now();
     while (!dds::sleep_or_shutdown(kTopicStatsPeriod)) {

@@ -60,20 +60,43 @@ std::string mesh_media_type(const std::string& path) {
   return "";
 }
 
-std::string model_url(const std::string& file, const std::string& models_dir) {
+namespace {
+// The /models/ URL of `file`, or empty when it is not inside `models_dir`.
+std::string url_in_models_dir(const std::string& file, const std::string& models_dir) {
   const fs::path root = fs::weakly_canonical(fs::absolute(models_dir));
   const fs::path target = fs::weakly_canonical(fs::absolute(file));
   const fs::path relative = target.lexically_relative(root);
-  if (relative.empty() || *relative.begin() == "..") {
+  if (relative.empty() || *relative.begin() == "..") return "";
+  return "/models/" + percent_encode_path(relative.generic_string());
+}
+}  // namespace
+
+std::string model_url(const std::string& file, const std::string& models_dir) {
+  std::string url = url_in_models_dir(file, models_dir);
+  if (url.empty()) {
     throw SceneError("mesh '" + file + "' is outside the models folder '" + models_dir +
                      "' that /models/ serves");
   }
-  return "/models/" + percent_encode_path(relative.generic_string());
+  return url;
+}
+
+std::string listed_mesh_url(std::size_t index, const fs::path& file) {
+  return "/meshes/" + std::to_string(index) + "/" + percent_encode_path(file.filename().string());
+}
+
+std::string SceneBuilder::mesh_url(const std::string& file) {
+  std::string url = url_in_models_dir(file, models_dir_);
+  if (!url.empty()) return url;
+  const fs::path canonical = fs::weakly_canonical(fs::absolute(file));
+  for (const auto& m : mesh_files_) {
+    if (m.file == canonical) return m.url;
+  }
+  mesh_files_.push_back({listed_mesh_url(mesh_files_.size(), canonical), canonical});
+  return mesh_files_.back().url;
 }
 
 void SceneBuilder::add_shapes(const model::Model& model, const model::Link& link,
-                              const Eigen::Isometry3d& T_frame_link, const std::string& models_dir,
-                              std::vector<Primitive>& out) {
+                              const Eigen::Isometry3d& T_frame_link, std::vector<Primitive>& out) {
   using GeoKind = model::Geometry::Kind;
   const auto& shapes = link.visuals.empty() ? link.collisions : link.visuals;
   for (const auto& shape : shapes) {
@@ -105,11 +128,7 @@ void SceneBuilder::add_shapes(const model::Model& model, const model::Link& link
                            "': not a format the viewers load (.stl, .obj, .dae, .glb, .gltf)");
         }
         p.list = "models";
-        try {
-          p.body["url"] = model_url(g.mesh_path, models_dir);
-        } catch (const SceneError& e) {
-          throw SceneError(where + e.what());
-        }
+        p.body["url"] = mesh_url(g.mesh_path);
         p.body["media_type"] = media_type;
         p.body["scale"] = vector_json(g.mesh_scale);
         // The URDF's colour, not the file's materials: contact turns it red.
@@ -123,12 +142,13 @@ void SceneBuilder::add_shapes(const model::Model& model, const model::Link& link
 }
 
 SceneBuilder::SceneBuilder(const model::Model& hand, const scene::Scene& scene,
-                           const std::string& models_dir) {
+                           const std::string& models_dir)
+    : models_dir_(models_dir) {
   for (const auto& link : hand.links()) {
     Entity e;
     e.id = link.name;
     e.kind = Kind::kHand;
-    add_shapes(hand, link, Eigen::Isometry3d::Identity(), models_dir, e.primitives);
+    add_shapes(hand, link, Eigen::Isometry3d::Identity(), e.primitives);
     if (!e.primitives.empty()) entities_.push_back(std::move(e));
   }
   auto add_body = [&](const scene::Body& body, Kind kind, std::vector<Placed>& placed) {
@@ -146,7 +166,7 @@ SceneBuilder::SceneBuilder(const model::Model& hand, const scene::Scene& scene,
         T_root_link[i] =
             T_root_link[static_cast<std::size_t>(link.parent_link)] * joint.T_parent_joint;
       }
-      add_shapes(model, link, T_root_link[i], models_dir, e.primitives);
+      add_shapes(model, link, T_root_link[i], e.primitives);
     }
     if (!e.primitives.empty()) entities_.push_back(std::move(e));
     placed.push_back({body.name, body.T_world_body});

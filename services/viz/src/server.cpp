@@ -1,5 +1,6 @@
 #include <vdr/viz/server.hpp>
 
+#include <vdr/viz/access.hpp>
 #include <vdr/viz/protocol.hpp>
 
 #include <boost/asio.hpp>
@@ -35,9 +36,14 @@ constexpr std::size_t kMaxClientMessageBytes =
     64 * 1024;  // a subscribe to every channel is < 1 KiB
 constexpr std::size_t kMaxRequestBodyBytes = 64 * 1024;
 constexpr std::size_t kMaxControlBacklog =
-    64;  // status replies waiting for a client that does not read
-constexpr auto kHttpIdle = 30s;
+    64;                          // status replies waiting for a client that does not read
 constexpr auto kStopGrace = 2s;  // for clients to answer the close frame
+// After a last answer (431, 413, Connection: close) the server reads on for
+// at most this long and this much before it closes: closing with unread
+// bytes resets the connection, and the reset can discard the answer before
+// the client has read it.
+constexpr auto kLinger = 1s;
+constexpr std::size_t kMaxLingerBytes = 1024 * 1024;
 
 std::string endpoint_text(const tcp::endpoint& e) {
   const auto a = e.address();
@@ -68,7 +74,7 @@ class Closable {
 };
 
 // What the sessions share. Every member is used on the I/O thread only,
-// except `hub` and `stats` (thread-safe).
+// except `hub`, `stats` (thread-safe) and the atomic counters.
 struct Context {
   Hub& hub;
   const StaticFileResolver& files;
@@ -77,6 +83,22 @@ struct Context {
   std::function<nlohmann::json()> stats;
   std::vector<std::weak_ptr<Closable>> sessions;
   bool stopping{false};
+  std::string cookie_name;                            // of the token, for this port
+  std::atomic<std::size_t> connections{0};            // open: one ConnectionSlot each
+  std::atomic<std::uint64_t> refused_connections{0};  // answered 503 at the limit
+};
+
+// One open connection, counted against max_connections for as long as it
+// lives; an HTTP session hands it on to the WebSocket session it becomes.
+class ConnectionSlot {
+ public:
+  explicit ConnectionSlot(Context& ctx) : ctx_(ctx) { ++ctx_.connections; }
+  ~ConnectionSlot() { --ctx_.connections; }
+  ConnectionSlot(const ConnectionSlot&) = delete;
+  ConnectionSlot& operator=(const ConnectionSlot&) = delete;
+
+ private:
+  Context& ctx_;
 };
 
 // One Foxglove WebSocket client. All of its handlers run on the one I/O
@@ -85,8 +107,8 @@ struct Context {
 // of the round being written, `round_pos_` the next one.
 class WsSession : public Closable, public std::enable_shared_from_this<WsSession> {
  public:
-  WsSession(tcp::socket&& socket, Context& ctx)
-      : ws_(std::move(socket)), timer_(ws_.get_executor()), ctx_(ctx) {}
+  WsSession(tcp::socket&& socket, Context& ctx, std::unique_ptr<ConnectionSlot> slot)
+      : ws_(std::move(socket)), timer_(ws_.get_executor()), ctx_(ctx), slot_(std::move(slot)) {}
   ~WsSession() override {
     if (client_ != 0) ctx_.hub.remove_client(client_);
   }
@@ -271,6 +293,7 @@ class WsSession : public Closable, public std::enable_shared_from_this<WsSession
   beast::flat_buffer in_;
   net::steady_timer timer_;
   Context& ctx_;
+  std::unique_ptr<ConnectionSlot> slot_;
   std::uint64_t client_{0};  // 0 until the handshake is done
   std::string remote_;
   std::deque<std::string> control_;  // text messages to send before any frame
@@ -293,7 +316,8 @@ void common_headers(http::response<Body>& res, bool keep_alive) {
 // One HTTP connection: static files, /stats, and the WebSocket upgrade.
 class HttpSession : public Closable, public std::enable_shared_from_this<HttpSession> {
  public:
-  HttpSession(tcp::socket&& socket, Context& ctx) : stream_(std::move(socket)), ctx_(ctx) {}
+  HttpSession(tcp::socket&& socket, Context& ctx)
+      : stream_(std::move(socket)), ctx_(ctx), slot_(std::make_unique<ConnectionSlot>(ctx)) {}
 
   void run() { do_read(); }
 
@@ -309,14 +333,65 @@ class HttpSession : public Closable, public std::enable_shared_from_this<HttpSes
   void do_read() {
     parser_.emplace();
     parser_->body_limit(kMaxRequestBodyBytes);
-    stream_.expires_after(kHttpIdle);
+    parser_->header_limit(static_cast<std::uint32_t>(
+        std::min<std::size_t>(ctx_.config.max_header_bytes, UINT32_MAX)));
+    // For the whole request: a client that sends a header byte by byte, or
+    // part of one and then nothing, is closed when it runs out.
+    stream_.expires_after(ctx_.config.idle_timeout);
     http::async_read(stream_, buffer_, *parser_,
                      beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
   }
 
   void on_read(beast::error_code ec, std::size_t) {
     if (ec == http::error::end_of_stream) return do_close();
-    if (ec || ctx_.stopping) return;
+    if (ctx_.stopping) return;
+    if (ec == http::error::header_limit) {
+      return send(last_answer(http::status::request_header_fields_too_large,
+                              "request line and headers longer than " +
+                                  std::to_string(ctx_.config.max_header_bytes) + " bytes\n"));
+    }
+    if (ec == http::error::body_limit) {
+      return send(last_answer(
+          http::status::payload_too_large,
+          "request body longer than " + std::to_string(kMaxRequestBodyBytes) + " bytes\n"));
+    }
+    // A timeout (idle, or a request that never ends) or a malformed request.
+    if (ec) return;
+    set_cookie_.clear();
+    const Request& req = parser_->get();
+    if (!ctx_.config.token.empty()) {
+      const AccessCheck access = check_access(
+          ctx_.config.token, std::string_view(req.target().data(), req.target().size()),
+          std::string_view(req[http::field::cookie].data(), req[http::field::cookie].size()),
+          std::string_view(req[http::field::authorization].data(),
+                           req[http::field::authorization].size()),
+          ctx_.cookie_name);
+      if (access.access == Access::kMissing) {
+        auto res =
+            text(req, http::status::unauthorized,
+                 "vdr-viz needs its token: open http://" + std::string(req[http::field::host]) +
+                     "/?token=<token> (docs/viz.md, Security)\n",
+                 req.keep_alive());
+        res.set(http::field::www_authenticate, "Bearer realm=\"vdr-viz\"");
+        return send(std::move(res));
+      }
+      if (access.access == Access::kWrong) {
+        return send(text(req, http::status::forbidden, "wrong token\n", req.keep_alive()));
+      }
+      // A cookie goes with every request the browser makes to this host,
+      // also from other sites' pages: a WebSocket it alone authorises must
+      // come from the viewer's own page.
+      if (access.from_cookie && websocket::is_upgrade(req) && !same_origin(req)) {
+        return send(
+            text(req, http::status::forbidden,
+                 "WebSocket from another origin (" + std::string(req[http::field::origin]) + ")\n",
+                 req.keep_alive()));
+      }
+      if (access.from_query) {
+        set_cookie_ =
+            ctx_.cookie_name + "=" + ctx_.config.token + "; Path=/; HttpOnly; SameSite=Strict";
+      }
+    }
     if (websocket::is_upgrade(parser_->get())) {
       if (!offers_subprotocol(parser_->get()[http::field::sec_websocket_protocol])) {
         return send(text(parser_->get(), http::status::bad_request,
@@ -325,12 +400,31 @@ class HttpSession : public Closable, public std::enable_shared_from_this<HttpSes
                              kSubprotocol + "\n",
                          false));
       }
-      auto ws = std::make_shared<WsSession>(stream_.release_socket(), ctx_);
+      auto ws = std::make_shared<WsSession>(stream_.release_socket(), ctx_, std::move(slot_));
       ctx_.sessions.push_back(ws);
       ws->run(parser_->release());
       return;
     }
     handle(parser_->release());
+  }
+
+  // The Origin header, when there is one, names this host.
+  static bool same_origin(const Request& req) {
+    const auto origin = req[http::field::origin];
+    if (origin.empty()) return true;
+    const std::string host(req[http::field::host]);
+    return !host.empty() && (origin == "http://" + host || origin == "https://" + host);
+  }
+
+  // An answer after which the connection closes (the request could not be
+  // read to its end).
+  http::response<http::string_body> last_answer(http::status status, std::string body) {
+    http::response<http::string_body> res{status, 11};
+    common_headers(res, false);
+    res.set(http::field::content_type, "text/plain; charset=utf-8");
+    res.body() = std::move(body);
+    res.prepare_payload();
+    return res;
   }
 
   http::response<http::string_body> text(const Request& req, http::status status, std::string body,
@@ -357,6 +451,16 @@ class HttpSession : public Closable, public std::enable_shared_from_this<HttpSes
     }
     const beast::string_view target = req.target();
     const std::string_view path(target.data(), target.substr(0, target.find('?')).size());
+    // The page's URL with ?token= becomes the same URL without it: the
+    // cookie now holds the token, the address bar and the history do not.
+    if (!set_cookie_.empty() && (path == "/" || path == "/index.html")) {
+      http::response<http::string_body> res{http::status::see_other, req.version()};
+      common_headers(res, keep_alive);
+      res.set(http::field::location,
+              without_query_parameter(std::string_view(target.data(), target.size()), "token"));
+      res.content_length(0);
+      return send(std::move(res));
+    }
     if (path == "/stats") {
       return send(
           text(req, http::status::ok, ctx_.stats().dump(2) + "\n", keep_alive, "application/json"));
@@ -389,7 +493,9 @@ class HttpSession : public Closable, public std::enable_shared_from_this<HttpSes
   template <class Body>
   void send(http::response<Body>&& res) {
     auto message = std::make_shared<http::response<Body>>(std::move(res));
+    if (!set_cookie_.empty()) message->set(http::field::set_cookie, set_cookie_);
     response_ = message;
+    stream_.expires_after(ctx_.config.idle_timeout);
     http::async_write(
         stream_, *message,
         beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), message->need_eof()));
@@ -405,6 +511,18 @@ class HttpSession : public Closable, public std::enable_shared_from_this<HttpSes
   void do_close() {
     beast::error_code ec;
     stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+    stream_.expires_after(kLinger);
+    linger();
+  }
+
+  // Reads and drops what the client still sends, until it closes, kLinger
+  // passes or kMaxLingerBytes came; then the session ends and closes.
+  void linger() {
+    stream_.async_read_some(net::buffer(scratch_),
+                            [self = shared_from_this()](beast::error_code ec, std::size_t n) {
+                              self->lingered_ += n;
+                              if (!ec && self->lingered_ < kMaxLingerBytes) self->linger();
+                            });
   }
 
   beast::tcp_stream stream_;
@@ -412,13 +530,17 @@ class HttpSession : public Closable, public std::enable_shared_from_this<HttpSes
   std::optional<http::request_parser<http::string_body>> parser_;
   std::shared_ptr<void> response_;  // the response being written
   Context& ctx_;
+  std::unique_ptr<ConnectionSlot> slot_;  // null once handed to a WebSocket session
+  std::string set_cookie_;  // Set-Cookie of the answer to the current request; empty: none
+  std::array<char, 4096> scratch_{};
+  std::size_t lingered_{0};  // bytes dropped while lingering
 };
 
 }  // namespace
 
 struct Server::Impl {
   Impl(ServerConfig config, Hub& hub, const StaticFileResolver& files)
-      : ctx{hub, files, std::move(config), {}, {}, {}, false} {}
+      : ctx{hub, files, std::move(config), {}, {}, {}, false, {}, {0}, {0}} {}
 
   void do_accept() {
     acceptor->async_accept([this](beast::error_code ec, tcp::socket socket) {
@@ -428,7 +550,13 @@ struct Server::Impl {
         backing_off = false;
         log("accepting connections again");
       }
-      if (!ec) {
+      if (!ec && ctx.connections >= ctx.config.max_connections) {
+        refuse(std::move(socket));
+      } else if (!ec) {
+        if (at_limit) {
+          at_limit = false;
+          log("serving new connections again");
+        }
         auto& s = ctx.sessions;
         s.erase(std::remove_if(s.begin(), s.end(), [](const auto& w) { return w.expired(); }),
                 s.end());
@@ -438,6 +566,27 @@ struct Server::Impl {
       }
       do_accept();
     });
+  }
+
+  // At max_connections: a short 503, written without waiting (it fits a
+  // fresh socket's send buffer), and closed. Logged once per episode.
+  void refuse(tcp::socket socket) {
+    ++ctx.refused_connections;
+    if (!at_limit) {
+      at_limit = true;
+      log("connection limit of " + std::to_string(ctx.config.max_connections) +
+          " reached: new connections are answered 503 (logged once)");
+    }
+    static const std::string kBody = "too many connections\n";
+    static const std::string kAnswer =
+        "HTTP/1.1 503 Service Unavailable\r\nServer: vdr-viz\r\nContent-Type: text/plain; "
+        "charset=utf-8\r\nRetry-After: 1\r\nConnection: close\r\nContent-Length: " +
+        std::to_string(kBody.size()) + "\r\n\r\n" + kBody;
+    beast::error_code ec;
+    socket.non_blocking(true, ec);
+    socket.write_some(net::buffer(kAnswer), ec);
+    socket.shutdown(tcp::socket::shutdown_both, ec);
+    socket.close(ec);
   }
 
   // EMFILE, ENFILE, ENOBUFS, ENOMEM: accept() fails at once as long as they
@@ -479,6 +628,7 @@ struct Server::Impl {
   // Reset by stop() before the io_context, as the acceptor.
   std::unique_ptr<net::steady_timer> backoff_timer{std::make_unique<net::steady_timer>(*ioc)};
   bool backing_off{false};  // accept() last failed for want of resources (I/O thread)
+  bool at_limit{false};     // the last connection was refused at max_connections (I/O thread)
   std::atomic<std::uint64_t> accept_backoffs{0};
   std::uint16_t port{0};
   std::thread thread;
@@ -494,6 +644,16 @@ Server::Server(ServerConfig config, Hub& hub, const StaticFileResolver& files) {
   if (!(config.max_rate_hz > 0.0) || !std::isfinite(config.max_rate_hz)) {
     throw std::invalid_argument("max rate must be a positive number of rounds per second, not " +
                                 std::to_string(config.max_rate_hz));
+  }
+  if (!config.token.empty()) {
+    if (const std::string problem = token_problem(config.token); !problem.empty()) {
+      throw std::invalid_argument("the token cannot be used: " + problem);
+    }
+  }
+  if (config.max_connections == 0) throw std::invalid_argument("max connections must be >= 1");
+  if (config.max_header_bytes == 0) throw std::invalid_argument("max header bytes must be >= 1");
+  if (config.idle_timeout <= std::chrono::milliseconds::zero()) {
+    throw std::invalid_argument("the idle timeout must be positive");
   }
   impl_ = std::make_unique<Impl>(std::move(config), hub, files);
   Impl& s = *impl_;
@@ -514,6 +674,7 @@ Server::Server(ServerConfig config, Hub& hub, const StaticFileResolver& files) {
   if (!ec) s.acceptor->listen(net::socket_base::max_listen_connections, ec);
   if (ec) throw ServerError("cannot listen on " + where + ": " + ec.message());
   s.port = s.acceptor->local_endpoint().port();
+  s.ctx.cookie_name = token_cookie_name(s.port);
   s.do_accept();
   s.thread = std::thread([&s] {
     for (;;) {
@@ -581,6 +742,9 @@ nlohmann::json Server::stats() const {
            std::chrono::duration<double>(std::chrono::steady_clock::now() - s.started).count()},
           {"handler_errors", s.handler_errors.load()},
           {"accept_backoffs", s.accept_backoffs.load()},
+          {"connections", s.ctx.connections.load()},
+          {"max_connections", s.ctx.config.max_connections},
+          {"refused_connections", s.ctx.refused_connections.load()},
           {"totals",
            {{"clients", t.clients},
             {"published", t.published},

@@ -87,8 +87,11 @@ bool percent_decode(std::string_view in, std::string& out) {
   return true;
 }
 
-StaticFileResolver::StaticFileResolver(fs::path web_root, fs::path models_dir)
-    : web_root_(std::move(web_root)), models_dir_(std::move(models_dir)) {}
+StaticFileResolver::StaticFileResolver(fs::path web_root, fs::path models_dir,
+                                       std::vector<MeshFile> meshes)
+    : web_root_(std::move(web_root)),
+      models_dir_(std::move(models_dir)),
+      meshes_(std::move(meshes)) {}
 
 StaticFile StaticFileResolver::resolve(std::string_view target) const {
   // The query and the fragment do not name the file.
@@ -99,6 +102,20 @@ StaticFile StaticFileResolver::resolve(std::string_view target) const {
   if (starts_with(path, "/three/"))
     return under(web_root_ / "node_modules" / "three", path.substr(7));
   if (starts_with(path, "/models/")) return under(models_dir_, path.substr(8));
+  if (starts_with(path, "/meshes/")) {
+    // Compared as sent, not decoded: a listed URL is the only spelling.
+    for (const auto& m : meshes_) {
+      if (m.url != path) continue;
+      std::error_code ec;
+      if (!fs::is_regular_file(m.file, ec)) return refused(404, "mesh file is gone");
+      StaticFile out;
+      out.status = 200;
+      out.path = m.file;
+      out.content_type = content_type_for(m.file);
+      return out;
+    }
+    return refused(404, "not a mesh of the loaded models");
+  }
   return refused(404, "no such route");
 }
 
@@ -108,6 +125,9 @@ StaticFile StaticFileResolver::under(const fs::path& root, std::string_view rela
   if (decoded.empty()) return refused(404, "no file named");
   if (decoded.find('\0') != std::string::npos) return refused(400, "NUL in the path");
   if (decoded.find('\\') != std::string::npos) return refused(400, "backslash in the path");
+  // A '%' after decoding was encoded twice: a proxy or a second decoder
+  // could turn "%252e%252e" into "..", so no such name is served.
+  if (decoded.find('%') != std::string::npos) return refused(400, "'%' after decoding the path");
   if (decoded.front() == '/') return refused(400, "absolute path");
   std::size_t start = 0;
   while (start <= decoded.size()) {

@@ -33,3 +33,16 @@ vdr_test_domains(viz_backpressure_test TARGET viz_backpressure_test)
 gtest_discover_tests(viz_backpressure_test DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS integration TIMEOUT 240)
 add_dependencies(viz_backpressure_test ${viz_pipeline_programs})
+
+# viz_security_test: vdr-viz alone, probed with raw sockets: the token, path
+# traversal, header and connection limits, idle clients, and package:// meshes
+# outside the models folder. Each case starts its own vdr-viz.
+add_executable(viz_security_test viz_security_test.cpp)
+target_link_libraries(viz_security_test PRIVATE vdr_test_support vdr_viz_test_client
+                      nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(viz_security_test PRIVATE VDR_SOURCE_DIR="${VDR_SOURCE_DIR}"
+                           VDR_VIZ="$<TARGET_FILE:svc_viz>")
+vdr_test_domains(viz_security_test TARGET viz_security_test)
+gtest_discover_tests(viz_security_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS integration TIMEOUT 120)
+add_dependencies(viz_security_test svc_viz)

@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace vdr::test {
 
@@ -27,7 +29,11 @@ class WsTestClient {
   // Connects to 127.0.0.1:`port` and does the handshake, offering
   // `subprotocol` (none when empty). `receive_buffer_bytes` > 0: SO_RCVBUF,
   // set before connecting, so that a client that stops reading fills up soon.
-  WsTestClient(std::uint16_t port, const std::string& subprotocol, int receive_buffer_bytes = 0) {
+  // `target`: the request target of the upgrade; `headers`: added to it
+  // (Cookie, Origin, ...). Throws boost::beast::system_error when refused.
+  WsTestClient(std::uint16_t port, const std::string& subprotocol, int receive_buffer_bytes = 0,
+               const std::string& target = "/",
+               const std::vector<std::pair<std::string, std::string>>& headers = {}) {
     namespace http = boost::beast::http;
     namespace websocket = boost::beast::websocket;
     auto& s = ws_.next_layer();
@@ -36,11 +42,13 @@ class WsTestClient {
       s.set_option(boost::asio::socket_base::receive_buffer_size(receive_buffer_bytes));
     }
     s.connect({boost::asio::ip::make_address("127.0.0.1"), port});
-    ws_.set_option(websocket::stream_base::decorator([subprotocol](websocket::request_type& req) {
-      if (!subprotocol.empty()) req.set(http::field::sec_websocket_protocol, subprotocol);
-    }));
+    ws_.set_option(
+        websocket::stream_base::decorator([subprotocol, headers](websocket::request_type& req) {
+          if (!subprotocol.empty()) req.set(http::field::sec_websocket_protocol, subprotocol);
+          for (const auto& [name, value] : headers) req.set(name, value);
+        }));
     websocket::response_type res;
-    ws_.handshake(res, "127.0.0.1:" + std::to_string(port), "/");
+    ws_.handshake(res, "127.0.0.1:" + std::to_string(port), target);
     subprotocol_ = std::string(res[http::field::sec_websocket_protocol]);
   }
 
@@ -95,14 +103,17 @@ class WsTestClient {
 };
 
 // One HTTP/1.1 request to 127.0.0.1:`port` and its whole response.
+// `headers` are added to the request (Cookie, Authorization, ...).
 inline boost::beast::http::response<boost::beast::http::string_body> http_request(
-    std::uint16_t port, boost::beast::http::verb verb, const std::string& target) {
+    std::uint16_t port, boost::beast::http::verb verb, const std::string& target,
+    const std::vector<std::pair<std::string, std::string>>& headers = {}) {
   namespace http = boost::beast::http;
   boost::asio::io_context ioc;
   boost::asio::ip::tcp::socket s(ioc);
   s.connect({boost::asio::ip::make_address("127.0.0.1"), port});
   http::request<http::empty_body> req{verb, target, 11};
   req.set(http::field::host, "127.0.0.1");
+  for (const auto& [name, value] : headers) req.set(name, value);
   http::write(s, req);
   boost::beast::flat_buffer buffer;
   http::response_parser<http::string_body> parser;

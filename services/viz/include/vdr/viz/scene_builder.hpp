@@ -6,6 +6,7 @@
 
 #include <vdr/model/model.hpp>
 #include <vdr/scene/scene.hpp>
+#include <vdr/viz/static_files.hpp>
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
@@ -31,6 +32,9 @@ std::string mesh_media_type(const std::string& path);
 // "/models/<path of `file` relative to `models_dir`>", percent-encoded.
 // Throws SceneError when `file` is not inside `models_dir`.
 std::string model_url(const std::string& file, const std::string& models_dir);
+// "/meshes/<index>/<file name>", percent-encoded: the URL of a mesh outside
+// the models folder, the index-th such file of a scene.
+std::string listed_mesh_url(std::size_t index, const std::filesystem::path& file);
 
 class SceneBuilder {
  public:
@@ -39,8 +43,11 @@ class SceneBuilder {
   // `hand`: the hand model. `scene`: objects and supports (none is fine);
   // their URDFs are loaded here, every link's shapes at the zero
   // configuration in the model's root frame. `models_dir`: the folder served
-  // under /models/; every mesh must lie inside it. Links show their visual
-  // shapes, or their collision shapes where they have no visual.
+  // under /models/; a mesh inside it is named by its /models/ URL, any other
+  // (a package:// mesh found through the package path, an absolute path)
+  // gets a /meshes/<n>/<name> URL of its own and is listed in mesh_files().
+  // Links show their visual shapes, or their collision shapes where they
+  // have no visual.
   // Throws SceneError, or model::ModelError for a model that does not load.
   SceneBuilder(const model::Model& hand, const scene::Scene& scene, const std::string& models_dir);
 
@@ -57,6 +64,9 @@ class SceneBuilder {
   nlohmann::json initial_object_transforms(std::uint64_t stamp_ns) const;
 
   const std::vector<std::string>& object_names() const { return object_names_; }
+  // The meshes outside the models folder, each once, with the URL the
+  // scene names it by: the only files the server's /meshes/ route serves.
+  const std::vector<MeshFile>& mesh_files() const { return mesh_files_; }
 
  private:
   struct Primitive {
@@ -75,14 +85,17 @@ class SceneBuilder {
   };
 
   // The shapes of one link, placed by T_frame_link, appended to `out`.
-  static void add_shapes(const model::Model& model, const model::Link& link,
-                         const Eigen::Isometry3d& T_frame_link, const std::string& models_dir,
-                         std::vector<Primitive>& out);
+  void add_shapes(const model::Model& model, const model::Link& link,
+                  const Eigen::Isometry3d& T_frame_link, std::vector<Primitive>& out);
+  // The URL of a mesh file; a file outside the models folder is listed.
+  std::string mesh_url(const std::string& file);
 
   std::vector<Entity> entities_;
   std::vector<Placed> objects_;
   std::vector<Placed> supports_;
   std::vector<std::string> object_names_;
+  std::string models_dir_;
+  std::vector<MeshFile> mesh_files_;  // each file once, index = position
 };
 
 }  // namespace vdr::viz

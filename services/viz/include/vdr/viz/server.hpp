@@ -7,6 +7,12 @@
 // most max_rate_hz rounds a second, one round at a time: while a round is
 // still being written, the hub's queue coalesces and drops for that client
 // alone.
+//
+// What it lets in (docs/viz.md, "Security"): with a token, only requests
+// that carry it (access.hpp); request headers up to max_header_bytes (431
+// beyond); at most max_connections connections at once (503 and closed
+// beyond); an HTTP connection that has not sent a whole request within
+// idle_timeout is closed (a client that sends part of a header and stops).
 
 #include <vdr/viz/hub.hpp>
 #include <vdr/viz/static_files.hpp>
@@ -43,6 +49,18 @@ struct ServerConfig {
   // memory, the server stops accepting for this long, then tries again:
   // retrying at once spun a core while serving no one.
   std::chrono::milliseconds accept_backoff{100};
+  // Non-empty: every HTTP request and WebSocket upgrade must carry it, as
+  // ?token=, the viewer's cookie or "Authorization: Bearer" (access.hpp);
+  // none: 401, a wrong one: 403. Characters as token_problem() allows.
+  std::string token;
+  // The request line and headers, bytes; a larger request is answered 431.
+  std::size_t max_header_bytes{16 * 1024};
+  // Open connections (HTTP and WebSocket); one more is answered 503 and
+  // closed. At least 1.
+  std::size_t max_connections{128};
+  // How long an HTTP connection may take to send a whole request (header
+  // and body), and may stay open between requests, before it is closed.
+  std::chrono::milliseconds idle_timeout{30'000};
   // Where the server's own events go (one line each, e.g. running out of
   // file descriptors); empty: nowhere. Called on the I/O thread.
   std::function<void(const std::string&)> log;
@@ -66,7 +84,8 @@ class Server {
   void stop();
 
   // The /stats document: {"name","session_id","max_rate_hz","queue_limit",
-  // "uptime_s","handler_errors","accept_backoffs","totals":{...},"clients":[{"id","remote",
+  // "uptime_s","handler_errors","accept_backoffs","connections","max_connections",
+  // "refused_connections","totals":{...},"clients":[{"id","remote",
   // "subscriptions","queued","pushed","replaced","dropped","rounds",
   // "sent_frames","sent_bytes"}]}. Thread-safe.
   nlohmann::json stats() const;
