@@ -7,7 +7,8 @@
 // ops get an error status and that the connection stays up. It prints
 // "subscribed to N channels" once subscribed, and ends when /tf has been
 // quiet for --quiet-s seconds after the pipeline ran, or when the server
-// closes. It writes what it received to --out (JSON), prints every failed
+// closes. With ?token= in --url, a third connection without it must be
+// refused (401). It writes what it received to --out (JSON), prints every failed
 // check, and exits 1 if there was one.
 //
 //   node foxglove_client.mjs --url ws://127.0.0.1:PORT --out client.json [--quiet-s 3] [--max-s 120]

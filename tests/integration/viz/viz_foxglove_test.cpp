@@ -8,7 +8,8 @@
 // glove sample, and the cylinder hangs from the frame the ObjectState of
 // that sample names, at its T_parent_object; every /vdr/grasp_state holds the
 // GraspStatus the grasp service published for its sample, and that sample's
-// ObjectState.
+// ObjectState. vdr-viz runs with a token (--token-file), which the client
+// gives in its URL (?token=), as Foxglove Studio would.
 
 #include "viz_pipeline.hpp"
 
@@ -17,6 +18,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <set>
 #include <thread>
@@ -52,15 +54,21 @@ TEST(VizFoxglove, FrameTransformsMatchThePipelinesHandStates) {
   ASSERT_TRUE(fs::exists(VDR_NODE)) << "Node.js (node) was not found when configuring; install "
                                        "nodejs and configure again";
 
-  test::VizPipeline pipeline(VDR_TEST_DOMAIN, "vdr-viz-foxglove-test");
+  const std::string token = "7c1e5b9a0d2f4e68b3a9c1d7e5f20b84";
+  const std::string token_dir = test::make_temp_dir("vdr-viz-foxglove-token");
+  std::ofstream(token_dir + "/token") << token << "\n";
+  fs::permissions(token_dir + "/token", fs::perms::owner_read | fs::perms::owner_write);
+  test::VizPipeline pipeline(VDR_TEST_DOMAIN, "vdr-viz-foxglove-test",
+                             {"--token-file", token_dir + "/token"});
   SCOPED_TRACE("logs in " + pipeline.dir());
   ASSERT_NO_FATAL_FAILURE(pipeline.start());
 
   const std::string out_path = pipeline.dir() + "/client.json";
-  test::Process client({VDR_NODE, kTestDir + "/foxglove_client.mjs", "--url",
-                        "ws://127.0.0.1:" + std::to_string(pipeline.viz_port()), "--out", out_path,
-                        "--quiet-s", "3", "--max-s", "120"},
-                       pipeline.dir() + "/client.log");
+  test::Process client(
+      {VDR_NODE, kTestDir + "/foxglove_client.mjs", "--url",
+       "ws://127.0.0.1:" + std::to_string(pipeline.viz_port()) + "/?token=" + token, "--out",
+       out_path, "--quiet-s", "3", "--max-s", "120"},
+      pipeline.dir() + "/client.log");
   const auto subscribed_deadline = std::chrono::steady_clock::now() + 30s;
   while (client.log().find("subscribed to 10 channels") == std::string::npos &&
          std::chrono::steady_clock::now() < subscribed_deadline && client.running()) {

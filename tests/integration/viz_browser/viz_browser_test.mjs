@@ -19,6 +19,9 @@
 //     3D view, all from the glove sample #grasp-sequence names, which never goes back;
 //   - links near contact are drawn in a colour whose hue and lightness both differ from the red
 //     of contact, the legend shows both, and the event list scrolls to its last entry.
+// vdr-viz requires a token (VDR_VIZ_TOKEN in the environment of vdr-launch and of the restarted
+// vdr-viz): without it the page is 401; the page opened as /?token=... is sent on to / with the
+// token in a cookie, which the page's scripts, meshes and WebSocket then carry.
 // Screenshots (viz_grasped.png, viz_carry.png: the page with the legend; viz_events.png: the
 // event list; viz_near_contact.png: the 3D view while links are near contact; viz_failure.png
 // when a check fails), the launcher's and services' logs and the page's
@@ -29,6 +32,7 @@
 // Exit code 0 when every check passed, 1 otherwise, 2 for a bad command line.
 
 import { spawn } from 'node:child_process';
+import { randomBytes } from 'node:crypto';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -37,6 +41,9 @@ const HERE = path.dirname(fileURLToPath(import.meta.url));
 const SOURCE_DIR = path.resolve(HERE, '../../..');
 const HAND_URDF = path.join(SOURCE_DIR, 'deploy/models/vdr_hand.urdf');
 const RED = '#ff0000';
+// The viewer's token, to vdr-viz through the environment every program of the test inherits.
+const TOKEN = randomBytes(16).toString('hex');
+process.env.VDR_VIZ_TOKEN = TOKEN;
 // Hue and lightness (HSL) that the near-contact colour must differ from the red of contact by.
 const MIN_HUE_DIFFERENCE_DEG = 30;
 const MIN_LIGHTNESS_DIFFERENCE = 0.12;
@@ -511,8 +518,11 @@ async function run(options) {
     const port = await deployment.vizPort();
     const url = `http://127.0.0.1:${port}/`;
     console.log(`vdr-viz at ${url} after ${elapsed()}`);
-    const response = await page.goto(url, { waitUntil: 'load' });
-    check(response?.ok() === true, `GET ${url} serves the page`, `status ${response?.status()}`);
+    const refused = await fetch(url, { redirect: 'manual' }).catch((error) => ({ status: error.message }));
+    check(refused.status === 401, `GET ${url} without the token is refused (401)`, `status ${refused.status}`);
+    const response = await page.goto(`${url}?token=${TOKEN}`, { waitUntil: 'load' });
+    check(response?.ok() === true, `GET ${url}?token=… serves the page`, `status ${response?.status()}`);
+    check(page.url() === url, 'the page\'s address no longer holds the token', page.url());
     await page.waitForFunction(() => window.vdrViewer !== undefined, null, { timeout: CONNECT_TIMEOUT_MS })
       .catch(() => fatal(`the page defined no window.vdrViewer within ${CONNECT_TIMEOUT_MS / 1000} s; page errors: ${pageErrors.join('; ')}`));
     sampler = new Sampler(page, watched);

@@ -154,20 +154,60 @@ TEST(VizSceneMeshes, MediaTypesAndUrls) {
   EXPECT_THROW(model_url(kModels + "/../README.md", kModels), SceneError);
 }
 
-TEST(VizSceneMeshes, MeshOutsideTheModelsFolderIsAnErrorNamingIt) {
-  const std::string mesh =
-      std::string(VDR_SOURCE_DIR) + "/deploy/models/meshes/sphere_r10mm_ico3.stl";
-  const auto hand = model::Model::from_urdf_string(mesh_hand(mesh), "outside.urdf", kModels);
+std::string two_mesh_hand(const std::string& a, const std::string& b) {
+  const auto link = [](const std::string& name, const std::string& mesh) {
+    return "<link name=\"" + name + "\"><visual><geometry><mesh filename=\"" + mesh +
+           "\"/></geometry></visual></link>";
+  };
+  return "<robot name=\"m\">" + link("base", a) + link("tip", b) + link("other", a) +
+         R"(<joint name="j" type="fixed"><parent link="base"/><child link="tip"/></joint>)"
+         R"(<joint name="k" type="fixed"><parent link="base"/><child link="other"/></joint>)"
+         "</robot>";
+}
+
+// A mesh outside the models folder (here: the models folder is another
+// one) gets a URL of its own, once per file, and is listed for the server.
+TEST(VizSceneMeshes, MeshesOutsideTheModelsFolderAreListedEachOnce) {
+  const std::string sphere = kModels + "/meshes/sphere_r10mm_ico3.stl";
+  const std::string cylinder = kModels + "/meshes/cylinder_r25mm_l120mm_n128.stl";
+  const auto hand =
+      model::Model::from_urdf_string(two_mesh_hand(sphere, cylinder), "outside.urdf", kModels);
   const std::string other = std::string(VDR_SOURCE_DIR) + "/docs";
-  try {
-    SceneBuilder dut(hand, scene::Scene{}, other);
-    FAIL() << "accepted a mesh outside " << other;
-  } catch (const SceneError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("outside.urdf: link 'base'"), std::string::npos) << what;
-    EXPECT_NE(what.find("sphere_r10mm_ico3.stl"), std::string::npos) << what;
-    EXPECT_NE(what.find("outside the models folder"), std::string::npos) << what;
-  }
+  const SceneBuilder dut(hand, scene::Scene{}, other);
+  const auto entities = by_id(dut.scene_update({}, 0));
+  EXPECT_EQ(entities.at("base")["models"].at(0)["url"], "/meshes/0/sphere_r10mm_ico3.stl");
+  EXPECT_EQ(entities.at("tip")["models"].at(0)["url"], "/meshes/1/cylinder_r25mm_l120mm_n128.stl");
+  EXPECT_EQ(entities.at("other")["models"].at(0)["url"], "/meshes/0/sphere_r10mm_ico3.stl");
+  ASSERT_EQ(dut.mesh_files().size(), 2u);
+  EXPECT_EQ(dut.mesh_files()[0].url, "/meshes/0/sphere_r10mm_ico3.stl");
+  EXPECT_EQ(dut.mesh_files()[0].file, std::filesystem::canonical(sphere));
+  EXPECT_EQ(dut.mesh_files()[1].file, std::filesystem::canonical(cylinder));
+  // Inside the models folder the same meshes keep their /models/ URLs, unlisted.
+  const SceneBuilder inside(hand, scene::Scene{}, kModels);
+  EXPECT_TRUE(inside.mesh_files().empty());
+  EXPECT_EQ(by_id(inside.scene_update({}, 0)).at("tip")["models"].at(0)["url"],
+            "/models/meshes/cylinder_r25mm_l120mm_n128.stl");
+  EXPECT_EQ(listed_mesh_url(3, "/x/a b#.stl"), "/meshes/3/a%20b%23.stl");
+}
+
+// package://NAME/... resolved by the model loader (here: the URDF lies in
+// the package) and served from outside the models folder.
+TEST(VizSceneMeshes, APackageMeshIsListed) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "vdr_viz_scene_package_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "acme_hand/meshes");
+  fs::create_directories(dir / "acme_hand/urdf");
+  std::ofstream(dir / "acme_hand/package.xml") << "<package><name>acme_hand</name></package>";
+  fs::copy_file(kModels + "/meshes/sphere_r10mm_ico3.stl", dir / "acme_hand/meshes/palm.stl");
+  const auto hand = model::Model::from_urdf_string(mesh_hand("package://acme_hand/meshes/palm.stl"),
+                                                   (dir / "acme_hand/urdf/h.urdf").string(),
+                                                   (dir / "acme_hand/urdf").string());
+  const SceneBuilder dut(hand, scene::Scene{}, kModels);
+  ASSERT_EQ(dut.mesh_files().size(), 1u);
+  EXPECT_EQ(dut.mesh_files()[0].url, "/meshes/0/palm.stl");
+  EXPECT_EQ(dut.mesh_files()[0].file, fs::canonical(dir / "acme_hand/meshes/palm.stl"));
+  fs::remove_all(dir);
 }
 
 TEST(VizSceneMeshes, UnsupportedMeshFormatIsAnErrorNamingIt) {

@@ -104,12 +104,44 @@ TEST_F(VizStaticFiles, TraversalAndAbsolutePathsAreRefusedHoweverSpelt) {
                                    "/app/%5c..%5csecret.txt",
                                    "/app/index.html%00.js",
                                    "/app/%zz",
+                                   "/app/%252e%252e/secret.txt",
+                                   "/app/%252e%252e%252fsecret.txt",
+                                   "/models/%25",
+                                   "/app/%2500",
                                    "/app/%2",
                                    "/models/.."}) {
     const StaticFile f = get(target);
     EXPECT_EQ(f.status, 400) << target << ": " << f.reason;
     EXPECT_TRUE(f.path.empty()) << target;
   }
+}
+
+TEST_F(VizStaticFiles, MeshesRouteServesExactlyTheListedFiles) {
+  write(base / "outside.stl");
+  write(base / "beside.stl");
+  const StaticFileResolver dut(web, models,
+                               {{"/meshes/0/outside.stl", base / "outside.stl"},
+                                {"/meshes/1/a%20b.stl", models / "meshes/part.stl"}});
+  const StaticFile listed = dut.resolve("/meshes/0/outside.stl?v=1");
+  ASSERT_EQ(listed.status, 200) << listed.reason;
+  EXPECT_EQ(listed.path, base / "outside.stl");
+  EXPECT_EQ(listed.content_type, "model/stl");
+  EXPECT_EQ(dut.resolve("/meshes/1/a%20b.stl").status, 200);
+  // Only the listed spelling; no folder of a listed file is opened.
+  for (const std::string target :
+       {"/meshes/0/beside.stl", "/meshes/0/secret.txt", "/meshes/1/outside.stl",
+        "/meshes/0/%6Futside.stl", "/meshes/1/a b.stl", "/meshes/0/outside.stl/",
+        "/meshes/0/../0/outside.stl", "/meshes/0/./outside.stl", "/meshes//0/outside.stl",
+        "/meshes/0", "/meshes/", "/meshes/2/outside.stl"}) {
+    const StaticFile f = dut.resolve(target);
+    EXPECT_EQ(f.status, 404) << target;
+    EXPECT_TRUE(f.path.empty()) << target;
+  }
+  // Without a list the route serves nothing.
+  EXPECT_EQ(get("/meshes/0/outside.stl").status, 404);
+  // A listed file that went away.
+  fs::remove(base / "outside.stl");
+  EXPECT_EQ(dut.resolve("/meshes/0/outside.stl").status, 404);
 }
 
 TEST_F(VizStaticFiles, ASymbolicLinkOutOfTheRootIsNotFollowed) {
