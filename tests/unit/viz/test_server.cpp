@@ -358,6 +358,88 @@ TEST(VizServerErrors, ErrorsNameTheAddress) {
   EXPECT_THROW(Server(bad_rate, hub, files), std::invalid_argument);
 }
 
+// A raw request and everything the server answers until it closes (10 s at most).
+std::string raw_exchange(std::uint16_t port, const std::string& request);
+int connect_raw(std::uint16_t port);
+
+// The limits in process: a token on HTTP and the upgrade, the header limit
+// (431), the connection limit (503) and the idle timeout, with small limits.
+class VizServerLimits : public ::testing::Test {
+ protected:
+  static ServerConfig config() {
+    ServerConfig c;
+    c.port = 0;
+    c.token = "tok-123";
+    c.max_header_bytes = 2048;
+    c.max_connections = 3;
+    c.idle_timeout = 2s;  // long enough to count the held connections first
+    return c;
+  }
+  std::string get(const std::string& target, const std::string& headers = "") {
+    return raw_exchange(dut.port(), "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n" + headers +
+                                        "Connection: close\r\n\r\n");
+  }
+  Hub hub{channel_table(), 4};
+  StaticFileResolver files{"/nonexistent", "/nonexistent"};
+  Server dut{config(), hub, files};
+};
+
+TEST_F(VizServerLimits, TokenHeadersConnectionsAndIdleClients) {
+  const std::string bearer = "Authorization: Bearer tok-123\r\n";
+  EXPECT_EQ(get("/stats").substr(0, 12), "HTTP/1.1 401");
+  EXPECT_EQ(get("/stats?token=tok-12").substr(0, 12), "HTTP/1.1 403");
+  EXPECT_EQ(get("/stats", bearer).substr(0, 12), "HTTP/1.1 200");
+  const std::string redirect = get("/?token=tok-123&x=1");
+  EXPECT_EQ(redirect.substr(0, 12), "HTTP/1.1 303");
+  EXPECT_NE(redirect.find("\r\nLocation: /?x=1\r\n"), std::string::npos) << redirect;
+  EXPECT_NE(redirect.find("\r\nSet-Cookie: vdr_viz_token_" + std::to_string(dut.port()) +
+                          "=tok-123; Path=/; HttpOnly; SameSite=Strict\r\n"),
+            std::string::npos)
+      << redirect;
+  EXPECT_THROW(WsClient(dut.port(), kSubprotocol), boost::beast::system_error);
+  {
+    test::WsTestClient ws(dut.port(), kSubprotocol, 0, "/?token=tok-123");
+    EXPECT_TRUE(ws.read());
+  }
+
+  EXPECT_EQ(get("/stats", bearer + "X-Pad: " + std::string(1500, 'a') + "\r\n").substr(0, 12),
+            "HTTP/1.1 200");
+  EXPECT_EQ(get("/stats", bearer + "X-Pad: " + std::string(3000, 'a') + "\r\n").substr(0, 12),
+            "HTTP/1.1 431");
+
+  // Three open connections that send nothing: the fourth is answered 503.
+  std::vector<int> held;
+  for (int i = 0; i < 3; ++i) held.push_back(connect_raw(dut.port()));
+  ASSERT_TRUE(eventually([&] { return dut.stats()["connections"] == 3; }));
+  EXPECT_EQ(get("/stats", bearer).substr(0, 12), "HTTP/1.1 503");
+  EXPECT_EQ(dut.stats()["refused_connections"], 1);
+  // They say nothing: each is closed after the idle timeout, and the server serves again.
+  for (const int fd : held) {
+    pollfd p{fd, POLLIN, 0};
+    ASSERT_GT(poll(&p, 1, 10000), 0) << "an idle connection stayed open";
+    char c;
+    EXPECT_LE(::recv(fd, &c, 1, 0), 0) << "sent data instead of closing";
+    ::close(fd);
+  }
+  ASSERT_TRUE(eventually([&] { return dut.stats()["connections"] == 0; }));
+  EXPECT_EQ(get("/stats", bearer).substr(0, 12), "HTTP/1.1 200");
+}
+
+TEST(VizServerLimitsErrors, BadTokensAndLimitsAreRefused) {
+  Hub hub(channel_table(), 4);
+  StaticFileResolver files("/nonexistent", "/nonexistent");
+  ServerConfig c;
+  c.port = 0;
+  c.token = "with space";
+  EXPECT_THROW(Server(c, hub, files), std::invalid_argument);
+  c.token = "";
+  c.max_connections = 0;
+  EXPECT_THROW(Server(c, hub, files), std::invalid_argument);
+  c.max_connections = 1;
+  c.idle_timeout = 0ms;
+  EXPECT_THROW(Server(c, hub, files), std::invalid_argument);
+}
+
 // CPU time (user + system) of process `pid` so far, in clock ticks.
 long cpu_ticks(pid_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
@@ -396,6 +478,29 @@ int connect_raw(std::uint16_t port) {
     return -1;
   }
   return fd;
+}
+
+std::string raw_exchange(std::uint16_t port, const std::string& request) {
+  const int fd = connect_raw(port);
+  if (fd < 0) return "connect failed";
+  std::size_t sent = 0;
+  while (sent < request.size()) {
+    const ssize_t n = ::send(fd, request.data() + sent, request.size() - sent, MSG_NOSIGNAL);
+    if (n <= 0) break;
+    sent += static_cast<std::size_t>(n);
+  }
+  std::string out;
+  pollfd p{fd, POLLIN, 0};
+  char buffer[4096];
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (poll(&p, 1, 100) <= 0) continue;
+    const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
+    if (n <= 0) break;
+    out.append(buffer, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return out;
 }
 
 // At its file-descriptor limit with 400 clients, vdr-viz's acceptor used to
