@@ -10,6 +10,10 @@
 # printed in viz.log) and VDR_VIZ_BIND (default 127.0.0.1; 0.0.0.0 for every interface), from
 # `--set` or the environment:
 #   build/<dir>/bin/vdr-launch run deploy/deployments/viz.yaml --domain 42 --set VDR_VIZ_PORT=8090
+# On any other address than 127.0.0.1, give the viewer a token: vdr-viz reads VDR_VIZ_TOKEN from
+# the environment the launcher passes on (not an argument: arguments show in `ps`), then open
+# http://<host>:8080/?token=<token> (docs/viz.md, "Security"):
+#   VDR_VIZ_TOKEN=$(openssl rand -hex 16) VDR_VIZ_BIND=0.0.0.0 build/<dir>/bin/vdr-launch run ...
 #
 # vdr-viz's HandCommand reader is the second reader the glove waits for (--wait-readers 2), so the
 # scenario starts as soon as the viewer is up; like in grasp.yaml, the glove's exit ends the

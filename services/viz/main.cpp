@@ -5,7 +5,9 @@
 // red) and the vdr topics as JSON. The DDS readers (monitor QoS class;
 // ObjectState and GraspEvent: their own classes, see below) only
 // convert and hand samples to the hub; a client that reads slowly, or not
-// at all, fills only its own bounded queue (docs/viz.md).
+// at all, fills only its own bounded queue (docs/viz.md). It listens on
+// 127.0.0.1 unless --bind says otherwise, and with a token lets in only
+// requests that carry it (docs/viz.md, "Security").
 
 #include <vdr/dds/shutdown.hpp>
 #include <vdr/model/model.hpp>
