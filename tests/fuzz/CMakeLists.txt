@@ -71,7 +71,8 @@ if(VDR_FUZZ)
                           ${src}/common/topics/include
                  LIBS fastrtps fastcdr)
   # The request and message handling of vdr_viz without its DDS side.
-  vdr_add_fuzzer(viz_http SOURCES ${viz}/src/static_files.cpp INCLUDES ${viz}/include
+  vdr_add_fuzzer(viz_http SOURCES ${viz}/src/static_files.cpp ${viz}/src/access.cpp
+                 INCLUDES ${viz}/include
                  LIBS Boost::headers)
   vdr_add_fuzzer(viz_ws SOURCES ${viz}/src/protocol.cpp ${viz}/src/hub.cpp
                  INCLUDES ${viz}/include LIBS nlohmann_json::nlohmann_json)

@@ -2,6 +2,7 @@
 
 #include <vdr/viz/static_files.hpp>
 
+#include <cctype>
 #include <cstdint>
 
 namespace vdr::viz {
@@ -114,6 +115,45 @@ std::optional<std::string> cookie_value(std::string_view cookie_header, std::str
     if (key == name && !found) found = std::string(value);
   });
   return found;
+}
+
+bool loopback_host(std::string_view host) {
+  host = trim(host);
+  if (host.empty()) return true;
+  std::string name;
+  if (host.front() == '[') {
+    const std::size_t close = host.find(']');
+    if (close == std::string_view::npos) return false;
+    name = std::string(host.substr(1, close - 1));
+  } else {
+    const std::size_t colon = host.find(':');
+    if (colon != host.rfind(':')) return false;  // an IPv6 address must be in brackets
+    name = std::string(host.substr(0, colon));
+  }
+  for (auto& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (!name.empty() && name.back() == '.') name.pop_back();  // "localhost." is localhost
+  if (name == "localhost" || name == "::1") return true;
+  const std::string suffix = ".localhost";
+  if (name.size() > suffix.size() &&
+      name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+    return true;
+  }
+  // 127.a.b.c: four decimal parts of at most three digits, the first 127.
+  if (name.rfind("127.", 0) != 0) return false;
+  int parts = 0;
+  std::size_t digits = 0;
+  for (const char c : name) {
+    if (c == '.') {
+      if (digits == 0) return false;
+      ++parts;
+      digits = 0;
+    } else if (c >= '0' && c <= '9' && digits < 3) {
+      ++digits;
+    } else {
+      return false;
+    }
+  }
+  return parts == 3 && digits > 0;
 }
 
 std::string token_cookie_name(unsigned port) { return "vdr_viz_token_" + std::to_string(port); }

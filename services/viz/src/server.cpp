@@ -84,6 +84,7 @@ struct Context {
   std::vector<std::weak_ptr<Closable>> sessions;
   bool stopping{false};
   std::string cookie_name;                            // of the token, for this port
+  bool loopback{false};                               // bound to a loopback address
   std::atomic<std::size_t> connections{0};            // open: one ConnectionSlot each
   std::atomic<std::uint64_t> refused_connections{0};  // answered 503 at the limit
 };
@@ -359,6 +360,15 @@ class HttpSession : public Closable, public std::enable_shared_from_this<HttpSes
     if (ec) return;
     set_cookie_.clear();
     const Request& req = parser_->get();
+    if (ctx_.config.token.empty() && ctx_.loopback &&
+        !loopback_host(
+            std::string_view(req[http::field::host].data(), req[http::field::host].size()))) {
+      return send(text(req, http::status::forbidden,
+                       "Host '" + std::string(req[http::field::host]) +
+                           "' is not this machine: vdr-viz on a loopback address without a "
+                           "token answers requests for 127.0.0.1, localhost or [::1] only\n",
+                       false));
+    }
     if (!ctx_.config.token.empty()) {
       const AccessCheck access = check_access(
           ctx_.config.token, std::string_view(req.target().data(), req.target().size()),
@@ -540,7 +550,7 @@ class HttpSession : public Closable, public std::enable_shared_from_this<HttpSes
 
 struct Server::Impl {
   Impl(ServerConfig config, Hub& hub, const StaticFileResolver& files)
-      : ctx{hub, files, std::move(config), {}, {}, {}, false, {}, {0}, {0}} {}
+      : ctx{hub, files, std::move(config), {}, {}, {}, false, {}, false, {0}, {0}} {}
 
   void do_accept() {
     acceptor->async_accept([this](beast::error_code ec, tcp::socket socket) {
@@ -675,6 +685,7 @@ Server::Server(ServerConfig config, Hub& hub, const StaticFileResolver& files) {
   if (ec) throw ServerError("cannot listen on " + where + ": " + ec.message());
   s.port = s.acceptor->local_endpoint().port();
   s.ctx.cookie_name = token_cookie_name(s.port);
+  s.ctx.loopback = address.is_loopback();
   s.do_accept();
   s.thread = std::thread([&s] {
     for (;;) {

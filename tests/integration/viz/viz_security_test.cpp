@@ -266,6 +266,12 @@ TEST(VizSecurity, NoPathOutsideItsRootsIsServedHoweverSpelt) {
   ASSERT_NE(viz.port(), 0);
   const auto port = viz.port();
   ASSERT_EQ(status_of(get(port, "/models/vdr_hand.urdf")), 200) << "the control request";
+  // Another host name for this address (DNS rebinding): refused on loopback without a token.
+  const std::string rebound =
+      exchange_raw(port, "GET /stats HTTP/1.1\r\nHost: evil.example:" + std::to_string(port) +
+                             "\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(status_of(rebound), 403) << rebound;
+  EXPECT_EQ(rebound.find("\"clients\""), std::string::npos);
   const std::string passwd = read_file("/etc/passwd");
   for (const std::string target : {
            "/app/../../../../../../../etc/passwd",

@@ -61,6 +61,20 @@ TEST(VizAccess, QueryParametersAndCookies) {
   EXPECT_EQ(token_cookie_name(8080), kCookie);
 }
 
+TEST(VizAccess, LoopbackHostNames) {
+  for (const char* host :
+       {"127.0.0.1", "127.0.0.1:8080", "127.1.2.3:1", "localhost", "LOCALHOST:8080", "localhost.",
+        "viz.localhost:8080", "[::1]", "[::1]:8080", ""}) {
+    EXPECT_TRUE(loopback_host(host)) << host;
+  }
+  for (const char* host :
+       {"evil.example", "evil.example:8080", "127.0.0.1.evil.example", "localhost.evil.example",
+        "128.0.0.1", "127.0.0", "127.0.0.1.1", "127.0.0.1000", "127..0.1", "10.0.0.1:8080",
+        "[::2]:8080", "::1", "[::1", "0.0.0.0:8080"}) {
+    EXPECT_FALSE(loopback_host(host)) << host;
+  }
+}
+
 TEST(VizAccess, GrantedByQueryCookieOrBearer) {
   const auto q = check(std::string("/?token=") + kToken);
   EXPECT_EQ(q.access, Access::kGranted);

@@ -139,6 +139,14 @@ TEST_F(VizServer, HttpServesFilesAndStatsAndRefusesTraversal) {
             http::status::not_found);
   EXPECT_EQ(test::http_request(dut.port(), http::verb::post, "/").result(),
             http::status::method_not_allowed);
+  // On loopback without a token: a request for another host name (a page
+  // whose name was pointed at 127.0.0.1) is refused.
+  EXPECT_EQ(
+      test::http_request(dut.port(), http::verb::get, "/", {{"Host", "evil.example:80"}}).result(),
+      http::status::forbidden);
+  EXPECT_EQ(
+      test::http_request(dut.port(), http::verb::get, "/", {{"Host", "localhost:80"}}).result(),
+      http::status::ok);
   const auto stats = test::http_request(dut.port(), http::verb::get, "/stats");
   EXPECT_EQ(stats.result(), http::status::ok);
   EXPECT_EQ(stats[http::field::content_type], "application/json");

@@ -37,6 +37,13 @@ std::optional<std::string> cookie_value(std::string_view cookie_header, std::str
 // not per port, so two viewers on one host must not share one.
 std::string token_cookie_name(unsigned port);
 
+// True when a Host header (a name or an address, with or without a port)
+// names this machine's loopback: 127.x.x.x, localhost (or a name under
+// .localhost), [::1]; and for an empty one. A page from elsewhere whose
+// name an attacker has pointed at 127.0.0.1 (DNS rebinding) sends its own
+// name, so a viewer on loopback without a token refuses any other.
+bool loopback_host(std::string_view host);
+
 enum class Access {
   kGranted,  // the token matches
   kMissing,  // no token anywhere in the request (401)
