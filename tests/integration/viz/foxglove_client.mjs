@@ -166,6 +166,35 @@ const out = {
   max_back_on_connection_ms: 0,
 };
 
+// --- With a token in the URL: without it the upgrade is refused -----------
+function checkTokenRequired() {
+  const url = new URL(args.url);
+  if (!url.searchParams.has("token")) return Promise.resolve();
+  url.searchParams.delete("token");
+  return new Promise((resolve) => {
+    const ws = new WebSocket(url.toString(), [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+    const timer = setTimeout(() => {
+      check(false, "connection without the token: no answer within 10 s");
+      ws.terminate();
+      resolve();
+    }, 10000);
+    ws.on("unexpected-response", (request, response) => {
+      check(response.statusCode === 401, `connection without the token: HTTP ${response.statusCode}, expected 401`);
+      console.log(`connection without the token: HTTP ${response.statusCode}`);
+      clearTimeout(timer);
+      request.destroy();
+      resolve();
+    });
+    ws.on("open", () => {
+      check(false, "connection without the token was accepted");
+      clearTimeout(timer);
+      ws.close();
+      resolve();
+    });
+    ws.on("error", () => {});
+  });
+}
+
 // --- Bad ops on a connection of their own --------------------------------
 function checkBadOps() {
   return new Promise((resolve) => {
@@ -300,6 +329,7 @@ function onScene(payload) {
 }
 
 async function main() {
+  await checkTokenRequired();
   await checkBadOps();
 
   const ws = new WebSocket(args.url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
