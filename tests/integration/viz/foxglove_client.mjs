@@ -7,7 +7,8 @@
 // ops get an error status and that the connection stays up. It prints
 // "subscribed to N channels" once subscribed, and ends when /tf has been
 // quiet for --quiet-s seconds after the pipeline ran, or when the server
-// closes. It writes what it received to --out (JSON), prints every failed
+// closes. With ?token= in --url, a third connection without it must be
+// refused (401). It writes what it received to --out (JSON), prints every failed
 // check, and exits 1 if there was one.
 //
 //   node foxglove_client.mjs --url ws://127.0.0.1:PORT --out client.json [--quiet-s 3] [--max-s 120]
@@ -165,6 +166,35 @@ const out = {
   max_back_on_connection_ms: 0,
 };
 
+// --- With a token in the URL: without it the upgrade is refused -----------
+function checkTokenRequired() {
+  const url = new URL(args.url);
+  if (!url.searchParams.has("token")) return Promise.resolve();
+  url.searchParams.delete("token");
+  return new Promise((resolve) => {
+    const ws = new WebSocket(url.toString(), [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+    const timer = setTimeout(() => {
+      check(false, "connection without the token: no answer within 10 s");
+      ws.terminate();
+      resolve();
+    }, 10000);
+    ws.on("unexpected-response", (request, response) => {
+      check(response.statusCode === 401, `connection without the token: HTTP ${response.statusCode}, expected 401`);
+      console.log(`connection without the token: HTTP ${response.statusCode}`);
+      clearTimeout(timer);
+      request.destroy();
+      resolve();
+    });
+    ws.on("open", () => {
+      check(false, "connection without the token was accepted");
+      clearTimeout(timer);
+      ws.close();
+      resolve();
+    });
+    ws.on("error", () => {});
+  });
+}
+
 // --- Bad ops on a connection of their own --------------------------------
 function checkBadOps() {
   return new Promise((resolve) => {
@@ -299,6 +329,7 @@ function onScene(payload) {
 }
 
 async function main() {
+  await checkTokenRequired();
   await checkBadOps();
 
   const ws = new WebSocket(args.url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
