@@ -1,5 +1,6 @@
 # The only library that includes Fast DDS.
-add_library(vdr_dds STATIC src/dds.cpp src/discovery.cpp src/link_transport.cpp
+add_library(vdr_dds STATIC src/dds.cpp src/discovery.cpp src/discovery_server.cpp
+                           src/link_transport.cpp
                            src/profiles_file.cpp src/raw.cpp src/shutdown.cpp)
 target_include_directories(vdr_dds PUBLIC include)
 target_link_libraries(vdr_dds PUBLIC vdr_idl vdr_link vdr_topics Threads::Threads

@@ -211,7 +211,8 @@ int run(int argc, char** argv) {
     if (o.wait_readers > 0 && !writer.writer().wait_for_readers(o.wait_readers, wait_timeout)) {
       throw glove::GloveError(
           std::to_string(writer.stats().matched_readers) + " of " + std::to_string(o.wait_readers) +
-          " readers matched HandCommand within " + std::to_string(o.wait_timeout_s) + " s");
+          " readers matched HandCommand within " + std::to_string(o.wait_timeout_s) + " s (" +
+          svc.participant().discovery_summary() + ")");
     }
     // The operator closes its loop through the force and grasp stages: do not
     // start before their feedback can arrive.
@@ -222,7 +223,8 @@ int run(int argc, char** argv) {
         throw glove::GloveError(std::string("no ") +
                                 (forces_up ? topics::kGraspStatus : topics::kContactForces) +
                                 " writer matched within " + std::to_string(o.wait_timeout_s) +
-                                " s: the operator would perceive nothing");
+                                " s: the operator would perceive nothing (" +
+                                svc.participant().discovery_summary() + ")");
       }
     }
     {

@@ -2,6 +2,7 @@
 #include <vdr/dds/profiles_file.hpp>
 
 #include "link_transport.hpp"
+#include "network.hpp"
 #include "type_handle.hpp"
 
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
@@ -9,6 +10,7 @@
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -167,7 +169,28 @@ int resolve_domain_id(std::optional<int> requested) {
 
 // ---------------------------------------------------------------- Participant
 
+// Which of the participant's discovery servers it has discovered (and not lost) so far.
+struct ServerWatch : public fdds::DomainParticipantListener {
+  std::vector<DiscoveryServerAddress> servers;  // set before the participant exists
+  mutable std::mutex mutex;
+  std::set<int> reached;  // ids; guarded by mutex
+
+  void on_participant_discovery(
+      fdds::DomainParticipant*,
+      eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Info = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    for (const auto& server : servers) {
+      if (info.info.m_guid.guidPrefix != detail::discovery_server_prefix(server)) continue;
+      std::lock_guard<std::mutex> lock(mutex);
+      if (info.status == Info::DISCOVERED_PARTICIPANT) reached.insert(server.id);
+      if (info.status == Info::REMOVED_PARTICIPANT || info.status == Info::DROPPED_PARTICIPANT)
+        reached.erase(server.id);
+    }
+  }
+};
+
 struct Participant::Impl {
+  ServerWatch watch;
   fdds::DomainParticipant* participant{nullptr};
   fdds::Publisher* publisher{nullptr};
   fdds::Subscriber* subscriber{nullptr};
@@ -256,6 +279,12 @@ Participant::Participant(const ParticipantConfig& config) : impl_(std::make_uniq
   }
   qos.name(config.name);
   try {
+    impl_->watch.servers = discovery_servers_from_environment();
+    detail::apply_network_setup(interface_from_environment(), impl_->watch.servers, qos);
+  } catch (const DdsError& e) {
+    throw DdsError(std::string("participant '") + config.name + "': " + e.what());
+  }
+  try {
     const link::LinkSetup link = link::resolve_link_setup(config.link, config.segment);
     detail::apply_link_setup(link, config.name, qos);
     impl_->link_active = link.link.has_value();
@@ -264,8 +293,10 @@ Participant::Participant(const ParticipantConfig& config) : impl_(std::make_uniq
   } catch (const link::LinkError& e) {
     throw DdsError(std::string("participant '") + config.name + "': " + e.what());
   }
-  impl_->participant =
-      factory->create_participant(impl_->domain_id, qos, nullptr, fdds::StatusMask::none());
+  // The listener only sees participant discovery (status mask none): it takes no data.
+  impl_->participant = factory->create_participant(
+      impl_->domain_id, qos, impl_->watch.servers.empty() ? nullptr : &impl_->watch,
+      fdds::StatusMask::none());
   if (impl_->participant == nullptr) {
     throw DdsError("cannot create a participant on domain " + std::to_string(impl_->domain_id) +
                    " with profile '" + config.participant_profile + "' of '" +
@@ -282,6 +313,7 @@ Participant::Participant(const ParticipantConfig& config) : impl_(std::make_uniq
 
 Participant::~Participant() {
   if (impl_->participant == nullptr) return;
+  impl_->participant->set_listener(nullptr);
   impl_->participant->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(impl_->participant);
 }
@@ -291,6 +323,19 @@ const std::string& Participant::profiles_file() const { return impl_->profiles_f
 const std::string& Participant::qos_tier() const { return impl_->qos_tier; }
 
 const std::optional<link::LinkConfig>& Participant::link() const { return impl_->link; }
+
+std::string Participant::discovery_summary() const {
+  const auto& servers = impl_->watch.servers;
+  if (servers.empty()) return "multicast discovery";
+  std::string reached;
+  {
+    std::lock_guard<std::mutex> lock(impl_->watch.mutex);
+    for (const int id : impl_->watch.reached)
+      reached += (reached.empty() ? "" : ", ") + std::to_string(id);
+  }
+  return detail::describe_servers(servers) +
+         (reached.empty() ? std::string(": none reached") : ": reached " + reached);
+}
 
 namespace detail {
 

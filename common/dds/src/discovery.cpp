@@ -1,5 +1,7 @@
 #include <vdr/dds/discovery.hpp>
 
+#include "network.hpp"
+
 #include <fastdds/rtps/builtin/data/ReaderProxyData.h>
 #include <fastdds/rtps/builtin/data/WriterProxyData.h>
 #include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
@@ -235,6 +237,16 @@ Discovery::Discovery(const Participant& participant, const std::string& name,
                    participant.profiles_file() + "'");
   }
   qos.name(name);
+  {
+    const auto servers = discovery_servers_from_environment();
+    detail::apply_network_setup(interface_from_environment(), servers, qos);
+    // A plain client learns only the endpoints that match its own: a tool that lists every
+    // endpoint needs all of them.
+    if (!servers.empty()) {
+      qos.wire_protocol().builtin.discovery_config.discoveryProtocol =
+          eprosima::fastrtps::rtps::DiscoveryProtocol::SUPER_CLIENT;
+    }
+  }
   // Discovery callbacks only; a participant listener that also took
   // data_on_readers would keep data from any reader of this participant.
   const fdds::StatusMask mask = fdds::StatusMask::all() >> fdds::StatusMask::data_on_readers();

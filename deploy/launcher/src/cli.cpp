@@ -1,6 +1,9 @@
 #include <vdr/launcher/cli.hpp>
 
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <ifaddrs.h>
+#include <netinet/in.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -47,6 +50,8 @@ struct LaunchOptions {
   bool domain_set = false;
   std::string link;
   bool link_set = false;
+  std::string host;
+  bool host_set = false;
   std::string run_dir;
   std::string bin_dir;
   std::string models_dir;
@@ -79,6 +84,9 @@ void add_launch_options(CLI::App& command, LaunchOptions& o) {
   command.add_option("--link", o.link,
                      "Space link for every service ($VDR_LINK): none, geo, iss, moon, etsvii or "
                      "custom:delay=S,jitter=S,loss=P,bw=BPS; overrides the file's 'link'");
+  command.add_option("--host", o.host,
+                     "Run only the services of this host of the file's hosts section, with its "
+                     "address and discovery (default: every service, here, multicast discovery)");
   command.add_option("--run-dir", o.run_dir,
                      "Folder for logs and state.json (default: a new /tmp/vdr-run-<name>-<pid>)");
   command.add_option(
@@ -121,6 +129,22 @@ void ensure_standard_fds() {
 
 fs::path absolute_path(const std::string& path) { return fs::absolute(path).lexically_normal(); }
 
+// This machine's interfaces with an IPv4 address (the first one each, by name).
+std::map<std::string, std::string> local_interfaces() {
+  std::map<std::string, std::string> out;
+  ifaddrs* list = nullptr;
+  if (::getifaddrs(&list) != 0) return out;
+  for (const ifaddrs* it = list; it != nullptr; it = it->ifa_next) {
+    if (it->ifa_addr == nullptr || it->ifa_addr->sa_family != AF_INET) continue;
+    char text[INET_ADDRSTRLEN] = {};
+    const auto* in = reinterpret_cast<const sockaddr_in*>(it->ifa_addr);
+    if (::inet_ntop(AF_INET, &in->sin_addr, text, sizeof text) != nullptr)
+      out.emplace(it->ifa_name, text);
+  }
+  ::freeifaddrs(list);
+  return out;
+}
+
 LaunchSettings make_settings(const LaunchOptions& o, const fs::path& run_dir) {
   LaunchSettings settings;
   settings.environment = current_environment();
@@ -134,6 +158,10 @@ LaunchSettings make_settings(const LaunchOptions& o, const fs::path& run_dir) {
   }
   if (o.domain_set) settings.domain_override = o.domain;
   if (o.link_set) settings.link_override = o.link;
+  if (o.host_set) {
+    settings.host = o.host;
+    settings.interfaces = local_interfaces();
+  }
   settings.bin_dir = o.bin_dir.empty() ? self_executable().parent_path() : absolute_path(o.bin_dir);
   if (!o.deploy_dir.empty()) {
     settings.deploy_dir = absolute_path(o.deploy_dir);
@@ -165,7 +193,9 @@ fs::path choose_run_dir(const LaunchOptions& o, const std::string& deployment_na
     return absolute_path(o.run_dir);
   }
   fresh = true;
-  const std::string base = "/tmp/vdr-run-" + deployment_name + "-" + std::to_string(::getpid());
+  const std::string base = "/tmp/vdr-run-" + deployment_name +
+                           (o.host_set ? "-" + o.host : std::string()) + "-" +
+                           std::to_string(::getpid());
   fs::path candidate = base;
   for (int k = 2; fs::exists(candidate); ++k) candidate = base + "-" + std::to_string(k);
   return candidate;
@@ -387,7 +417,8 @@ int command_status(const std::string& run_dir_text) {
   std::string supervisor = std::string(to_string(state.status));
   if (state.exit_code) supervisor += " (exit code " + std::to_string(*state.exit_code) + ")";
   if (!supervisor_alive && !state.exit_code) supervisor = "gone (was " + supervisor + ")";
-  std::cout << "deployment " << state.deployment << " (" << state.file << "), domain "
+  std::cout << "deployment " << state.deployment << " (" << state.file << "), "
+            << (state.host.empty() ? std::string() : "host " + state.host + ", ") << "domain "
             << state.domain << ": supervisor pid " << state.supervisor.pid << " " << supervisor
             << "\n";
   if (!state.reason.empty()) std::cout << "  reason: " << state.reason << "\n";
@@ -497,8 +528,9 @@ int command_stop(const std::string& run_dir_text) {
               << to_string(state.status) << ")" << std::endl;
     return stop_orphans(state);
   }
-  std::cout << "vdr-launch: stopping deployment " << state.deployment << " (supervisor pid "
-            << state.supervisor.pid << ")" << std::endl;
+  std::cout << "vdr-launch: stopping deployment " << state.deployment
+            << (state.host.empty() ? std::string() : " on host " + state.host)
+            << " (supervisor pid " << state.supervisor.pid << ")" << std::endl;
   if (::kill(state.supervisor.pid, SIGTERM) != 0 && errno != ESRCH) {
     print_error("cannot signal the supervisor (pid " + std::to_string(state.supervisor.pid) +
                 "): " + std::strerror(errno));
@@ -567,6 +599,7 @@ int run_cli(int argc, char** argv) {
     CLI::App* command = o == &run_options ? run : start;
     o->domain_set = command->count("--domain") > 0;
     o->link_set = command->count("--link") > 0;
+    o->host_set = command->count("--host") > 0;
     o->timeout_set = command->count("--timeout") > 0;
   }
   if (*run) return command_run(run_options);

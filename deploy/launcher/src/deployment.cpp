@@ -17,9 +17,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr std::array<std::string_view, 5> kDeploymentKeys{"name", "domain", "link", "env",
-                                                          "services"};
-constexpr std::array<std::string_view, 13> kServiceKeys{"name",
+constexpr std::array<std::string_view, 7> kDeploymentKeys{"name",      "domain", "link",    "env",
+                                                          "discovery", "hosts",  "services"};
+constexpr std::array<std::string_view, 5> kHostKeys{"name", "address", "interface", "segment",
+                                                    "discovery_server"};
+constexpr std::array<std::string_view, 1> kDiscoveryServerKeys{"port"};
+constexpr std::array<std::string_view, 14> kServiceKeys{"name",
+                                                        "host",
                                                         "program",
                                                         "args",
                                                         "env",
@@ -34,9 +38,10 @@ constexpr std::array<std::string_view, 13> kServiceKeys{"name",
                                                         "restart_limit"};
 constexpr std::array<std::string_view, 2> kRestartLimitKeys{"count", "window_s"};
 // Set by the launcher for every service; a file may neither set nor override them.
-constexpr std::array<std::string_view, 8> kReservedEnv{
-    "VDR_DEPLOYMENT", "VDR_SERVICE", "VDR_DOMAIN",  "VDR_SEGMENT",
-    "VDR_MODELS",     "VDR_DEPLOY",  "VDR_RUN_DIR", "VDR_RUN_ID"};
+constexpr std::array<std::string_view, 11> kReservedEnv{
+    "VDR_DEPLOYMENT", "VDR_SERVICE",       "VDR_DOMAIN",           "VDR_SEGMENT",
+    "VDR_MODELS",     "VDR_DEPLOY",        "VDR_RUN_DIR",          "VDR_RUN_ID",
+    "VDR_HOST",       "VDR_DDS_INTERFACE", "VDR_DISCOVERY_SERVERS"};
 // The supervisor's own log in the run directory is supervisor.log.
 constexpr std::string_view kReservedServiceName = "supervisor";
 
@@ -60,6 +65,26 @@ bool is_file_name_safe(const std::string& name) {
   return std::all_of(name.begin(), name.end(), [](char c) {
     return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '-' || c == '.';
   });
+}
+
+// Dotted-quad IPv4, each part 0..255 without leading zeros.
+bool is_ipv4(const std::string& text) {
+  int parts = 0;
+  std::size_t at = 0;
+  while (at <= text.size()) {
+    std::size_t end = text.find('.', at);
+    if (end == std::string::npos) end = text.size();
+    const std::string part = text.substr(at, end - at);
+    if (part.empty() || part.size() > 3 || (part.size() > 1 && part[0] == '0')) return false;
+    if (!std::all_of(part.begin(), part.end(),
+                     [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; })) {
+      return false;
+    }
+    if (std::stoi(part) > 255) return false;
+    ++parts;
+    at = end + 1;
+  }
+  return parts == 4;
 }
 
 bool is_env_name(const std::string& name) {
@@ -102,6 +127,35 @@ class Parser {
         r_.fail(link, "link", "expected a link preset or custom:... text");
     }
     if (const YAML::Node env = root["env"]; env) spec.env = environment(env, "env");
+    const YAML::Node discovery = root["discovery"];
+    if (discovery) {
+      const std::string mode = discovery.IsScalar() ? discovery.Scalar() : std::string();
+      if (mode == "multicast") {
+        spec.discovery = DiscoveryMode::kMulticast;
+      } else if (mode == "server") {
+        spec.discovery = DiscoveryMode::kServer;
+      } else {
+        r_.fail(discovery, "discovery", "expected multicast or server, got " + describe(discovery));
+      }
+    }
+    if (const YAML::Node hosts = root["hosts"]; hosts) spec.hosts = parse_hosts(hosts);
+    if (spec.discovery == DiscoveryMode::kServer) {
+      const bool any_server =
+          std::any_of(spec.hosts.begin(), spec.hosts.end(),
+                      [](const HostSpec& h) { return h.discovery_server_port.has_value(); });
+      if (!any_server) {
+        r_.fail(discovery, "discovery",
+                "server needs at least one host with a discovery_server in hosts");
+      }
+    } else {
+      for (std::size_t i = 0; i < spec.hosts.size(); ++i) {
+        if (spec.hosts[i].discovery_server_port) {
+          const std::string path = yaml::index_path("hosts", i) + " (" + spec.hosts[i].name + ")";
+          r_.fail(root["hosts"][i]["discovery_server"], path + ".discovery_server",
+                  "has no effect without discovery: server at the top of the file");
+        }
+      }
+    }
 
     const YAML::Node services = r_.require(root, "", "services");
     if (!services.IsSequence() || services.size() == 0) {
@@ -113,6 +167,7 @@ class Parser {
     for (std::size_t i = 0; i < services.size(); ++i) {
       const std::string path = yaml::index_path("services", i);
       ServiceSpec service = parse_service(services[i], path);
+      check_host(service, services[i], path, spec.hosts);
       if (!names.insert(service.name).second) {
         r_.fail(services[i]["name"], path + ".name",
                 "duplicate service name '" + service.name + "'");
@@ -123,6 +178,125 @@ class Parser {
   }
 
  private:
+  std::vector<HostSpec> parse_hosts(const YAML::Node& hosts) const {
+    if (!hosts.IsSequence() || hosts.size() == 0) {
+      r_.fail(hosts, "hosts",
+              "expected a non-empty list of hosts, got " +
+                  (hosts.IsSequence() ? "an empty list" : describe(hosts)));
+    }
+    std::vector<HostSpec> out;
+    std::set<std::string> names;
+    std::map<std::string, std::string> address_owner;
+    int servers = 0;
+    for (std::size_t i = 0; i < hosts.size(); ++i) {
+      const std::string index_path = yaml::index_path("hosts", i);
+      const YAML::Node node = hosts[i];
+      if (!node.IsMap()) r_.fail(node, index_path, "expected a host map, got " + describe(node));
+      HostSpec host;
+      const YAML::Node name = r_.require(node, index_path, "name");
+      host.name = r_.scalar(name, index_path + ".name");
+      if (!is_file_name_safe(host.name)) {
+        r_.fail(name, index_path + ".name",
+                "'" + host.name + "' is not a valid host name (letters, digits, '_', '-', '.')");
+      }
+      const std::string path = index_path + " (" + host.name + ")";
+      if (!names.insert(host.name).second) {
+        r_.fail(name, index_path + ".name", "duplicate host name '" + host.name + "'");
+      }
+      host.location = where(node, path);
+      r_.check_keys(node, path, kHostKeys);
+      if (const YAML::Node v = node["address"]; v) {
+        host.address = r_.scalar(v, path + ".address");
+        host.address_location = where(v, path + ".address");
+        if (!is_ipv4(host.address)) {
+          r_.fail(v, path + ".address",
+                  "expected an IPv4 address such as 192.168.1.10, got " + describe(v));
+        }
+        const auto [it, fresh] = address_owner.emplace(host.address, host.name);
+        if (!fresh) {
+          r_.fail(v, path + ".address",
+                  "address " + host.address + " is also the address of host " + it->second);
+        }
+      }
+      if (const YAML::Node v = node["interface"]; v) {
+        if (node["address"]) {
+          r_.fail(v, path + ".interface", "give either address or interface, not both");
+        }
+        host.interface = r_.scalar(v, path + ".interface");
+        host.interface_location = where(v, path + ".interface");
+        if (host.interface.empty() || host.interface.size() > 15 ||
+            host.interface.find_first_of("/ :") != std::string::npos) {
+          r_.fail(v, path + ".interface",
+                  "expected a network interface name such as eth0, got " + describe(v));
+        }
+      }
+      const YAML::Node segment = r_.require(node, path, "segment");
+      const auto parsed =
+          segment.IsScalar() ? link::link_segment_from_string(segment.Scalar()) : std::nullopt;
+      if (!parsed)
+        r_.fail(segment, path + ".segment", "expected ground or space, got " + describe(segment));
+      host.segment = *parsed;
+      if (const YAML::Node server = node["discovery_server"]; server) {
+        const std::string server_path = path + ".discovery_server";
+        if (!server.IsMap()) {
+          r_.fail(server, server_path, "expected a map with key port, got " + describe(server));
+        }
+        r_.check_keys(server, server_path, kDiscoveryServerKeys);
+        const YAML::Node port = r_.require(server, server_path, "port");
+        int value = 0;
+        if (!port.IsScalar() || !YAML::convert<int>::decode(port, value) || value < 1 ||
+            value > 65535) {
+          r_.fail(port, server_path + ".port",
+                  "expected a UDP port, an integer in 1..65535, got " + describe(port));
+        }
+        if (host.address.empty()) {
+          r_.fail(server, server_path,
+                  "a discovery server host needs an address (the other hosts connect to it)");
+        }
+        if (++servers > kMaxDiscoveryServers) {
+          r_.fail(server, server_path,
+                  "more than " + std::to_string(kMaxDiscoveryServers) + " discovery servers");
+        }
+        host.discovery_server_port = value;
+      }
+      out.push_back(std::move(host));
+    }
+    return out;
+  }
+
+  // A service of a file with hosts names one of them, and a segment of its own only if it is
+  // its host's; the host's segment becomes the service's.
+  void check_host(ServiceSpec& service, const YAML::Node& node, const std::string& index_path,
+                  const std::vector<HostSpec>& hosts) const {
+    const std::string path = index_path + " (" + service.name + ")";
+    if (service.name == kDiscoveryServerService) {
+      r_.fail(node["name"], index_path + ".name",
+              std::string("'") + kDiscoveryServerService +
+                  "' is reserved for the discovery servers the launcher runs");
+    }
+    const YAML::Node host = node["host"];
+    if (hosts.empty()) {
+      if (host) r_.fail(host, path + ".host", "names a host, but the file has no hosts section");
+      return;
+    }
+    if (!host) r_.fail(node, path, "missing key 'host' (every service names its host)");
+    service.host = r_.scalar(host, path + ".host");
+    const auto it = std::find_if(hosts.begin(), hosts.end(),
+                                 [&](const HostSpec& h) { return h.name == service.host; });
+    if (it == hosts.end()) {
+      std::string known;
+      for (const HostSpec& h : hosts) known += (known.empty() ? "" : ", ") + h.name;
+      r_.fail(host, path + ".host", "unknown host '" + service.host + "' (hosts: " + known + ")");
+    }
+    if (service.segment && *service.segment != it->segment) {
+      r_.fail(node["segment"], path + ".segment",
+              std::string(to_string(*service.segment)) + " contradicts the segment of its host " +
+                  it->name + " (" + std::string(to_string(it->segment)) +
+                  "); leave it out to take the host's");
+    }
+    service.segment = it->segment;
+  }
+
   std::string where(const YAML::Node& node, const std::string& path) const {
     return r_.where(node) + ": " + path;
   }
@@ -326,7 +500,96 @@ VariableLookup lookup_in(const Scope& scope) {
   };
 }
 
+// The IPv4 address participants of `host` bind to on this machine: its address, which must be
+// one of this machine's, or that of its interface; empty when the host names neither.
+std::string host_address(const HostSpec& host,
+                         const std::map<std::string, std::string>& interfaces) {
+  std::string local;
+  for (const auto& [name, address] : interfaces)
+    local += (local.empty() ? "" : ", ") + name + " " + address;
+  if (local.empty()) local = "none";
+  if (!host.interface.empty()) {
+    const auto it = interfaces.find(host.interface);
+    if (it == interfaces.end()) {
+      throw DeploymentError(host.interface_location + ": this machine has no interface '" +
+                            host.interface + "' with an IPv4 address (it has: " + local + ")");
+    }
+    return it->second;
+  }
+  if (host.address.empty()) return {};
+  for (const auto& entry : interfaces) {
+    if (entry.second == host.address) return host.address;
+  }
+  throw DeploymentError(host.address_location + ": " + host.address +
+                        " is not an address of this machine (wrong --host?; it has: " + local +
+                        ")");
+}
+
+// "<id>:<segment>@<address>:<port>" of every discovery server, comma-separated, ids in file order
+// (the format of $VDR_DISCOVERY_SERVERS, vdr/dds/dds.hpp).
+std::string server_list(const std::vector<HostSpec>& hosts) {
+  std::string out;
+  int id = 0;
+  for (const HostSpec& h : hosts) {
+    if (!h.discovery_server_port) continue;
+    if (!out.empty()) out += ",";
+    out += std::to_string(id++) + ":" + std::string(to_string(h.segment)) + "@" + h.address + ":" +
+           std::to_string(*h.discovery_server_port);
+  }
+  return out;
+}
+
+int server_id(const std::vector<HostSpec>& hosts, const HostSpec& host) {
+  int id = 0;
+  for (const HostSpec& h : hosts) {
+    if (&h == &host) return id;
+    if (h.discovery_server_port) ++id;
+  }
+  return id;
+}
+
+// The launcher's own service on a discovery server host: vdr-discovery-server, on the host's
+// segment and link like any service, restarted whenever it ends.
+ServicePlan discovery_server_plan(const DeploymentSpec& spec, const HostSpec& host,
+                                  const DeploymentPlan& plan, const LaunchSettings& settings,
+                                  const Scope& deployment_scope, const Scope& deployment_env) {
+  Scope full = deployment_scope;
+  for (const auto& [key, value] : deployment_env) full[key] = value;
+  full["VDR_SERVICE"] = kDiscoveryServerService;
+  full["VDR_SEGMENT"] = std::string(to_string(host.segment));
+  ServicePlan out;
+  out.name = kDiscoveryServerService;
+  out.host = host.name;
+  out.segment = host.segment;
+  out.restart.mode = RestartMode::kAlways;
+  out.log_path = settings.run_dir / (out.name + ".log");
+  const auto path_it = full.find("PATH");
+  const auto executable = resolve_program(kDiscoveryServerProgram, settings.bin_dir,
+                                          path_it == full.end() ? std::string() : path_it->second);
+  if (!executable) {
+    throw DeploymentError(host.location + ".discovery_server: program '" + kDiscoveryServerProgram +
+                          "' not found: not an executable file in the " + "bin dir " +
+                          settings.bin_dir.string() + " nor on PATH");
+  }
+  out.executable = *executable;
+  out.argv = {kDiscoveryServerProgram,
+              "--id",
+              std::to_string(server_id(spec.hosts, host)),
+              "--address",
+              host.address,
+              "--port",
+              std::to_string(*host.discovery_server_port),
+              "--domain",
+              std::to_string(plan.domain)};
+  for (const auto& [key, value] : full) out.environment.push_back(key + "=" + value);
+  return out;
+}
+
 }  // namespace
+
+std::string_view to_string(DiscoveryMode mode) {
+  return mode == DiscoveryMode::kServer ? "server" : "multicast";
+}
 
 bool is_variable_name(const std::string& name) { return is_env_name(name); }
 
@@ -375,6 +638,26 @@ DeploymentPlan plan_deployment(const DeploymentSpec& spec, const LaunchSettings&
   }
   plan.run_dir = settings.run_dir;
 
+  const HostSpec* own_host = nullptr;
+  if (settings.host) {
+    if (spec.hosts.empty()) {
+      throw DeploymentError(spec.file + ": --host " + *settings.host +
+                            ": the file has no hosts section");
+    }
+    for (const HostSpec& h : spec.hosts) {
+      if (h.name == *settings.host) own_host = &h;
+    }
+    if (own_host == nullptr) {
+      std::string known;
+      for (const HostSpec& h : spec.hosts) known += (known.empty() ? "" : ", ") + h.name;
+      throw DeploymentError(spec.file + ": --host " + *settings.host +
+                            ": no such host (hosts: " + known + ")");
+    }
+    plan.host = own_host->name;
+    plan.address = host_address(*own_host, settings.interfaces);
+    if (spec.discovery == DiscoveryMode::kServer) plan.discovery_servers = server_list(spec.hosts);
+  }
+
   // Scope of the deployment's env values: the launcher's environment plus the built-ins.
   Scope deployment_scope = settings.environment;
   deployment_scope["VDR_DEPLOYMENT"] = spec.name;
@@ -392,8 +675,20 @@ DeploymentPlan plan_deployment(const DeploymentSpec& spec, const LaunchSettings&
     plan.link = expand_variables(*spec.link, lookup_in(deployment_scope));
   }
   if (!plan.link.empty()) deployment_env["VDR_LINK"] = plan.link;
+  if (own_host != nullptr) {
+    deployment_scope["VDR_HOST"] = own_host->name;
+    if (!plan.address.empty()) deployment_scope["VDR_DDS_INTERFACE"] = plan.address;
+    if (!plan.discovery_servers.empty())
+      deployment_scope["VDR_DISCOVERY_SERVERS"] = plan.discovery_servers;
+  }
+
+  if (own_host != nullptr && own_host->discovery_server_port) {
+    plan.services.push_back(
+        discovery_server_plan(spec, *own_host, plan, settings, deployment_scope, deployment_env));
+  }
 
   for (const ServiceSpec& service : spec.services) {
+    if (own_host != nullptr && service.host != own_host->name) continue;
     Scope service_scope = deployment_scope;
     for (const auto& [key, value] : deployment_env) service_scope[key] = value;
     service_scope["VDR_SERVICE"] = service.name;
@@ -405,6 +700,7 @@ DeploymentPlan plan_deployment(const DeploymentSpec& spec, const LaunchSettings&
 
     ServicePlan out;
     out.name = service.name;
+    out.host = service.host;
     out.segment = service.segment;
     out.critical = service.critical;
     out.exit_ends_deployment = service.exit_ends_deployment;
@@ -445,6 +741,9 @@ DeploymentPlan plan_deployment(const DeploymentSpec& spec, const LaunchSettings&
       out.environment.push_back(std::move(entry));
     }
     plan.services.push_back(std::move(out));
+  }
+  if (plan.services.empty()) {
+    throw DeploymentError(spec.file + ": host " + plan.host + " has no services");
   }
   std::stable_sort(
       plan.services.begin(), plan.services.end(),

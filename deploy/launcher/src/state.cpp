@@ -119,6 +119,7 @@ std::string format_state(const RunState& state) {
   const json root = {
       {"deployment", state.deployment},
       {"file", state.file},
+      {"host", state.host},
       {"domain", state.domain},
       {"run_dir", state.run_dir.string()},
       {"status", to_string(state.status)},
@@ -144,6 +145,8 @@ RunState parse_state(const std::string& json_text, const std::string& label) {
   RunState state;
   state.deployment = r.get<std::string>(root, "deployment", "");
   state.file = r.get<std::string>(root, "file", "");
+  // Absent in the state of launchers older than hosts: the whole deployment.
+  if (root.is_object() && root.contains("host")) state.host = r.get<std::string>(root, "host", "");
   state.domain = r.get<int>(root, "domain", "");
   state.run_dir = r.get<std::string>(root, "run_dir", "");
   state.status =

@@ -178,6 +178,7 @@ class Supervision {
         run_started_(plan.services.size()) {
     state_.deployment = plan.name;
     state_.file = plan.file;
+    state_.host = plan.host;
     state_.domain = plan.domain;
     state_.run_dir = plan.run_dir;
     state_.grace_s = options.grace_s;
@@ -206,8 +207,12 @@ class Supervision {
     out_.info("deployment " + plan_.name + " (" + plan_.file +
               "): " + std::to_string(plan_.services.size()) + " services, domain " +
               std::to_string(plan_.domain) +
-              (plan_.link.empty() ? std::string() : ", link " + plan_.link) + ", run dir " +
-              plan_.run_dir.string());
+              (plan_.link.empty() ? std::string() : ", link " + plan_.link) +
+              (plan_.host.empty() ? std::string() : ", host " + plan_.host) +
+              (plan_.address.empty() ? std::string() : " at " + plan_.address) +
+              (plan_.discovery_servers.empty() ? std::string()
+                                               : ", discovery servers " + plan_.discovery_servers) +
+              ", run dir " + plan_.run_dir.string());
 
     while (true) {
       const Clock::time_point now = Clock::now();

@@ -101,7 +101,7 @@ TEST(LauncherParseDeployment, RejectsYamlSyntaxErrors) {
 TEST(LauncherParseDeployment, RejectsNonMappingDocuments) {
   EXPECT_EQ(parse_error("- a\n- b\n"),
             "test.yaml:1:1: deployment: expected a map with keys name, domain, link, env, "
-            "services, got a list");
+            "discovery, hosts, services, got a list");
   EXPECT_THAT(parse_error(""),
               HasSubstr("test.yaml: deployment: expected a map with keys name, domain"));
 }
@@ -110,7 +110,7 @@ TEST(LauncherParseDeployment, RejectsUnknownTopLevelKeys) {
   EXPECT_EQ(
       parse_error("name: demo\nservics: []\n"),
       "test.yaml:2:1: deployment: unknown key 'servics' (expected one of: name, domain, link, "
-      "env, services)");
+      "env, discovery, hosts, services)");
 }
 
 TEST(LauncherParseDeployment, RejectsMissingNameAndServices) {
@@ -152,7 +152,8 @@ TEST(LauncherParseDeployment, RejectsBadServiceLists) {
 TEST(LauncherParseDeployment, RejectsUnknownServiceKeysNamingTheService) {
   EXPECT_EQ(
       parse_error(one_service("    argz: []\n")),
-      "test.yaml:5:5: services[0] (a): unknown key 'argz' (expected one of: name, program, args, "
+      "test.yaml:5:5: services[0] (a): unknown key 'argz' (expected one of: name, host, program, "
+      "args, "
       "env, segment, "
       "critical, start_after_s, exit_ends_deployment, pass_domain, restart, restart_backoff_s, "
       "restart_backoff_max_s, restart_limit)");

@@ -14,6 +14,7 @@
 #include <string>
 #include <string_view>
 
+#include <vdr/dds/discovery_server.hpp>
 #include <vdr/dds/shutdown.hpp>
 #include <vdr/link/link.hpp>
 #include <vdr/topics/topics.hpp>
@@ -66,6 +67,9 @@ struct ParticipantConfig {
   // The link applied to traffic from the other segment. nullopt: $VDR_LINK
   // (e.g. "moon"), else none. Needs a segment; see link::resolve_link_setup().
   std::optional<link::LinkConfig> link;
+  // Discovery and interface come from the environment only, as the launcher sets them for a host
+  // of a multi-host deployment (vdr/dds/discovery_server.hpp): $VDR_DISCOVERY_SERVERS makes the
+  // participant a client of those servers, $VDR_DDS_INTERFACE binds it to that address.
 };
 
 // deploy/qos/vdr_profiles.xml of the source tree.
@@ -308,6 +312,9 @@ class Participant {
   // The link the participant applies to what it receives from the other
   // segment; nullopt outside the link or when the link changes nothing.
   const std::optional<link::LinkConfig>& link() const;
+  // "multicast discovery", or "discovery servers <list>: reached <ids>" / ": none reached", for
+  // the message of a matching timeout (a client that reaches no server matches nobody).
+  std::string discovery_summary() const;
 
   struct Impl;
   Impl& impl() { return *impl_; }

@@ -35,8 +35,33 @@ struct SourceText {
   std::string location;
 };
 
+// How participants find each other (docs/deployment.md).
+enum class DiscoveryMode {
+  kMulticast,  // Fast DDS's simple discovery: every participant announces itself by multicast
+  kServer,     // clients of the deployment's discovery servers, unicast only
+};
+std::string_view to_string(DiscoveryMode mode);
+
+// One machine of a deployment that spans machines (docs/deployment.md).
+struct HostSpec {
+  std::string name;  // unique in the deployment; [A-Za-z0-9_.-]+
+  // How the host is reached: an IPv4 address, or a network interface whose IPv4 address the
+  // launcher looks up on that host. At most one is set; a discovery server host needs `address`
+  // (the other hosts connect to it).
+  std::string address;
+  std::string interface;
+  LinkSegment segment = LinkSegment::kGround;  // every service of the host is on it
+  // UDP port of the discovery server this host runs (discovery: server), else none.
+  std::optional<int> discovery_server_port;
+  std::string location;            // of the host's mapping
+  std::string address_location;    // "<file>:<line>:<column>: hosts[i] (name).address"
+  std::string interface_location;  // ... .interface
+};
+
 struct ServiceSpec {
   std::string name;  // unique in the deployment; [A-Za-z0-9_.-]+ (it names the log file)
+  // The host it runs on (a name in DeploymentSpec::hosts); empty iff the file has no hosts.
+  std::string host;
   SourceText program;
   std::vector<SourceText> args;
   std::vector<std::pair<std::string, SourceText>> env;  // in file order, keys unique
@@ -59,8 +84,19 @@ struct DeploymentSpec {
   // service when it creates its participant.
   std::optional<SourceText> link;
   std::vector<std::pair<std::string, SourceText>> env;
+  DiscoveryMode discovery = DiscoveryMode::kMulticast;
+  // In file order; empty: every service runs on the launcher's machine. With discovery: server,
+  // the hosts with a discovery_server are the servers, numbered 0, 1, ... in file order.
+  std::vector<HostSpec> hosts;
   std::vector<ServiceSpec> services;  // in file order, at least one
 };
+
+// The program the launcher runs as the service "discovery-server" on a host that has a
+// discovery_server (a name no service of the file may use).
+inline constexpr const char* kDiscoveryServerProgram = "vdr-discovery-server";
+inline constexpr const char* kDiscoveryServerService = "discovery-server";
+// The largest number of discovery servers of a deployment (their ids are 0..kMax - 1).
+inline constexpr int kMaxDiscoveryServers = 256;
 
 // Highest DDS domain id that the default RTPS port mapping allows.
 inline constexpr int kMaxDomainId = 232;
@@ -70,7 +106,8 @@ DeploymentSpec parse_deployment(std::string_view yaml_text, const std::string& f
 // [A-Za-z_][A-Za-z0-9_]*, the names ${...} and env keys may use.
 bool is_variable_name(const std::string& name);
 // The variables the launcher sets for every service (VDR_DEPLOYMENT, VDR_SERVICE, VDR_DOMAIN,
-// VDR_SEGMENT, VDR_MODELS, VDR_DEPLOY, VDR_RUN_DIR): neither a file nor --set may set them.
+// VDR_SEGMENT, VDR_MODELS, VDR_DEPLOY, VDR_RUN_DIR, VDR_RUN_ID, VDR_HOST, VDR_DDS_INTERFACE,
+// VDR_DISCOVERY_SERVERS): neither a file nor --set may set them.
 bool is_launcher_variable(const std::string& name);
 
 // Reads and parses a file; a missing or unreadable file is a DeploymentError too.
@@ -89,6 +126,12 @@ struct LaunchSettings {
   // service within it (a service that keeps state across its restarts tells its own run's
   // files from an older run's in a reused run directory by it).
   std::string run_id;
+  // Run only the share of this host (`vdr-launch run --host NAME`); nullopt: every service, on
+  // this machine, with multicast discovery and no interface binding whatever the file says.
+  std::optional<std::string> host;
+  // This machine's network interfaces and their IPv4 addresses: where a host's `interface` is
+  // looked up and its `address` checked to be local (only for `host`).
+  std::map<std::string, std::string> interfaces;
   // The launcher's own environment: the base of every service's environment, source of
   // ${VAR} expansion and of PATH for the program lookup.
   std::map<std::string, std::string> environment;
@@ -96,6 +139,7 @@ struct LaunchSettings {
 
 struct ServicePlan {
   std::string name;
+  std::string host;                  // of the service; empty when the file has no hosts
   std::filesystem::path executable;  // absolute, exists and is executable
   // argv[0] is the program as written in the file; "--domain <id>" is last when pass_domain.
   std::vector<std::string> argv;
@@ -112,6 +156,12 @@ struct DeploymentPlan {
   std::string file;
   std::string name;
   int domain = 0;
+  std::string host;  // LaunchSettings::host, empty without one
+  // The host's IPv4 address every participant binds to ($VDR_DDS_INTERFACE), empty: any.
+  std::string address;
+  // What every participant gets as $VDR_DISCOVERY_SERVERS (vdr/dds/dds.hpp has the format);
+  // empty: multicast discovery.
+  std::string discovery_servers;
   std::string link;  // what every service gets as $VDR_LINK; empty: none set by the deployment
   std::filesystem::path run_dir;
   // In start order: by start_after_s, ties in file order.
@@ -123,6 +173,8 @@ struct DeploymentPlan {
 // env, VDR_LINK from `link` (or settings.link_override), the service's env, then VDR_DEPLOYMENT,
 // VDR_SERVICE, VDR_DOMAIN, VDR_SEGMENT (if set), VDR_MODELS, VDR_DEPLOY, VDR_RUN_DIR. The file may
 // not set those VDR_* keys itself.
+// With settings.host: only that host's services (and its discovery server, first), with VDR_HOST,
+// VDR_DDS_INTERFACE (when the host has an address) and VDR_DISCOVERY_SERVERS (discovery: server).
 DeploymentPlan plan_deployment(const DeploymentSpec& spec, const LaunchSettings& settings);
 
 // Absolute path of the program: `program` itself when absolute; else <bin_dir>/<program> when that

@@ -56,6 +56,7 @@ struct ServiceState {
 struct RunState {
   std::string deployment;
   std::string file;
+  std::string host;  // the host whose share runs (vdr-launch --host), empty: the whole deployment
   int domain = 0;
   std::filesystem::path run_dir;
   SupervisorStatus status = SupervisorStatus::kStarting;
