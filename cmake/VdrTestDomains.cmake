@@ -29,7 +29,9 @@ set(VDR_TEST_DOMAIN_TABLE
   force_stamps_test 212 1
   experiment_chaos_test 213 1
   grasp_fault_test 220 9
-  link_outage_test 230 1)
+  grasp_two_hosts_test 229 1
+  link_outage_test 230 1
+  grasp_two_hosts_moon_test 231 1)
 
 # Row `row` (0-based) of the table: sets <prefix>_name, <prefix>_first, <prefix>_last.
 function(vdr_test_domain_row row prefix)

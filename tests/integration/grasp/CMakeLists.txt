@@ -13,10 +13,13 @@ vdr_test_domains(grasp_pipeline_test TARGET grasp_pipeline_test)
 vdr_test_domains(grasp_pipeline_test_composed TARGET grasp_pipeline_test
                  DEFINE VDR_TEST_DOMAIN_COMPOSED)
 vdr_test_domains(grasp_fault_test TARGET grasp_pipeline_test DEFINE VDR_TEST_DOMAIN_FAULTS)
+vdr_test_domains(grasp_two_hosts_test TARGET grasp_pipeline_test DEFINE VDR_TEST_DOMAIN_TWO_HOSTS)
+vdr_test_domains(grasp_two_hosts_moon_test TARGET grasp_pipeline_test
+                 DEFINE VDR_TEST_DOMAIN_TWO_HOSTS_MOON)
 target_compile_definitions(grasp_pipeline_test PRIVATE
   VDR_LAUNCH="$<TARGET_FILE:vdr_launch>" VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(grasp_pipeline_test vdr_launch svc_glove svc_kinematics svc_collision svc_force
-                 svc_grasp svc_compose)
+                 svc_grasp svc_compose svc_discovery_server)
 
 # How the grasp pose of the scenarios was found (run by hand, not a test):
 # build/<dir>/bin/grasp_pose_design prints the wrist pose and the closed joints.

@@ -11,6 +11,7 @@
 // release in mid-air (scenario_cylinder_drop.yaml: the cylinder falls 50 mm
 // onto the table).
 
+#include "netns.hpp"
 #include "process.hpp"
 
 #include <vdr/dds/dds.hpp>
@@ -29,10 +30,12 @@
 #include <Eigen/Geometry>
 
 #include <signal.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -110,7 +113,16 @@ struct Variant {
   // The link taken down mid-carry (when `kill` would be killed) for
   // kStopFor, by its control file (VDR_LINK_CONTROL).
   bool outage{false};
+  // Ground (the glove) and space (the other stages) on two hosts, each run
+  // by its own `vdr-launch run --host` inside its network namespace, with a
+  // discovery server on the ground host; the test's readers are on ground.
+  const test::TwoHostNetwork* hosts{nullptr};
+  // With `hosts`: the space host runs a discovery server too (redundant servers).
+  bool space_server{false};
 };
+
+// The UDP port of the ground host's discovery server in two-host runs.
+constexpr int kDiscoveryServerPort = 11811;
 
 constexpr auto kStopFor = std::chrono::seconds(2);
 
@@ -200,6 +212,16 @@ void write_deployment(const Variant& v, const std::string& dir, const std::strin
   f << "name: " << spec.name << "-test\ndomain: " << v.domain << "\n";
   if (!v.link.empty()) f << "link: " << quoted(v.link) << "\n";
   if (v.outage) f << "env: {VDR_LINK_CONTROL: " << quoted(link_control_file(dir)) << "}\n";
+  if (v.hosts != nullptr) {
+    f << "discovery: server\nhosts:\n"
+      << "  - {name: ground, address: " << test::TwoHostNetwork::kGroundAddress
+      << ", segment: ground, discovery_server: {port: " << kDiscoveryServerPort << "}}\n"
+      << "  - {name: space, address: " << test::TwoHostNetwork::kSpaceAddress << ", segment: space"
+      << (v.space_server
+              ? ", discovery_server: {port: " + std::to_string(kDiscoveryServerPort) + "}"
+              : std::string())
+      << "}\n";
+  }
   f << "services:\n";
   for (const auto& s : spec.services) {
     f << "  - name: " << s.name << "\n    program: " << quoted(s.program.text) << "\n    args: [";
@@ -207,6 +229,10 @@ void write_deployment(const Variant& v, const std::string& dir, const std::strin
     f << "]\n    critical: " << (s.critical ? "true" : "false")
       << "\n    exit_ends_deployment: " << (s.exit_ends_deployment ? "true" : "false") << "\n";
     if (s.segment) f << "    segment: " << link::to_string(*s.segment) << "\n";
+    if (v.hosts != nullptr) {
+      const bool ground = s.segment && *s.segment == link::LinkSegment::kGround;
+      f << "    host: " << (ground ? "ground" : "space") << "\n";
+    }
     if (s.restart.mode != launcher::RestartMode::kNever) {
       f << "    restart: " << launcher::to_string(s.restart.mode) << "\n";
     }
@@ -229,6 +255,9 @@ struct Recording {
   std::vector<msg::HandCommand> commands;
   std::map<std::uint64_t, Isometry3d> palms;  // T_world_palm by sequence number (HandState)
   std::uint64_t hand_states{0};
+  // Per HandState: kinematics' publish stamp minus the glove's, the crossing
+  // from ground to space (plus kinematics' own work) when they are on two segments.
+  std::vector<std::int64_t> glove_to_kinematics_ns;
   std::vector<msg::ContactSet> contacts;
   std::vector<msg::ContactForces> forces;
   std::vector<msg::GraspStatus> statuses;
@@ -267,6 +296,7 @@ struct RunResult {
   std::vector<msg::HandCommand> commands;
   std::map<std::uint64_t, Isometry3d> palms;
   std::uint64_t hand_states{0};
+  std::vector<std::int64_t> glove_to_kinematics_ns;
   std::vector<msg::ContactSet> contacts;
   std::vector<msg::ContactForces> forces;
   std::vector<msg::GraspStatus> statuses;
@@ -276,11 +306,16 @@ struct RunResult {
   std::chrono::steady_clock::time_point killed_at;
   std::vector<std::chrono::steady_clock::time_point> status_arrivals;
   std::map<std::string, int> restarts;  // by service, from the launcher's state.json
+  bool two_hosts{false};
 
-  // The log of the process that ran `service` (composed: the stages share one).
+  // The log of the process that ran `service` (composed: the stages share one;
+  // two hosts: the space host's run directory is run-space).
   std::string log(const std::string& service) const {
     const std::string process = composed && service != "glove" ? kComposedService : service;
-    return read_file(dir + "/run/" + process + ".log");
+    const std::string path = dir + "/run/" + process + ".log";
+    if (two_hosts && !std::filesystem::exists(path))
+      return read_file(dir + "/run-space/" + process + ".log");
+    return read_file(path);
   }
 };
 
@@ -292,6 +327,21 @@ void run_variant(const Variant& v, RunResult& out) {
   out.composed = v.composed;
   const std::string deployment = out.dir + "/grasp.yaml";
   write_deployment(v, out.dir, deployment);
+  out.two_hosts = v.hosts != nullptr;
+
+  // Two hosts: the test's participants live on the ground host, as clients
+  // of its discovery server bound to its address, like its services.
+  std::optional<test::NetnsScope> on_ground;
+  std::optional<test::ScopedEnv> servers_env, interface_env;
+  if (v.hosts != nullptr) {
+    on_ground.emplace(v.hosts->ground_ns());
+    const std::string port = ":" + std::to_string(kDiscoveryServerPort);
+    std::string servers = std::string("0:ground@") + test::TwoHostNetwork::kGroundAddress + port;
+    if (v.space_server)
+      servers += std::string(",1:space@") + test::TwoHostNetwork::kSpaceAddress + port;
+    servers_env.emplace("VDR_DISCOVERY_SERVERS", servers);
+    interface_env.emplace("VDR_DDS_INTERFACE", test::TwoHostNetwork::kGroundAddress);
+  }
 
   dds::ParticipantConfig config;
   config.domain_id = v.domain;
@@ -306,17 +356,20 @@ void run_variant(const Variant& v, RunResult& out) {
   Recording rec;
   using dds::QosClass;
   using dds::SampleInfo;
-  dds::Reader<msg::HandState> hand(participant, topics::kHandState, QosClass::kLockstep,
-                                   [&](const msg::HandState& s, const SampleInfo&) {
-                                     std::lock_guard<std::mutex> lock(rec.mutex);
-                                     ++rec.hand_states;
-                                     for (const auto& l : s.links()) {
-                                       if (l.link() == "palm") {
-                                         rec.palms[s.header().sequence_number()] =
-                                             pose(l.T_world_link());
-                                       }
-                                     }
-                                   });
+  dds::Reader<msg::HandState> hand(
+      participant, topics::kHandState, QosClass::kLockstep,
+      [&](const msg::HandState& s, const SampleInfo&) {
+        std::lock_guard<std::mutex> lock(rec.mutex);
+        ++rec.hand_states;
+        rec.glove_to_kinematics_ns.push_back(
+            static_cast<std::int64_t>(s.header().stages().kinematics_ns()) -
+            static_cast<std::int64_t>(s.header().stages().glove_ns()));
+        for (const auto& l : s.links()) {
+          if (l.link() == "palm") {
+            rec.palms[s.header().sequence_number()] = pose(l.T_world_link());
+          }
+        }
+      });
   dds::Reader<msg::ContactSet> contacts(participant, topics::kContactSet, QosClass::kLockstep,
                                         [&](const msg::ContactSet& s, const SampleInfo&) {
                                           std::lock_guard<std::mutex> lock(rec.mutex);
@@ -345,9 +398,40 @@ void run_variant(const Variant& v, RunResult& out) {
                                           rec.objects.push_back(s);
                                         });
 
-  test::Process launcher({VDR_LAUNCH, "run", deployment, "--bin-dir", VDR_BIN_DIR, "--run-dir",
-                          out.dir + "/run", "--timeout", "100"},
-                         out.dir + "/launcher.log");
+  // One launcher, or one per host: ground's run directory is run (the glove's
+  // log is there either way), space's run-space.
+  std::vector<std::string> argv{VDR_LAUNCH,       "run",       deployment,
+                                "--bin-dir",      VDR_BIN_DIR, "--run-dir",
+                                out.dir + "/run", "--timeout", "100"};
+  std::optional<test::Process> space_launcher;
+  if (v.hosts != nullptr) {
+    std::vector<std::string> space_argv = argv;
+    space_argv[6] = out.dir + "/run-space";
+    space_argv.insert(space_argv.begin(), {"/usr/sbin/ip", "netns", "exec", v.hosts->space_ns()});
+    space_argv.insert(space_argv.end(), {"--host", "space"});
+    space_launcher.emplace(space_argv, out.dir + "/launcher-space.log");
+    argv.insert(argv.begin(), {"/usr/sbin/ip", "netns", "exec", v.hosts->ground_ns()});
+    argv.insert(argv.end(), {"--host", "ground"});
+  }
+  test::Process ground_launcher(argv, out.dir + "/launcher.log");
+  // Both launchers as one for the checks below.
+  struct Launchers {
+    test::Process& ground;
+    std::optional<test::Process>& space;
+    bool running() { return ground.running() && (!space || space->running()); }
+    std::string log() const {
+      return ground.log() + (space ? "\n--- space host:\n" + space->log() : std::string());
+    }
+    void signal(int sig) {
+      ground.signal(sig);
+      if (space) space->signal(sig);
+    }
+    std::optional<int> wait(std::chrono::milliseconds timeout) {
+      const auto status = ground.wait(timeout);
+      if (!space || !status || *status != 0) return status;
+      return space->wait(timeout);
+    }
+  } launcher{ground_launcher, space_launcher};
   // Gate: the glove waits for two HandCommand readers, kinematics and ours;
   // ours is created only once every stage's writer is up, so the whole loop
   // (including the ObjectState feedback) runs from the first glove sample.
@@ -418,6 +502,11 @@ void run_variant(const Variant& v, RunResult& out) {
   for (const auto& s : launcher::read_state_file(out.dir + "/run").services) {
     out.restarts[s.name] = s.restarts;
   }
+  if (v.hosts != nullptr) {
+    for (const auto& s : launcher::read_state_file(out.dir + "/run-space").services) {
+      out.restarts[s.name] = s.restarts;
+    }
+  }
   launcher.signal(SIGTERM);
   const auto status = launcher.wait(20s);
   ASSERT_TRUE(status.has_value()) << "launcher did not stop:\n" << launcher.log();
@@ -427,6 +516,7 @@ void run_variant(const Variant& v, RunResult& out) {
     out.commands = rec.commands;
     out.palms = rec.palms;
     out.hand_states = rec.hand_states;
+    out.glove_to_kinematics_ns = rec.glove_to_kinematics_ns;
     out.contacts = rec.contacts;
     out.forces = rec.forces;
     out.statuses = rec.statuses;
@@ -1101,6 +1191,95 @@ TEST(GraspFaults, MoonLinkDownForTwoSecondsMidCarryCatchesUp) {
   expect_survives_stop(r);
   // Every command reached kinematics once, in order, across the outage.
   expect_every_stage_complete(r);
+}
+
+// --- Two hosts: ground and space in network namespaces ----------------------
+
+// Ground (the glove and the test's readers) and space (the other stages) as two
+// hosts: network namespaces joined only by a veth pair, multicast off, each
+// host's share started by its own `vdr-launch run --host`, discovery through
+// the ground host's discovery server. The namespaces, the veths and every
+// process in them go in TearDown, also when the test fails.
+class TwoHosts : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (::geteuid() != 0) {
+      GTEST_SKIP() << "two-host test skipped: creating network namespaces (ip netns) needs root";
+    }
+    const std::string error = network_.create();
+    if (!error.empty()) {
+      GTEST_SKIP() << "two-host test skipped: cannot create network namespaces: " << error;
+    }
+    // Discovery can only have gone through the server: neither host can multicast.
+    ASSERT_EQ(network_.multicast_problem(), "");
+  }
+  void TearDown() override {
+    network_.destroy();
+    EXPECT_FALSE(network_.exists()) << "network namespaces left behind";
+  }
+
+  // The ground host's discovery server served both hosts' participants.
+  static void expect_server_served_both_hosts(const RunResult& r) {
+    const std::string log = read_file(r.dir + "/run/discovery-server.log");
+    const std::string ever = test::summary_value(log, "ever");
+    ASSERT_FALSE(ever.empty()) << log;
+    // Ground: glove and the test's two participants; space: four stages.
+    EXPECT_GE(std::stoi(ever), 7) << log;
+    EXPECT_NE(read_file(r.dir + "/run-space/kinematics.log").find("domain"), std::string::npos);
+  }
+
+  test::TwoHostNetwork network_{std::to_string(::getpid())};
+};
+
+// The paper's section 7.2 run across the two hosts: the same outcome as on one host.
+TEST_F(TwoHosts, GraspCarryAndPutDownAcrossGroundAndSpaceHosts) {
+  RunResult r;
+  Variant v{"scenario_cylinder.yaml", std::nullopt, VDR_TEST_DOMAIN_TWO_HOSTS};
+  v.hosts = &network_;
+  run_variant(v, r);
+  expect_grasp_carry_and_put_down(r);
+  expect_server_served_both_hosts(r);
+}
+
+// The same across the Moon link's delay, with a discovery server on each host
+// (redundant servers; with the ground one only, discovery across the link left
+// the glove's first samples and a later stretch waiting seconds for kinematics,
+// docs/deployment.md): the link applies between the hosts' segments as on one host. Glove (ground)
+// to kinematics (space) takes the link's delay: the median of kinematics' stamp minus the glove's
+// is 1.28 s within 5 ms. Without jitter and loss: the link never reorders, so with
+// +-20 ms jitter at 100 Hz a datagram often waits for its predecessor (the
+// median rises by about 18 ms), and a lost lockstep sample holds back every
+// later one until repaired (docs/deployment.md has both figures).
+// $VDR_TWO_HOSTS_LINK replaces the link, to measure those (the test then fails).
+TEST_F(TwoHosts, MoonLinkBetweenHostsDelaysTheCrossingByItsConfiguredDelay) {
+  RunResult r;
+  Variant v{"scenario_cylinder.yaml", std::nullopt, VDR_TEST_DOMAIN_TWO_HOSTS_MOON};
+  v.hosts = &network_;
+  v.space_server = true;
+  const char* link_env = std::getenv("VDR_TWO_HOSTS_LINK");
+  v.link = link_env != nullptr ? link_env : "moon:jitter=0,loss=0";
+  run_variant(v, r);
+  SCOPED_TRACE("logs in " + r.dir);
+  ASSERT_FALSE(HasFatalFailure());
+  expect_every_stage_complete(r);
+  EXPECT_EQ(segments(r), kGraspCycle) << describe(segments(r));
+  std::vector<std::int64_t> crossing = r.glove_to_kinematics_ns;
+  ASSERT_EQ(crossing.size(), r.published);
+  {
+    // In arrival order, for a look when the median is off (the folder stays on failure).
+    std::ofstream csv(r.dir + "/crossing.csv");
+    csv << "arrival,glove_to_kinematics_s\n";
+    for (std::size_t i = 0; i < crossing.size(); ++i)
+      csv << i << "," << static_cast<double>(crossing[i]) * 1e-9 << "\n";
+  }
+  std::sort(crossing.begin(), crossing.end());
+  const double median_s = static_cast<double>(crossing[crossing.size() / 2]) * 1e-9;
+  std::cout << "link " << v.link << ": glove -> kinematics across the hosts: median " << median_s
+            << " s, min " << static_cast<double>(crossing.front()) * 1e-9 << " s, max "
+            << static_cast<double>(crossing.back()) * 1e-9 << " s over " << crossing.size()
+            << " samples\n";
+  EXPECT_NEAR(median_s, 1.28, 0.005);
+  expect_server_served_both_hosts(r);
 }
 
 }  // namespace
