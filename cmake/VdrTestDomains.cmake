@@ -2,7 +2,7 @@
 # new test takes a range nobody uses. One row a range: <name> <first domain> <count>; the test
 # uses first .. first + count - 1. Ranges must not overlap (checked when the build is configured).
 # Kept clear of the table: the benchmarks' 105 (bench_pipeline's default) and 106
-# (bench_collision), and the deployments' own domains in deploy/deployments.
+# (bench_collision), 107 (bench_discovery), and the deployments' own domains in deploy/deployments.
 set(VDR_VIZ_BROWSER_TEST_DOMAIN 196 CACHE STRING
     "DDS domain of viz_browser_test (another one for checkouts on one machine whose runs would meet)")
 set(VDR_TEST_DOMAIN_TABLE
