@@ -7,7 +7,8 @@ add_library(vdr_launcher STATIC
   src/process.cpp
   src/restart.cpp
   src/state.cpp
-  src/supervisor.cpp)
+  src/supervisor.cpp
+  src/systemd.cpp)
 target_include_directories(vdr_launcher PUBLIC include)
 target_link_libraries(vdr_launcher PUBLIC vdr_link PRIVATE vdr_core vdr_yaml vdr_cli CLI11::CLI11 nlohmann_json::nlohmann_json)
 # ${VDR_DEPLOY} when neither --deploy-dir nor $VDR_DEPLOY is given.

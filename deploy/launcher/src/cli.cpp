@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -28,6 +29,7 @@
 #include <vdr/launcher/process.hpp>
 #include <vdr/launcher/state.hpp>
 #include <vdr/launcher/supervisor.hpp>
+#include <vdr/launcher/systemd.hpp>
 
 namespace vdr::launcher {
 namespace {
@@ -558,6 +560,55 @@ int command_stop(const std::string& run_dir_text) {
   return code;
 }
 
+struct ExportOptions {
+  LaunchOptions launch;
+  std::string out_dir = ".";
+};
+
+// Units for the host's share. Their environment is the plan's without the caller's shell: only
+// PATH (for the services' own lookups) and the --set variables.
+int command_export_systemd(const ExportOptions& e) {
+  try {
+    const LaunchOptions& o = e.launch;
+    const DeploymentSpec spec = parse_deployment_file(o.file);
+    const fs::path run_dir =
+        o.run_dir.empty()
+            ? fs::path("/var/lib/vdr/" + spec.name + (o.host_set ? "-" + o.host : std::string()))
+            : absolute_path(o.run_dir);
+    LaunchSettings settings = make_settings(o, run_dir);
+    std::map<std::string, std::string> environment;
+    if (const auto it = settings.environment.find("PATH"); it != settings.environment.end())
+      environment.insert(*it);
+    for (const std::string& text : o.sets) {
+      const std::size_t equals = text.find('=');
+      environment[text.substr(0, equals)] = text.substr(equals + 1);
+    }
+    settings.environment = environment;
+    // The run id is per run of the launcher, which systemd units have none of.
+    settings.run_id.clear();
+    DeploymentPlan plan = plan_deployment(spec, settings);
+    plan.file = absolute_path(o.file).string();
+    const fs::path out = absolute_path(e.out_dir);
+    // Export runs on the host (its address is checked): the units' working directory and log
+    // folder must exist before systemd starts them.
+    create_run_dir(run_dir, false);
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    for (const SystemdUnit& unit : systemd_units(plan, o.grace_s)) {
+      const fs::path path = out / unit.file_name;
+      std::ofstream file(path);
+      file << unit.text;
+      if (!file) throw std::runtime_error("cannot write " + path.string());
+      if (!o.quiet) std::cout << path.string() << "\n";
+    }
+    std::cout.flush();
+    return kExitOk;
+  } catch (const std::exception& ex) {
+    print_error(ex.what());
+    return kExitConfig;
+  }
+}
+
 }  // namespace
 
 int run_cli(int argc, char** argv) {
@@ -589,6 +640,39 @@ int run_cli(int argc, char** argv) {
   stop->add_option("run-dir", stop_dir, "Run directory printed by start")->required();
   stop->footer(kExitCodesHelp);
 
+  ExportOptions export_options;
+  CLI::App* export_command = app.add_subcommand(
+      "export", "Write a deployment's share in another service manager's format");
+  export_command->require_subcommand(1);
+  CLI::App* systemd = export_command->add_subcommand(
+      "systemd",
+      "One systemd unit per service of the share (with --host, that host's), plus a .target "
+      "that wants them all");
+  {
+    LaunchOptions& o = export_options.launch;
+    systemd->add_option("deployment", o.file, "Deployment file (YAML)")->required();
+    systemd->add_option("--host", o.host, "The host whose share to export");
+    systemd->add_option("--out", export_options.out_dir, "Folder for the units (default: .)");
+    systemd->add_option("--domain", o.domain, "DDS domain id; overrides the file's 'domain'")
+        ->check(CLI::Range(0, kMaxDomainId));
+    systemd->add_option("--link", o.link, "Space link for every service, as for run");
+    systemd->add_option("--run-dir", o.run_dir,
+                        "Folder for the logs (default /var/lib/vdr/<name>[-<host>])");
+    systemd->add_option("--bin-dir", o.bin_dir, "As for run (default: the folder of vdr-launch)");
+    systemd->add_option("--models-dir", o.models_dir, "As for run");
+    systemd->add_option("--deploy-dir", o.deploy_dir, "As for run");
+    systemd->add_option("--grace", o.grace_s, "Seconds from SIGTERM to SIGKILL (TimeoutStopSec)")
+        ->check(cli::finite_range(0.0, 3600.0));
+    systemd->add_option("--set", o.sets, "As for run (repeatable)")
+        ->type_name("KEY=VALUE")
+        ->check(CLI::Validator(set_check, "KEY=VALUE"));
+    systemd->add_flag("--quiet,-q", o.quiet, "Do not print the files written");
+    systemd->footer(
+        "The host's address is checked to be this machine's, as for run: export on the host. "
+        "Install with: cp <out>/vdr-* /etc/systemd/system/ && systemctl daemon-reload && "
+        "systemctl enable --now vdr-<name>-<host>.target");
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -602,7 +686,14 @@ int run_cli(int argc, char** argv) {
     o->host_set = command->count("--host") > 0;
     o->timeout_set = command->count("--timeout") > 0;
   }
+  {
+    LaunchOptions& o = export_options.launch;
+    o.domain_set = systemd->count("--domain") > 0;
+    o.link_set = systemd->count("--link") > 0;
+    o.host_set = systemd->count("--host") > 0;
+  }
   if (*run) return command_run(run_options);
+  if (*systemd) return command_export_systemd(export_options);
   if (*start) return command_start(start_options);
   if (*status) return command_status(status_dir);
   return command_stop(stop_dir);

@@ -1,6 +1,7 @@
 # The library in-process: deployment files, ${VAR} expansion, process helpers, state.json.
 vdr_add_unit_test(vdr_launcher_tests
   SOURCES test_deployment.cpp test_hosts.cpp test_process.cpp test_restart.cpp test_state.cpp
+          test_systemd.cpp
   LIBS vdr_launcher nlohmann_json::nlohmann_json)
 
 # The real vdr-launch program on deployments of /bin/sh scripts.
