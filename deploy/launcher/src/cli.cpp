@@ -131,7 +131,7 @@ void ensure_standard_fds() {
 
 fs::path absolute_path(const std::string& path) { return fs::absolute(path).lexically_normal(); }
 
-// This machine's interfaces with an IPv4 address (the first one each, by name).
+// This machine's IPv4 addresses by interface name (an interface's first address under its name).
 std::map<std::string, std::string> local_interfaces() {
   std::map<std::string, std::string> out;
   ifaddrs* list = nullptr;
@@ -140,8 +140,12 @@ std::map<std::string, std::string> local_interfaces() {
     if (it->ifa_addr == nullptr || it->ifa_addr->sa_family != AF_INET) continue;
     char text[INET_ADDRSTRLEN] = {};
     const auto* in = reinterpret_cast<const sockaddr_in*>(it->ifa_addr);
-    if (::inet_ntop(AF_INET, &in->sin_addr, text, sizeof text) != nullptr)
-      out.emplace(it->ifa_name, text);
+    if (::inet_ntop(AF_INET, &in->sin_addr, text, sizeof text) == nullptr) continue;
+    // A second address of an interface is kept as "<name>#2", ...: every address can be checked.
+    std::string key = it->ifa_name;
+    for (int n = 2; out.count(key) != 0; ++n)
+      key = std::string(it->ifa_name) + "#" + std::to_string(n);
+    out.emplace(key, text);
   }
   ::freeifaddrs(list);
   return out;
