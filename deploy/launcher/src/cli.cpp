@@ -1,6 +1,9 @@
 #include <vdr/launcher/cli.hpp>
 
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <ifaddrs.h>
+#include <netinet/in.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -12,6 +15,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -25,6 +29,7 @@
 #include <vdr/launcher/process.hpp>
 #include <vdr/launcher/state.hpp>
 #include <vdr/launcher/supervisor.hpp>
+#include <vdr/launcher/systemd.hpp>
 
 namespace vdr::launcher {
 namespace {
@@ -49,6 +54,8 @@ struct LaunchOptions {
   bool link_set = false;
   std::string security;
   bool security_set = false;
+  std::string host;
+  bool host_set = false;
   std::string run_dir;
   std::string bin_dir;
   std::string models_dir;
@@ -84,6 +91,9 @@ void add_launch_options(CLI::App& command, LaunchOptions& o) {
   command.add_option("--security", o.security,
                      "DDS Security for every service: the directory deploy/security/vdr-pki "
                      "wrote (overrides the file's 'security'; \"none\": off; docs/security.md)");
+  command.add_option("--host", o.host,
+                     "Run only the services of this host of the file's hosts section, with its "
+                     "address and discovery (default: every service, here, multicast discovery)");
   command.add_option("--run-dir", o.run_dir,
                      "Folder for logs and state.json (default: a new /tmp/vdr-run-<name>-<pid>)");
   command.add_option(
@@ -126,6 +136,26 @@ void ensure_standard_fds() {
 
 fs::path absolute_path(const std::string& path) { return fs::absolute(path).lexically_normal(); }
 
+// This machine's IPv4 addresses by interface name (an interface's first address under its name).
+std::map<std::string, std::string> local_interfaces() {
+  std::map<std::string, std::string> out;
+  ifaddrs* list = nullptr;
+  if (::getifaddrs(&list) != 0) return out;
+  for (const ifaddrs* it = list; it != nullptr; it = it->ifa_next) {
+    if (it->ifa_addr == nullptr || it->ifa_addr->sa_family != AF_INET) continue;
+    char text[INET_ADDRSTRLEN] = {};
+    const auto* in = reinterpret_cast<const sockaddr_in*>(it->ifa_addr);
+    if (::inet_ntop(AF_INET, &in->sin_addr, text, sizeof text) == nullptr) continue;
+    // A second address of an interface is kept as "<name>#2", ...: every address can be checked.
+    std::string key = it->ifa_name;
+    for (int n = 2; out.count(key) != 0; ++n)
+      key = std::string(it->ifa_name) + "#" + std::to_string(n);
+    out.emplace(key, text);
+  }
+  ::freeifaddrs(list);
+  return out;
+}
+
 LaunchSettings make_settings(const LaunchOptions& o, const fs::path& run_dir) {
   LaunchSettings settings;
   settings.environment = current_environment();
@@ -142,6 +172,10 @@ LaunchSettings make_settings(const LaunchOptions& o, const fs::path& run_dir) {
   if (o.security_set) {
     settings.security_override =
         o.security == "none" ? std::string() : absolute_path(o.security).string();
+  }
+  if (o.host_set) {
+    settings.host = o.host;
+    settings.interfaces = local_interfaces();
   }
   settings.bin_dir = o.bin_dir.empty() ? self_executable().parent_path() : absolute_path(o.bin_dir);
   if (!o.deploy_dir.empty()) {
@@ -174,7 +208,9 @@ fs::path choose_run_dir(const LaunchOptions& o, const std::string& deployment_na
     return absolute_path(o.run_dir);
   }
   fresh = true;
-  const std::string base = "/tmp/vdr-run-" + deployment_name + "-" + std::to_string(::getpid());
+  const std::string base = "/tmp/vdr-run-" + deployment_name +
+                           (o.host_set ? "-" + o.host : std::string()) + "-" +
+                           std::to_string(::getpid());
   fs::path candidate = base;
   for (int k = 2; fs::exists(candidate); ++k) candidate = base + "-" + std::to_string(k);
   return candidate;
@@ -396,7 +432,8 @@ int command_status(const std::string& run_dir_text) {
   std::string supervisor = std::string(to_string(state.status));
   if (state.exit_code) supervisor += " (exit code " + std::to_string(*state.exit_code) + ")";
   if (!supervisor_alive && !state.exit_code) supervisor = "gone (was " + supervisor + ")";
-  std::cout << "deployment " << state.deployment << " (" << state.file << "), domain "
+  std::cout << "deployment " << state.deployment << " (" << state.file << "), "
+            << (state.host.empty() ? std::string() : "host " + state.host + ", ") << "domain "
             << state.domain << ": supervisor pid " << state.supervisor.pid << " " << supervisor
             << "\n";
   if (!state.reason.empty()) std::cout << "  reason: " << state.reason << "\n";
@@ -506,8 +543,9 @@ int command_stop(const std::string& run_dir_text) {
               << to_string(state.status) << ")" << std::endl;
     return stop_orphans(state);
   }
-  std::cout << "vdr-launch: stopping deployment " << state.deployment << " (supervisor pid "
-            << state.supervisor.pid << ")" << std::endl;
+  std::cout << "vdr-launch: stopping deployment " << state.deployment
+            << (state.host.empty() ? std::string() : " on host " + state.host)
+            << " (supervisor pid " << state.supervisor.pid << ")" << std::endl;
   if (::kill(state.supervisor.pid, SIGTERM) != 0 && errno != ESRCH) {
     print_error("cannot signal the supervisor (pid " + std::to_string(state.supervisor.pid) +
                 "): " + std::strerror(errno));
@@ -533,6 +571,55 @@ int command_stop(const std::string& run_dir_text) {
   std::cout << "vdr-launch: deployment " << state.deployment << " stopped: exit code " << code
             << std::endl;
   return code;
+}
+
+struct ExportOptions {
+  LaunchOptions launch;
+  std::string out_dir = ".";
+};
+
+// Units for the host's share. Their environment is the plan's without the caller's shell: only
+// PATH (for the services' own lookups) and the --set variables.
+int command_export_systemd(const ExportOptions& e) {
+  try {
+    const LaunchOptions& o = e.launch;
+    const DeploymentSpec spec = parse_deployment_file(o.file);
+    const fs::path run_dir =
+        o.run_dir.empty()
+            ? fs::path("/var/lib/vdr/" + spec.name + (o.host_set ? "-" + o.host : std::string()))
+            : absolute_path(o.run_dir);
+    LaunchSettings settings = make_settings(o, run_dir);
+    std::map<std::string, std::string> environment;
+    if (const auto it = settings.environment.find("PATH"); it != settings.environment.end())
+      environment.insert(*it);
+    for (const std::string& text : o.sets) {
+      const std::size_t equals = text.find('=');
+      environment[text.substr(0, equals)] = text.substr(equals + 1);
+    }
+    settings.environment = environment;
+    // The run id is per run of the launcher, which systemd units have none of.
+    settings.run_id.clear();
+    DeploymentPlan plan = plan_deployment(spec, settings);
+    plan.file = absolute_path(o.file).string();
+    const fs::path out = absolute_path(e.out_dir);
+    // Export runs on the host (its address is checked): the units' working directory and log
+    // folder must exist before systemd starts them.
+    create_run_dir(run_dir, false);
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    for (const SystemdUnit& unit : systemd_units(plan, o.grace_s)) {
+      const fs::path path = out / unit.file_name;
+      std::ofstream file(path);
+      file << unit.text;
+      if (!file) throw std::runtime_error("cannot write " + path.string());
+      if (!o.quiet) std::cout << path.string() << "\n";
+    }
+    std::cout.flush();
+    return kExitOk;
+  } catch (const std::exception& ex) {
+    print_error(ex.what());
+    return kExitConfig;
+  }
 }
 
 }  // namespace
@@ -566,6 +653,39 @@ int run_cli(int argc, char** argv) {
   stop->add_option("run-dir", stop_dir, "Run directory printed by start")->required();
   stop->footer(kExitCodesHelp);
 
+  ExportOptions export_options;
+  CLI::App* export_command = app.add_subcommand(
+      "export", "Write a deployment's share in another service manager's format");
+  export_command->require_subcommand(1);
+  CLI::App* systemd = export_command->add_subcommand(
+      "systemd",
+      "One systemd unit per service of the share (with --host, that host's), plus a .target "
+      "that wants them all");
+  {
+    LaunchOptions& o = export_options.launch;
+    systemd->add_option("deployment", o.file, "Deployment file (YAML)")->required();
+    systemd->add_option("--host", o.host, "The host whose share to export");
+    systemd->add_option("--out", export_options.out_dir, "Folder for the units (default: .)");
+    systemd->add_option("--domain", o.domain, "DDS domain id; overrides the file's 'domain'")
+        ->check(CLI::Range(0, kMaxDomainId));
+    systemd->add_option("--link", o.link, "Space link for every service, as for run");
+    systemd->add_option("--run-dir", o.run_dir,
+                        "Folder for the logs (default /var/lib/vdr/<name>[-<host>])");
+    systemd->add_option("--bin-dir", o.bin_dir, "As for run (default: the folder of vdr-launch)");
+    systemd->add_option("--models-dir", o.models_dir, "As for run");
+    systemd->add_option("--deploy-dir", o.deploy_dir, "As for run");
+    systemd->add_option("--grace", o.grace_s, "Seconds from SIGTERM to SIGKILL (TimeoutStopSec)")
+        ->check(cli::finite_range(0.0, 3600.0));
+    systemd->add_option("--set", o.sets, "As for run (repeatable)")
+        ->type_name("KEY=VALUE")
+        ->check(CLI::Validator(set_check, "KEY=VALUE"));
+    systemd->add_flag("--quiet,-q", o.quiet, "Do not print the files written");
+    systemd->footer(
+        "The host's address is checked to be this machine's, as for run: export on the host. "
+        "Install with: cp <out>/vdr-* /etc/systemd/system/ && systemctl daemon-reload && "
+        "systemctl enable --now vdr-<name>-<host>.target");
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -577,9 +697,17 @@ int run_cli(int argc, char** argv) {
     o->domain_set = command->count("--domain") > 0;
     o->link_set = command->count("--link") > 0;
     o->security_set = command->count("--security") > 0;
+    o->host_set = command->count("--host") > 0;
     o->timeout_set = command->count("--timeout") > 0;
   }
+  {
+    LaunchOptions& o = export_options.launch;
+    o.domain_set = systemd->count("--domain") > 0;
+    o.link_set = systemd->count("--link") > 0;
+    o.host_set = systemd->count("--host") > 0;
+  }
   if (*run) return command_run(run_options);
+  if (*systemd) return command_export_systemd(export_options);
   if (*start) return command_start(start_options);
   if (*status) return command_status(status_dir);
   return command_stop(stop_dir);

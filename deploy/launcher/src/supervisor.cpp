@@ -178,6 +178,7 @@ class Supervision {
         run_started_(plan.services.size()) {
     state_.deployment = plan.name;
     state_.file = plan.file;
+    state_.host = plan.host;
     state_.domain = plan.domain;
     state_.run_dir = plan.run_dir;
     state_.grace_s = options.grace_s;
@@ -209,6 +210,10 @@ class Supervision {
               (plan_.link.empty() ? std::string() : ", link " + plan_.link) +
               (plan_.security_dir.empty() ? std::string()
                                           : ", secured by " + plan_.security_dir.string()) +
+              (plan_.host.empty() ? std::string() : ", host " + plan_.host) +
+              (plan_.address.empty() ? std::string() : " at " + plan_.address) +
+              (plan_.discovery_servers.empty() ? std::string()
+                                               : ", discovery servers " + plan_.discovery_servers) +
               ", run dir " + plan_.run_dir.string());
 
     while (true) {

@@ -15,6 +15,7 @@
 #include <string_view>
 
 #include <vdr/dds/security.hpp>
+#include <vdr/dds/discovery_server.hpp>
 #include <vdr/dds/shutdown.hpp>
 #include <vdr/link/link.hpp>
 #include <vdr/topics/topics.hpp>
@@ -72,6 +73,9 @@ struct ParticipantConfig {
   // `security:`), else none; a config with an empty dir: none. A secured
   // participant's files are checked before it is created (check_security_files()).
   std::optional<SecurityConfig> security;
+  // Discovery and interface come from the environment only, as the launcher sets them for a host
+  // of a multi-host deployment (vdr/dds/discovery_server.hpp): $VDR_DISCOVERY_SERVERS makes the
+  // participant a client of those servers, $VDR_DDS_INTERFACE binds it to that address.
 };
 
 // deploy/qos/vdr_profiles.xml of the source tree.
@@ -316,6 +320,9 @@ class Participant {
   const std::optional<link::LinkConfig>& link() const;
   // The checked security files of the participant; nullopt when it is not secured.
   const std::optional<SecurityFiles>& security() const;
+  // "multicast discovery", or "discovery servers <list>: reached <ids>" / ": none reached", for
+  // the message of a matching timeout (a client that reaches no server matches nobody).
+  std::string discovery_summary() const;
 
   struct Impl;
   Impl& impl() { return *impl_; }
