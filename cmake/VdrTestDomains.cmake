@@ -7,6 +7,7 @@ set(VDR_VIZ_BROWSER_TEST_DOMAIN 196 CACHE STRING
     "DDS domain of viz_browser_test (another one for checkouts on one machine whose runs would meet)")
 set(VDR_TEST_DOMAIN_TABLE
   grasp_pipeline_test_composed 100 1
+  grasp_pipeline_test_four_finger 102 3
   cyclone_interop_test 120 6
   dds_exit_budget_test 127 1
   mcap_record_test 130 3

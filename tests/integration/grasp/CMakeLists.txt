@@ -13,6 +13,8 @@ vdr_test_domains(grasp_pipeline_test TARGET grasp_pipeline_test)
 vdr_test_domains(grasp_pipeline_test_composed TARGET grasp_pipeline_test
                  DEFINE VDR_TEST_DOMAIN_COMPOSED)
 vdr_test_domains(grasp_fault_test TARGET grasp_pipeline_test DEFINE VDR_TEST_DOMAIN_FAULTS)
+vdr_test_domains(grasp_pipeline_test_four_finger TARGET grasp_pipeline_test
+                 DEFINE VDR_TEST_DOMAIN_FOUR_FINGER)
 target_compile_definitions(grasp_pipeline_test PRIVATE
   VDR_LAUNCH="$<TARGET_FILE:vdr_launch>" VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(grasp_pipeline_test vdr_launch svc_glove svc_kinematics svc_collision svc_force
@@ -21,7 +23,7 @@ add_dependencies(grasp_pipeline_test vdr_launch svc_glove svc_kinematics svc_col
 # How the grasp pose of the scenarios was found (run by hand, not a test):
 # build/<dir>/bin/grasp_pose_design prints the wrist pose and the closed joints.
 add_executable(grasp_pose_design grasp_pose_design.cpp)
-target_link_libraries(grasp_pose_design PRIVATE vdr_kinematics vdr_model)
+target_link_libraries(grasp_pose_design PRIVATE vdr_kinematics vdr_model vdr_collision)
 target_compile_definitions(grasp_pose_design PRIVATE VDR_MODELS_DIR="${VDR_MODELS_DIR}")
 
 # Exclusive ownership of ObjectState: vdr-grasp, a rival writer with another
@@ -35,3 +37,10 @@ vdr_test_domains(grasp_object_ownership_test TARGET grasp_object_ownership_test)
 target_compile_definitions(grasp_object_ownership_test PRIVATE
   VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(grasp_object_ownership_test object_state_rival svc_grasp)
+
+# The same grasp with the four-finger hand (deploy/models/vdr_four_finger_description):
+# design check of deploy/glove/scenario_cylinder_four_finger.yaml (grasp_pose_design --hand four_finger).
+vdr_add_unit_test(grasp_scenario_geometry_four_finger_test
+                  SOURCES scenario_geometry_four_finger_test.cpp
+                  LIBS vdr_glove vdr_kinematics vdr_model vdr_scene vdr_force vdr_grasp
+                       vdr_collision vdr_core yaml-cpp)

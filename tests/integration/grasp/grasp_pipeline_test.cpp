@@ -102,6 +102,9 @@ struct Variant {
   std::string kill{};
   // The deployment file the run starts from.
   std::string deployment{kDeployment};
+  // The hand's palm link (the grasp service's parent frame) and the tips that grasp.
+  std::string palm{"palm"};
+  std::set<std::string> tips{kGraspTips};
   // A service stopped with SIGSTOP mid-carry (when `kill` would be killed)
   // and continued with SIGCONT kStopFor later.
   std::string stop{};
@@ -261,6 +264,8 @@ struct RunResult {
 
   std::string dir;
   bool composed{false};
+  std::string palm;             // Variant::palm
+  std::set<std::string> tips;   // Variant::tips
   std::uint64_t published{0};  // glove samples, from the glove's summary
   std::uint64_t skipped{0};    // glove ticks skipped (late by more than a period)
   std::uint64_t ticks{0};      // the scenario's ticks at 100 Hz: duration * 100 + 1
@@ -290,6 +295,8 @@ void run_variant(const Variant& v, RunResult& out) {
   const auto shm_before = test::fastdds_shm_entries();
   out.dir = test::make_temp_dir("vdr-grasp-test");
   out.composed = v.composed;
+  out.palm = v.palm;
+  out.tips = v.tips;
   const std::string deployment = out.dir + "/grasp.yaml";
   write_deployment(v, out.dir, deployment);
 
@@ -311,7 +318,7 @@ void run_variant(const Variant& v, RunResult& out) {
                                      std::lock_guard<std::mutex> lock(rec.mutex);
                                      ++rec.hand_states;
                                      for (const auto& l : s.links()) {
-                                       if (l.link() == "palm") {
+                                       if (l.link() == v.palm) {
                                          rec.palms[s.header().sequence_number()] =
                                              pose(l.T_world_link());
                                        }
@@ -612,7 +619,7 @@ void expect_rigidly_held(const RunResult& r, std::uint64_t from_seq, std::uint64
   for (const auto& [seq, o] : cycles) {
     if (seq < from_seq || seq >= to_seq) continue;
     EXPECT_TRUE(o->attached()) << seq;
-    EXPECT_EQ(o->parent_frame(), "palm") << seq;
+    EXPECT_EQ(o->parent_frame(), r.palm) << seq;
     const Isometry3d T_palm_object = pose(o->T_parent_object());
     if (!frozen) frozen = T_palm_object;
     EXPECT_TRUE(T_palm_object.isApprox(*frozen, 1e-9)) << "T_parent_object changes at " << seq;
@@ -706,13 +713,13 @@ void expect_grasp_carry_and_put_down(const RunResult& r) {
     const auto links = hand_links_on_object(s);
     if (seq >= seq_attach && seq < seq_detach) {
       EXPECT_TRUE(g.attached()) << seq;
-      EXPECT_EQ(g.parent_frame(), "palm") << seq;
-      EXPECT_TRUE(std::includes(kGraspTips.begin(), kGraspTips.end(), links.begin(), links.end()))
+      EXPECT_EQ(g.parent_frame(), r.palm) << seq;
+      EXPECT_TRUE(std::includes(r.tips.begin(), r.tips.end(), links.begin(), links.end()))
           << "sequence " << seq;
     }
     if (g.attached() && g.stable()) {
       ++grasped_cycles;
-      EXPECT_EQ(links, kGraspTips) << "sequence " << seq;
+      EXPECT_EQ(links, r.tips) << "sequence " << seq;
     }
     for (const auto& c : s.contacts()) {
       EXPECT_TRUE(c.object() == kObject || (c.link() == kObject && c.object() == "table"))
@@ -761,8 +768,8 @@ void expect_grasp_carry_and_put_down(const RunResult& r) {
   // while the hand opens.
   const auto grasping = command_segment(r, msg::SEGMENT_GRASP);
   const auto releasing = command_segment(r, msg::SEGMENT_RELEASE);
-  expect_still_across(r, seq_attach, grasping.first, grasping.second, "world", "palm");
-  expect_still_across(r, seq_detach, releasing.first, releasing.second, "palm", "world");
+  expect_still_across(r, seq_attach, grasping.first, grasping.second, "world", r.palm);
+  expect_still_across(r, seq_detach, releasing.first, releasing.second, r.palm, "world");
   double highest_bottom_m = 0.0;
   for (const auto& [seq, o] : cycles) {
     highest_bottom_m =
@@ -777,6 +784,20 @@ void expect_grasp_carry_and_put_down(const RunResult& r) {
   EXPECT_LT((final_position - (kStart + Vector3d(0.10, 0.0, 0.0))).norm(), 2e-3)
       << final_position.transpose();
   EXPECT_NEAR(final_position.z() - kHalfLengthM, 0.0, 2e-3) << "bottom on the table";
+}
+
+// The same grasp, carry and put-down with the four-finger hand
+// (deploy/deployments/grasp-four-finger.yaml): a ROS-style description package
+// with package:// meshes, open collision meshes, palm base_link, and tips
+// called *_tip_link; the cylinder put down within 2 mm of where it was carried.
+TEST(GraspPipeline, FourFingerHandGraspsCarriesAndPutsDownTheCylinder) {
+  RunResult r;
+  Variant v{"scenario_cylinder_four_finger.yaml", std::nullopt, VDR_TEST_DOMAIN_FOUR_FINGER};
+  v.deployment = kDeploy + "/deployments/grasp-four-finger.yaml";
+  v.palm = "base_link";
+  v.tips = {"index_tip_link", "middle_tip_link", "thumb_tip_link"};
+  run_variant(v, r);
+  expect_grasp_carry_and_put_down(r);
 }
 
 TEST(GraspPipeline, LowFrictionNeverHoldsAndTheCylinderStaysOnTheTable) {

@@ -1,21 +1,29 @@
-// grasp_pose_design: how the grasp pose of deploy/glove/scenario_cylinder.yaml
-// was found. Not a test (scenario_geometry_test checks the result); run it by
-// hand: build/<dir>/bin/grasp_pose_design [seed]  (about a minute).
+// grasp_pose_design: how the grasp poses of deploy/glove/scenario_cylinder.yaml
+// (the VDR hand) and deploy/glove/scenario_cylinder_four_finger.yaml (the
+// four-finger hand) were found. Not a test (scenario_geometry_test and
+// scenario_geometry_four_finger_test check the results); run it by hand:
+//   build/<dir>/bin/grasp_pose_design [--hand vdr_hand|four_finger] [seed]
+// (about a minute for the VDR hand, a few for the four-finger hand).
 //
-// Unknowns: the ten joints of thumb, index and middle (the DIPs follow the
-// PIPs) and the cylinder's pose in the palm frame (its axis near the palm's
-// +y, tilted about the palm's x and z, its centre in the palm's xz plane).
-// Cost, minimised by Nelder-Mead from random starts (fixed seed):
+// Unknowns: the joints of thumb, index and middle finger that the hand's
+// spec lists (the VDR hand: ten, its DIPs follow the PIPs; the four-finger
+// hand: twelve, its DIPs are actuated) and the cylinder's pose in the palm
+// frame (its axis near the palm's +y, tilted about the palm's x and z, its
+// centre in the palm's xz plane). Cost, minimised by Nelder-Mead from random
+// starts (fixed seed):
 // - each tip sphere overlaps the cylinder's side by its target (thumb 1.2 mm,
-//   index and middle 0.8 mm) and pushes along the inward normal (theta);
+//   index and middle 0.8 mm) and pushes (its pushing axis, from the hand's
+//   spec) along the inward normal (theta);
 // - the thumb opposite index and middle about the axis, at a height between
 //   them along it; every tip at least 15 mm from the end faces;
-// - every other collision element (surface samples 4 mm apart) at least 6 mm
-//   from the cylinder, and above the table (8 mm above the cylinder's bottom);
+// - every other collision element (surface samples 4 mm apart: primitives,
+//   the other tips' spheres, and mesh triangles, open or not) at least 6 mm from the cylinder, and
+//   above the table (8 mm above the cylinder's bottom);
 // - the joints at least 0.03 rad inside their limits.
 // Then the hand is turned about the (vertical) axis so that the contacts'
 // plane is the world's x = 0, and the wrist pose is printed with the joints.
 
+#include <vdr/collision/mesh.hpp>
 #include <vdr/kinematics/forward_kinematics.hpp>
 #include <vdr/model/model.hpp>
 
@@ -23,6 +31,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <random>
 #include <string>
 #include <utility>
@@ -33,18 +42,63 @@ namespace {
 using Eigen::Isometry3d;
 using Eigen::Vector3d;
 
-// The cylinder of deploy/models/cylinder.urdf and the fingertip sphere, m.
+// The cylinder of deploy/models/cylinder.urdf, m.
 constexpr double kRadiusM = 0.025;
 constexpr double kHalfLengthM = 0.06;
-constexpr double kTipRadiusM = 0.006;
-constexpr int kJoints = 10;
-constexpr int kUnknowns = kJoints + 4;  // joints, centre x and z, tilt about x and z
+constexpr int kTips = 3;  // thumb, index, middle
+constexpr double kTargetDepthM[kTips] = {0.0012, 0.0008, 0.0008};
 
-const char* const kJointNames[kJoints] = {
-    "thumb_cmc_abduction", "thumb_cmc_flexion", "thumb_mcp",        "thumb_ip",   "index_abduction",
-    "index_mcp",           "index_pip",         "middle_abduction", "middle_mcp", "middle_pip"};
-const char* const kTips[3] = {"thumb_tip", "index_tip", "middle_tip"};
-constexpr double kTargetDepthM[3] = {0.0012, 0.0008, 0.0008};
+// What the design needs of a hand.
+struct JointStart {
+  const char* name;
+  double lo, hi;  // random starts uniform in [lo, hi], rad
+};
+struct HandSpec {
+  const char* urdf;                                  // under deploy/models
+  std::vector<JointStart> joints;                    // the unknowns
+  std::vector<std::pair<const char*, double>> held;  // other joints, held at these, rad
+  const char* tips[kTips];                           // thumb, index, middle
+  Vector3d push_axis_link[kTips];                    // the tips' pushing axes (hand description)
+};
+
+// deploy/models/vdr_hand.urdf: tips push along their +z.
+HandSpec vdr_hand_spec() {
+  return {"vdr_hand.urdf",
+          {{"thumb_cmc_abduction", 0.6, 1.4},
+           {"thumb_cmc_flexion", -0.3, 0.9},
+           {"thumb_mcp", 0.0, 1.0},
+           {"thumb_ip", 0.0, 1.4},
+           {"index_abduction", 0.0, 0.0},
+           {"index_mcp", 0.2, 1.4},
+           {"index_pip", 0.2, 1.6},
+           {"middle_abduction", 0.0, 0.0},
+           {"middle_mcp", 0.2, 1.4},
+           {"middle_pip", 0.2, 1.6}},
+          {{"ring_mcp", 0.05}, {"little_mcp", 0.05}},
+          {"thumb_tip", "index_tip", "middle_tip"},
+          {Vector3d::UnitZ(), Vector3d::UnitZ(), Vector3d::UnitZ()}};
+}
+
+// deploy/models/vdr_four_finger_description (urdf/vdr_four_finger.hand.yaml):
+// the thumb's tip pushes along its +z, the fingers' along their +x.
+HandSpec four_finger_spec() {
+  return {"vdr_four_finger_description/urdf/vdr_four_finger.urdf",
+          {{"thumb_rotation_joint", 0.6, 1.5},
+           {"thumb_cmc_joint", -0.3, 0.9},
+           {"thumb_mcp_joint", 0.0, 1.0},
+           {"thumb_ip_joint", 0.0, 1.4},
+           {"index_abduction_joint", 0.0, 0.0},
+           {"index_mcp_joint", 0.2, 1.4},
+           {"index_pip_joint", 0.2, 1.6},
+           {"index_dip_joint", 0.2, 1.4},
+           {"middle_abduction_joint", 0.0, 0.0},
+           {"middle_mcp_joint", 0.2, 1.4},
+           {"middle_pip_joint", 0.2, 1.6},
+           {"middle_dip_joint", 0.2, 1.4}},
+          {{"ring_mcp_joint", 0.05}, {"ring_pip_joint", 0.05}, {"ring_dip_joint", 0.05}},
+          {"thumb_tip_link", "index_tip_link", "middle_tip_link"},
+          {Vector3d::UnitZ(), Vector3d::UnitX(), Vector3d::UnitX()}};
+}
 
 // Signed distance from p (object frame: axis z, centred) to the solid cylinder, m.
 double cylinder_signed_distance(const Vector3d& p) {
@@ -59,10 +113,29 @@ struct LinkSamples {
   std::vector<Vector3d> points;
 };
 
-std::vector<LinkSamples> non_tip_samples(const vdr::model::Model& hand, double spacing_m) {
+// Points on triangle abc no more than about `spacing_m` apart along its two
+// edges from a, and on its third edge.
+void sample_triangle(const Vector3d& a, const Vector3d& b, const Vector3d& c, double spacing_m,
+                     std::vector<Vector3d>& out) {
+  const int nu = std::max(1, static_cast<int>(std::ceil((b - a).norm() / spacing_m)));
+  const int nv = std::max(1, static_cast<int>(std::ceil((c - a).norm() / spacing_m)));
+  for (int i = 0; i <= nu; ++i) {
+    for (int j = 0; j <= nv; ++j) {
+      const double u = static_cast<double>(i) / nu, v = static_cast<double>(j) / nv;
+      if (u + v <= 1 + 1e-12) out.push_back(a + u * (b - a) + v * (c - a));
+    }
+  }
+  const int nw = std::max(1, static_cast<int>(std::ceil((c - b).norm() / spacing_m)));
+  for (int k = 1; k < nw; ++k) out.push_back(b + (c - b) * (static_cast<double>(k) / nw));
+}
+
+std::vector<LinkSamples> non_tip_samples(const vdr::model::Model& hand,
+                                         const std::vector<int>& tips, double spacing_m) {
   using Kind = vdr::model::Geometry::Kind;
   std::vector<LinkSamples> out;
   for (const auto& link : hand.links()) {
+    if (std::count(tips.begin(), tips.end(), link.index) > 0)
+      continue;  // their overlap is the target
     for (const auto& shape : link.collisions) {
       const auto& g = shape.geometry;
       LinkSamples s{link.index, {}};
@@ -92,8 +165,29 @@ std::vector<LinkSamples> non_tip_samples(const vdr::model::Model& hand, double s
             }
           }
         }
+      } else if (g.kind == Kind::kMesh) {
+        // The triangles as they are: an open mesh has no other surface.
+        const auto mesh = vdr::collision::read_mesh_file(g.mesh_path, g.mesh_scale);
+        for (const auto& t : mesh.triangles) {
+          sample_triangle(shape.T_link_shape * mesh.vertices_m[t[0]],
+                          shape.T_link_shape * mesh.vertices_m[t[1]],
+                          shape.T_link_shape * mesh.vertices_m[t[2]], spacing_m, s.points);
+        }
       } else {
-        continue;  // the fingertip spheres: their overlap is the target
+        // A sphere that is not one of the grasp tips (the ring and little tips).
+        const int nz = std::max(3, static_cast<int>(M_PI * g.radius_m / spacing_m) + 1);
+        for (int i = 0; i < nz; ++i) {
+          const double polar = M_PI * i / (nz - 1);
+          const int na =
+              std::max(1, static_cast<int>(2 * M_PI * g.radius_m * std::sin(polar) / spacing_m));
+          for (int k = 0; k < na; ++k) {
+            const double a = 2 * M_PI * k / na;
+            s.points.push_back(shape.T_link_shape *
+                               Vector3d(g.radius_m * std::sin(polar) * std::cos(a),
+                                        g.radius_m * std::sin(polar) * std::sin(a),
+                                        g.radius_m * std::cos(polar)));
+          }
+        }
       }
       out.push_back(std::move(s));
     }
@@ -103,51 +197,61 @@ std::vector<LinkSamples> non_tip_samples(const vdr::model::Model& hand, double s
 
 class Design {
  public:
-  explicit Design(const std::string& urdf)
-      : hand_(vdr::model::Model::from_urdf_file(urdf)),
+  explicit Design(HandSpec spec)
+      : spec_(std::move(spec)),
+        joints_(static_cast<int>(spec_.joints.size())),
+        hand_(vdr::model::Model::from_urdf_file(std::string(VDR_MODELS_DIR) + "/" + spec_.urdf)),
         ws_(hand_),
-        samples_(non_tip_samples(hand_, 0.004)),
         lower_(hand_.lower_limits()),
         upper_(hand_.upper_limits()) {
-    for (int j = 0; j < 3; ++j) tips_[j] = hand_.link_index(kTips[j]);
+    std::vector<int> tips;
+    for (int j = 0; j < kTips; ++j) {
+      tips_[j] = hand_.link_index(spec_.tips[j]);
+      tips.push_back(tips_[j]);
+      tip_radius_m_[j] = hand_.link(spec_.tips[j]).collisions.at(0).geometry.radius_m;
+    }
+    samples_ = non_tip_samples(hand_, tips, 0.004);
   }
+
+  int joints() const { return joints_; }
+  int unknowns() const { return joints_ + 4; }  // joints, centre x and z, tilt about x and z
+  const HandSpec& spec() const { return spec_; }
 
   // Forward kinematics with the palm at the origin; returns T_palm_object.
   Isometry3d place(const std::vector<double>& x) {
     Eigen::VectorXd q = Eigen::VectorXd::Zero(hand_.num_positions());
-    q[hand_.joint("ring_mcp").q_index] = 0.05;
-    q[hand_.joint("little_mcp").q_index] = 0.05;
-    for (int i = 0; i < kJoints; ++i) q[hand_.joint(kJointNames[i]).q_index] = x[i];
+    for (const auto& [name, value] : spec_.held) q[hand_.joint(name).q_index] = value;
+    for (int i = 0; i < joints_; ++i) q[hand_.joint(spec_.joints[i].name).q_index] = x[i];
     vdr::kinematics::forward_kinematics(hand_, Isometry3d::Identity(), q, ws_);
     // Object axes: x along the palm's x, y along the palm's -z, z (the
     // cylinder's axis) along the palm's +y; then tilted.
     Eigen::Matrix3d base;
     base << 1, 0, 0, 0, 0, 1, 0, -1, 0;
     Isometry3d T_palm_object = Isometry3d::Identity();
-    T_palm_object.linear() =
-        (Eigen::AngleAxisd(x[12], Vector3d::UnitX()) * Eigen::AngleAxisd(x[13], Vector3d::UnitZ()))
-            .toRotationMatrix() *
-        base;
-    T_palm_object.translation() = Vector3d(x[10], 0.0, x[11]);
+    T_palm_object.linear() = (Eigen::AngleAxisd(x[joints_ + 2], Vector3d::UnitX()) *
+                              Eigen::AngleAxisd(x[joints_ + 3], Vector3d::UnitZ()))
+                                 .toRotationMatrix() *
+                             base;
+    T_palm_object.translation() = Vector3d(x[joints_], 0.0, x[joints_ + 1]);
     return T_palm_object;
   }
 
   double cost(const std::vector<double>& x, bool print = false) {
     double c = 0;
-    for (int i = 0; i < kJoints; ++i) {
-      const int qi = hand_.joint(kJointNames[i]).q_index;
+    for (int i = 0; i < joints_; ++i) {
+      const int qi = hand_.joint(spec_.joints[i].name).q_index;
       const double lo = lower_[qi] + 0.03, hi = upper_[qi] - 0.03;
       if (x[i] < lo) c += 1e4 * (lo - x[i]) * (lo - x[i]);
       if (x[i] > hi) c += 1e4 * (x[i] - hi) * (x[i] - hi);
     }
     const Isometry3d T_object_palm = place(x).inverse();
-    Vector3d radial[3], centre[3];
-    for (int j = 0; j < 3; ++j) {
+    Vector3d radial[kTips], centre[kTips];
+    for (int j = 0; j < kTips; ++j) {
       const Isometry3d& T_palm_tip = ws_.T_world_link[static_cast<std::size_t>(tips_[j])];
       centre[j] = T_object_palm * T_palm_tip.translation();
-      const Vector3d axis = T_object_palm.linear() * T_palm_tip.linear().col(2);
+      const Vector3d axis = T_object_palm.linear() * T_palm_tip.linear() * spec_.push_axis_link[j];
       const Vector3d r(centre[j].x(), centre[j].y(), 0);
-      const double depth = kRadiusM + kTipRadiusM - r.norm();
+      const double depth = kRadiusM + tip_radius_m_[j] - r.norm();
       const Vector3d inward = -r.normalized();
       const double theta = std::atan2(inward.cross(axis).norm(), inward.dot(axis));
       radial[j] = r.normalized();
@@ -155,8 +259,8 @@ class Design {
       const double rim = std::abs(centre[j].z()) - (kHalfLengthM - 0.015);
       if (rim > 0) c += 1e6 * rim * rim;
       if (print) {
-        std::printf("%-10s overlap %.3f mm, theta %.2f deg, height %.1f mm, azimuth %.1f deg\n",
-                    kTips[j], depth * 1e3, theta * 180 / M_PI, centre[j].z() * 1e3,
+        std::printf("%-16s overlap %.3f mm, theta %.2f deg, height %.1f mm, azimuth %.1f deg\n",
+                    spec_.tips[j], depth * 1e3, theta * 180 / M_PI, centre[j].z() * 1e3,
                     std::atan2(r.y(), r.x()) * 180 / M_PI);
       }
     }
@@ -183,7 +287,7 @@ class Design {
     const int n = static_cast<int>(x0.size());
     std::vector<std::vector<double>> s(static_cast<std::size_t>(n) + 1, x0);
     std::vector<double> f(static_cast<std::size_t>(n) + 1);
-    for (int i = 0; i < n; ++i) s[i + 1][i] += i < kJoints ? 0.1 : (i < 12 ? 0.01 : 0.05);
+    for (int i = 0; i < n; ++i) s[i + 1][i] += i < joints_ ? 0.1 : (i < joints_ + 2 ? 0.01 : 0.05);
     for (int i = 0; i <= n; ++i) f[i] = cost(s[i]);
     for (int it = 0; it < iterations; ++it) {
       std::vector<int> order(static_cast<std::size_t>(n) + 1);
@@ -232,41 +336,72 @@ class Design {
     return {s[best], f[best]};
   }
 
-  const vdr::model::Model& hand() const { return hand_; }
   const vdr::kinematics::Workspace& workspace() const { return ws_; }
   int tip(int j) const { return tips_[j]; }
 
  private:
+  HandSpec spec_;
+  int joints_;
   vdr::model::Model hand_;
   vdr::kinematics::Workspace ws_;  // written by place()
   std::vector<LinkSamples> samples_;
   Eigen::VectorXd lower_, upper_;
-  int tips_[3]{-1, -1, -1};
+  int tips_[kTips]{-1, -1, -1};
+  double tip_radius_m_[kTips]{0, 0, 0};
 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  Design design(std::string(VDR_MODELS_DIR) + "/vdr_hand.urdf");
-  std::mt19937 rng(argc > 1 ? static_cast<unsigned>(std::atoi(argv[1])) : 1u);
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress shows while it runs
+  HandSpec spec = vdr_hand_spec();
+  unsigned seed = 1u;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
+      std::printf(
+          "usage: grasp_pose_design [--hand vdr_hand|four_finger] [seed]\n"
+          "Finds the closed joints and the wrist pose of the side grasp of the section 7.2\n"
+          "cylinder for a hand and prints them with the design residuals (default: vdr_hand,\n"
+          "seed 1).\n");
+      return 0;
+    }
+    if (std::strcmp(argv[i], "--hand") == 0 && i + 1 < argc) {
+      const std::string name = argv[++i];
+      if (name == "vdr_hand") {
+        spec = vdr_hand_spec();
+      } else if (name == "four_finger") {
+        spec = four_finger_spec();
+      } else {
+        std::fprintf(stderr, "grasp_pose_design: --hand '%s': not vdr_hand or four_finger\n",
+                     name.c_str());
+        return 2;
+      }
+      continue;
+    }
+    char* end = nullptr;
+    const unsigned long value = std::strtoul(argv[i], &end, 10);
+    if (end == argv[i] || *end != '\0') {
+      std::fprintf(stderr, "grasp_pose_design: '%s' is neither --hand NAME nor a seed (--help)\n",
+                   argv[i]);
+      return 2;
+    }
+    seed = static_cast<unsigned>(value);
+  }
+  Design design(spec);
+  const int joints = design.joints();
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
   std::vector<double> best;
   double best_cost = 1e300;
   for (int start = 0; start < 40; ++start) {
-    const std::vector<double> x0 = {0.6 + 0.8 * u(rng),
-                                    -0.3 + 1.2 * u(rng),
-                                    u(rng),
-                                    1.4 * u(rng),
-                                    0.0,
-                                    0.2 + 1.2 * u(rng),
-                                    0.2 + 1.4 * u(rng),
-                                    0.0,
-                                    0.2 + 1.2 * u(rng),
-                                    0.2 + 1.4 * u(rng),
-                                    0.05 + 0.1 * u(rng),
-                                    -0.03 - 0.07 * u(rng),
-                                    0.0,
-                                    0.0};
+    std::vector<double> x0;
+    for (const auto& j : spec.joints) {
+      x0.push_back(j.hi > j.lo ? j.lo + (j.hi - j.lo) * u(rng) : j.lo);
+    }
+    x0.push_back(0.05 + 0.1 * u(rng));
+    x0.push_back(-0.03 - 0.07 * u(rng));
+    x0.push_back(0.0);
+    x0.push_back(0.0);
     auto r = design.minimise(x0, 3000);
     for (int k = 0; k < 3; ++k) r = design.minimise(r.first, 3000);
     if (r.second < best_cost) {
@@ -277,18 +412,18 @@ int main(int argc, char** argv) {
   }
   // Rounded as the scenario writes them (joints and tilts to 1e-4 rad, the
   // centre to 1e-5 m); the wrist pose below is computed from these.
-  for (int i = 0; i < kUnknowns; ++i) {
-    const double unit = i == 10 || i == 11 ? 1e-5 : 1e-4;
+  for (int i = 0; i < design.unknowns(); ++i) {
+    const double unit = i == joints || i == joints + 1 ? 1e-5 : 1e-4;
     best[i] = std::round(best[i] / unit) * unit;
   }
-  design.cost(best, true);
+  std::printf("cost %.4f after rounding\n", design.cost(best, true));
 
   // Turn the hand about the axis so that the line from the thumb's contact to
   // the fingers' points along world -y: the contacts' plane is then x = 0.
   const Isometry3d T_palm_object = design.place(best);
   const Isometry3d T_object_palm = T_palm_object.inverse();
   Vector3d squeeze = Vector3d::Zero();
-  for (int j = 0; j < 3; ++j) {
+  for (int j = 0; j < kTips; ++j) {
     Vector3d p =
         T_object_palm *
         design.workspace().T_world_link[static_cast<std::size_t>(design.tip(j))].translation();
@@ -307,6 +442,6 @@ int main(int argc, char** argv) {
               T_world_palm.translation().z(), std::atan2(R(2, 1), R(2, 2)), -std::asin(R(2, 0)),
               std::atan2(R(1, 0), R(0, 0)));
   std::printf("closed:\n");
-  for (int i = 0; i < kJoints; ++i) std::printf("  %s: %.4f\n", kJointNames[i], best[i]);
+  for (int i = 0; i < joints; ++i) std::printf("  %s: %.4f\n", spec.joints[i].name, best[i]);
   return 0;
 }
