@@ -264,8 +264,8 @@ struct RunResult {
 
   std::string dir;
   bool composed{false};
-  std::string palm;             // Variant::palm
-  std::set<std::string> tips;   // Variant::tips
+  std::string palm;            // Variant::palm
+  std::set<std::string> tips;  // Variant::tips
   std::uint64_t published{0};  // glove samples, from the glove's summary
   std::uint64_t skipped{0};    // glove ticks skipped (late by more than a period)
   std::uint64_t ticks{0};      // the scenario's ticks at 100 Hz: duration * 100 + 1
