@@ -43,4 +43,4 @@ add_dependencies(grasp_object_ownership_test object_state_rival svc_grasp)
 vdr_add_unit_test(grasp_scenario_geometry_four_finger_test
                   SOURCES scenario_geometry_four_finger_test.cpp
                   LIBS vdr_glove vdr_kinematics vdr_model vdr_scene vdr_force vdr_grasp
-                       vdr_collision vdr_core yaml-cpp)
+                       vdr_collision vdr_core)

@@ -11,6 +11,7 @@
 // the scenario. The pipeline test (grasp_pipeline_test.cpp) runs the same
 // scenario through the services. The design: grasp_pose_design --hand four_finger.
 
+#include <vdr/collision/collision_scene.hpp>
 #include <vdr/collision/mesh.hpp>
 #include <vdr/core/segment.hpp>
 #include <vdr/force/force_model.hpp>
@@ -23,11 +24,11 @@
 #include <vdr/grasp/grasp_controller.hpp>
 #include <vdr/grasp/parameters.hpp>
 #include <vdr/kinematics/forward_kinematics.hpp>
+#include <vdr/model/hand_description.hpp>
 #include <vdr/model/model.hpp>
 #include <vdr/scene/scene.hpp>
 
 #include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <array>
@@ -64,36 +65,6 @@ constexpr double kSampleSpacingM = 1e-3;  // surface samples of non-tip collisio
 // 1 mm apart, so the true clearance is at least kClearanceM - kSampleSpacingM.
 constexpr double kClearanceM = 2e-3;
 const std::set<std::string> kGraspTips{"index_tip_link", "middle_tip_link", "thumb_tip_link"};
-
-// What the test takes from the hand description (urdf/vdr_four_finger.hand.yaml).
-struct Fingertip {
-  std::string link, finger;
-  Vector3d push_axis_link{Vector3d::Zero()};
-};
-struct HandDescription {
-  std::string palm;
-  std::vector<Fingertip> fingertips;
-  std::vector<std::string> contact_links;
-  std::string glove_mapping;  // absolute
-};
-
-HandDescription read_description(const std::string& path) {
-  const YAML::Node root = YAML::LoadFile(path);
-  HandDescription d;
-  d.palm = root["palm"].as<std::string>();
-  for (const auto& f : root["fingertips"]) {
-    const auto axis = f["push_axis"].as<std::vector<double>>();
-    EXPECT_EQ(axis.size(), 3u) << path;
-    d.fingertips.push_back(
-        {f["link"].as<std::string>(), f["finger"].as<std::string>(), Vector3d(axis.data())});
-  }
-  d.contact_links = root["contact_links"].as<std::vector<std::string>>();
-  d.glove_mapping =
-      (std::filesystem::path(path).parent_path() / root["glove_mapping"].as<std::string>())
-          .lexically_normal()
-          .string();
-  return d;
-}
 
 // A finite solid cylinder in the world: centre, unit axis, radius, half length.
 struct Cylinder {
@@ -183,12 +154,12 @@ struct Element {
   double bounding_radius_m{0.0};  // every point of the element lies within this of its origin
 };
 
-std::vector<Element> hand_elements(const model::Model& hand, const HandDescription& d) {
+std::vector<Element> hand_elements(const model::Model& hand, const model::HandDescription& d) {
   std::vector<Element> out;
   using Kind = model::Geometry::Kind;
   for (const auto& link : hand.links()) {
     const auto tip = std::find_if(d.fingertips.begin(), d.fingertips.end(),
-                                  [&](const Fingertip& f) { return f.link == link.name; });
+                                  [&](const model::Fingertip& f) { return f.link == link.name; });
     for (const auto& shape : link.collisions) {
       Element e;
       e.link_index = link.index;
@@ -260,9 +231,9 @@ struct TipContact {
 class Rig {
  public:
   Rig()
-      : description_(read_description(kDescription)),
-        scene_(scene::load_scene(kScene, kModels)),
+      : scene_(scene::load_scene(kScene, kModels)),
         hand_(model::Model::from_urdf_file(scene_.hand_model_path)),
+        description_(model::find_hand_description(hand_)),
         object_urdf_(model::Model::from_urdf_file(scene_.objects.at(0).model_path)),
         ws_(hand_),
         elements_(hand_elements(hand_, description_)),
@@ -282,7 +253,7 @@ class Rig {
     palm_ = hand_.link_index(description_.palm);
   }
 
-  const HandDescription& description() const { return description_; }
+  const model::HandDescription& description() const { return description_; }
   const model::Model& hand() const { return hand_; }
   const grasp::ObjectModel& object() const { return object_; }
   const Isometry3d& T_world_object0() const { return T_world_object0_; }
@@ -394,9 +365,9 @@ class Rig {
   }
 
  private:
-  HandDescription description_;
   scene::Scene scene_;
   model::Model hand_;
+  model::HandDescription description_;  // the file beside the URDF
   model::Model object_urdf_;
   kinematics::Workspace ws_;  // written by pose()
   std::vector<Element> elements_;
@@ -441,6 +412,8 @@ TEST(FourFingerHand, LoadsAsARosDescriptionPackage) {
   Rig rig;
   const model::Model& hand = rig.hand();
   EXPECT_EQ(hand.root().name, "base_link");
+  EXPECT_FALSE(rig.description().derived);
+  EXPECT_EQ(rig.description().source, kDescription);
   EXPECT_EQ(rig.description().palm, "base_link");
   EXPECT_EQ(hand.link_index("palm"), -1);
   EXPECT_EQ(hand.num_positions(), 16);
@@ -721,6 +694,58 @@ TEST(FourFingerGeometry, OnlyTheGraspTipsTouchAndOnlyWhileGrasping) {
   // Put down 10 cm along +x, upright, on the table.
   const Vector3d moved = T_world_object_release.translation() - rig.T_world_object0().translation();
   EXPECT_LT((moved - Vector3d(0.10, 0, 0)).norm(), 1e-9) << moved.transpose();
+}
+
+// The collision library (what vdr-collision runs) builds the hand with its
+// open meshes, says so once per mesh, and at the grasp pose finds exactly the
+// designed tip contacts (sphere against cylinder: exact), and nothing else;
+// while the hand closes, no mesh link ever touches the cylinder.
+TEST(FourFingerGeometry, CollisionLibraryFindsTheDesignedContacts) {
+  Rig rig;
+  const model::Model cylinder = model::Model::from_urdf_file(kModels + "/cylinder.urdf");
+  const model::Model table = model::Model::from_urdf_file(kModels + "/table.urdf");
+  collision::SceneOptions options;
+  options.contact_links = rig.description().contact_links;
+  collision::CollisionScene dut(rig.hand(),
+                                {{"cylinder", &cylinder, collision::ObjectRole::kGraspable},
+                                 {"table", &table, collision::ObjectRole::kSupport}},
+                                options);
+  if (!dut.load_notes().empty())
+    std::cout << "first of the load notes: " << dut.load_notes()[0] << "\n";
+  EXPECT_EQ(dut.load_notes().size(), 13u) << "one note per open collision mesh";
+  const Isometry3d T_world_table = Isometry3d::Identity();
+  collision::ContactSet found;
+  auto source = glove::ScenarioSource::from_yaml_file(kScenario);
+  const double t_attach = first_start_s(source, core::Segment::kTranslate);
+  for (const double t : sample_times(source)) {
+    if (t > t_attach + 1e-9) break;
+    rig.pose(*source.sample_at(t));
+    const auto expected_tips =
+        rig.tip_contacts(rig.cylinder_at(rig.T_world_object0()), rig.T_world_object0());
+    const auto expected = by_link(expected_tips);
+    dut.update(rig.workspace(), {rig.T_world_object0(), T_world_table});
+    dut.find_contacts(found);
+    int hand_contacts = 0;
+    for (const auto& c : found.contacts) {
+      if (c.kind == collision::ContactKind::kObjectSupport) continue;
+      ++hand_contacts;
+      EXPECT_EQ(c.object, "cylinder") << c.link << " touches " << c.object << " at t = " << t;
+      const auto it = expected.find(std::string(c.link));
+      ASSERT_NE(it, expected.end()) << "unexpected contact of " << c.link << " at t = " << t;
+      EXPECT_NEAR(c.depth_m, it->second->depth_m, 1e-9) << c.link << " t = " << t;
+      EXPECT_LT((c.normal_world - it->second->normal_world).norm(), 1e-9) << c.link;
+      EXPECT_LT((c.point_world_m - it->second->point_world).norm(), 1e-9) << c.link;
+    }
+    EXPECT_EQ(hand_contacts, static_cast<int>(expected.size())) << "t = " << t;
+    if (t > t_attach - 1e-9) {
+      EXPECT_EQ(hand_contacts, 3);
+      for (const auto& c : found.contacts) {
+        if (c.kind != collision::ContactKind::kObjectSupport) {
+          std::cout << c.link << ": depth " << c.depth_m * 1e3 << " mm (collision library)\n";
+        }
+      }
+    }
+  }
 }
 
 // --- In-process run of the force and grasp libraries ----------------------
