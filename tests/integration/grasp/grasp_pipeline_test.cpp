@@ -781,6 +781,9 @@ void expect_grasp_carry_and_put_down(const RunResult& r) {
   EXPECT_EQ(last.parent_frame(), "world");
   EXPECT_FALSE(last.attached());
   EXPECT_TRUE(last.resting());
+  std::cout << "put down at (" << final_position.transpose() << ") m, "
+            << (final_position - (kStart + Vector3d(0.10, 0.0, 0.0))).norm() * 1e3
+            << " mm from 10 cm along +x of the start\n";
   EXPECT_LT((final_position - (kStart + Vector3d(0.10, 0.0, 0.0))).norm(), 2e-3)
       << final_position.transpose();
   EXPECT_NEAR(final_position.z() - kHalfLengthM, 0.0, 2e-3) << "bottom on the table";
