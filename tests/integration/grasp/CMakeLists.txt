@@ -21,7 +21,8 @@ add_dependencies(grasp_pipeline_test vdr_launch svc_glove svc_kinematics svc_col
                  svc_grasp svc_compose)
 
 # How the grasp pose of the scenarios was found (run by hand, not a test):
-# build/<dir>/bin/grasp_pose_design prints the wrist pose and the closed joints.
+# build/<dir>/bin/grasp_pose_design [--hand vdr_hand|four_finger] prints the wrist pose and the
+# closed joints.
 add_executable(grasp_pose_design grasp_pose_design.cpp)
 target_link_libraries(grasp_pose_design PRIVATE vdr_kinematics vdr_model vdr_collision)
 target_compile_definitions(grasp_pose_design PRIVATE VDR_MODELS_DIR="${VDR_MODELS_DIR}")

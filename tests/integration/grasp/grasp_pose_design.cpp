@@ -51,7 +51,7 @@ constexpr double kTargetDepthM[kTips] = {0.0012, 0.0008, 0.0008};
 // What the design needs of a hand.
 struct JointStart {
   const char* name;
-  double lo, hi;  // random starts uniform in [lo, hi], rad
+  double lo, span;  // random starts uniform in [lo, lo + span], rad
 };
 struct HandSpec {
   const char* urdf;                                  // under deploy/models
@@ -59,42 +59,48 @@ struct HandSpec {
   std::vector<std::pair<const char*, double>> held;  // other joints, held at these, rad
   const char* tips[kTips];                           // thumb, index, middle
   Vector3d push_axis_link[kTips];                    // the tips' pushing axes (hand description)
+  // Whether the spheres of the other tips (not thumb, index, middle) count as
+  // other elements. The VDR hand's scenario was designed without them (its
+  // ring and little tips stay 20 mm away): false keeps its output what
+  // scenario_cylinder.yaml holds.
+  bool other_tips{true};
 };
 
 // deploy/models/vdr_hand.urdf: tips push along their +z.
 HandSpec vdr_hand_spec() {
   return {"vdr_hand.urdf",
-          {{"thumb_cmc_abduction", 0.6, 1.4},
-           {"thumb_cmc_flexion", -0.3, 0.9},
+          {{"thumb_cmc_abduction", 0.6, 0.8},
+           {"thumb_cmc_flexion", -0.3, 1.2},
            {"thumb_mcp", 0.0, 1.0},
            {"thumb_ip", 0.0, 1.4},
            {"index_abduction", 0.0, 0.0},
-           {"index_mcp", 0.2, 1.4},
-           {"index_pip", 0.2, 1.6},
+           {"index_mcp", 0.2, 1.2},
+           {"index_pip", 0.2, 1.4},
            {"middle_abduction", 0.0, 0.0},
-           {"middle_mcp", 0.2, 1.4},
-           {"middle_pip", 0.2, 1.6}},
+           {"middle_mcp", 0.2, 1.2},
+           {"middle_pip", 0.2, 1.4}},
           {{"ring_mcp", 0.05}, {"little_mcp", 0.05}},
           {"thumb_tip", "index_tip", "middle_tip"},
-          {Vector3d::UnitZ(), Vector3d::UnitZ(), Vector3d::UnitZ()}};
+          {Vector3d::UnitZ(), Vector3d::UnitZ(), Vector3d::UnitZ()},
+          false};
 }
 
 // deploy/models/vdr_four_finger_description (urdf/vdr_four_finger.hand.yaml):
 // the thumb's tip pushes along its +z, the fingers' along their +x.
 HandSpec four_finger_spec() {
   return {"vdr_four_finger_description/urdf/vdr_four_finger.urdf",
-          {{"thumb_rotation_joint", 0.6, 1.5},
-           {"thumb_cmc_joint", -0.3, 0.9},
+          {{"thumb_rotation_joint", 0.6, 0.9},
+           {"thumb_cmc_joint", -0.3, 1.2},
            {"thumb_mcp_joint", 0.0, 1.0},
            {"thumb_ip_joint", 0.0, 1.4},
            {"index_abduction_joint", 0.0, 0.0},
-           {"index_mcp_joint", 0.2, 1.4},
-           {"index_pip_joint", 0.2, 1.6},
-           {"index_dip_joint", 0.2, 1.4},
+           {"index_mcp_joint", 0.2, 1.2},
+           {"index_pip_joint", 0.2, 1.4},
+           {"index_dip_joint", 0.2, 1.2},
            {"middle_abduction_joint", 0.0, 0.0},
-           {"middle_mcp_joint", 0.2, 1.4},
-           {"middle_pip_joint", 0.2, 1.6},
-           {"middle_dip_joint", 0.2, 1.4}},
+           {"middle_mcp_joint", 0.2, 1.2},
+           {"middle_pip_joint", 0.2, 1.4},
+           {"middle_dip_joint", 0.2, 1.2}},
           {{"ring_mcp_joint", 0.05}, {"ring_pip_joint", 0.05}, {"ring_dip_joint", 0.05}},
           {"thumb_tip_link", "index_tip_link", "middle_tip_link"},
           {Vector3d::UnitZ(), Vector3d::UnitX(), Vector3d::UnitX()}};
@@ -130,7 +136,8 @@ void sample_triangle(const Vector3d& a, const Vector3d& b, const Vector3d& c, do
 }
 
 std::vector<LinkSamples> non_tip_samples(const vdr::model::Model& hand,
-                                         const std::vector<int>& tips, double spacing_m) {
+                                         const std::vector<int>& tips, bool other_tips,
+                                         double spacing_m) {
   using Kind = vdr::model::Geometry::Kind;
   std::vector<LinkSamples> out;
   for (const auto& link : hand.links()) {
@@ -173,7 +180,7 @@ std::vector<LinkSamples> non_tip_samples(const vdr::model::Model& hand,
                           shape.T_link_shape * mesh.vertices_m[t[1]],
                           shape.T_link_shape * mesh.vertices_m[t[2]], spacing_m, s.points);
         }
-      } else {
+      } else if (other_tips) {
         // A sphere that is not one of the grasp tips (the ring and little tips).
         const int nz = std::max(3, static_cast<int>(M_PI * g.radius_m / spacing_m) + 1);
         for (int i = 0; i < nz; ++i) {
@@ -210,7 +217,7 @@ class Design {
       tips.push_back(tips_[j]);
       tip_radius_m_[j] = hand_.link(spec_.tips[j]).collisions.at(0).geometry.radius_m;
     }
-    samples_ = non_tip_samples(hand_, tips, 0.004);
+    samples_ = non_tip_samples(hand_, tips, spec_.other_tips, 0.004);
   }
 
   int joints() const { return joints_; }
@@ -249,7 +256,10 @@ class Design {
     for (int j = 0; j < kTips; ++j) {
       const Isometry3d& T_palm_tip = ws_.T_world_link[static_cast<std::size_t>(tips_[j])];
       centre[j] = T_object_palm * T_palm_tip.translation();
-      const Vector3d axis = T_object_palm.linear() * T_palm_tip.linear() * spec_.push_axis_link[j];
+      // The tip's axis in the palm first: for a unit axis that is exactly a
+      // column, so that the VDR hand's cost is bit for bit what it was.
+      const Vector3d axis_palm = T_palm_tip.linear() * spec_.push_axis_link[j];
+      const Vector3d axis = T_object_palm.linear() * axis_palm;
       const Vector3d r(centre[j].x(), centre[j].y(), 0);
       const double depth = kRadiusM + tip_radius_m_[j] - r.norm();
       const Vector3d inward = -r.normalized();
@@ -396,7 +406,7 @@ int main(int argc, char** argv) {
   for (int start = 0; start < 40; ++start) {
     std::vector<double> x0;
     for (const auto& j : spec.joints) {
-      x0.push_back(j.hi > j.lo ? j.lo + (j.hi - j.lo) * u(rng) : j.lo);
+      x0.push_back(j.span > 0 ? j.lo + j.span * u(rng) : j.lo);
     }
     x0.push_back(0.05 + 0.1 * u(rng));
     x0.push_back(-0.03 - 0.07 * u(rng));
