@@ -6,8 +6,8 @@
 // its glove mapping, forward kinematics of every glove sample at 100 Hz, the
 // exact overlap of each fingertip sphere with the cylinder, a clearance bound
 // for every other collision element (the open meshes' triangles), the stable
-// grasping conditions at the grasp pose (deploy/config/grasp_four_finger.yaml
-// and force.yaml), and an in-process run of the force and grasp libraries over
+// grasping conditions at the grasp pose (deploy/config/grasp.yaml with the
+// description's palm, and force.yaml), and an in-process run of the force and grasp libraries over
 // the scenario. The pipeline test (grasp_pipeline_test.cpp) runs the same
 // scenario through the services. The design: grasp_pose_design --hand four_finger.
 
@@ -228,6 +228,14 @@ struct TipContact {
   Isometry3d T_object_link{Isometry3d::Identity()};
 };
 
+// The grasp parameters' base as vdr-grasp makes it: the palm from the hand
+// description (the shipped grasp.yaml names none).
+grasp::Parameters palm_of(const model::HandDescription& d) {
+  grasp::Parameters p;
+  p.palm_link = d.palm;
+  return p;
+}
+
 class Rig {
  public:
   Rig()
@@ -238,7 +246,7 @@ class Rig {
         ws_(hand_),
         elements_(hand_elements(hand_, description_)),
         force_(force::load_parameters(kDeploy + "/config/force.yaml")),
-        grasp_(grasp::load_parameters(kDeploy + "/config/grasp_four_finger.yaml")) {
+        grasp_(grasp::load_parameters(kDeploy + "/config/grasp.yaml", palm_of(description_))) {
     const scene::Body& body = scene_.objects.at(0);
     T_world_object0_ = body.T_world_body;
     const auto& shape = object_urdf_.root().collisions.at(0);
