@@ -7,7 +7,8 @@
 #
 # Run from the build tree:
 #   build/<dir>/bin/vdr-launch run deploy/deployments/grasp-four-finger.yaml --domain 43 &
-#   build/<dir>/bin/vdr-monitor --demo --domain 43 --until-quiet 2
+#   build/<dir>/bin/vdr-monitor --demo --domain 43 --until-quiet 2 \
+#       --hand deploy/models/vdr_four_finger_description/urdf/vdr_four_finger.urdf
 #
 # The hand reaches every service: the scene's hand (vdr-collision, vdr-grasp), --model
 # (vdr-kinematics), --hand (vdr-force, vdr-glove). Its description, urdf/vdr_four_finger.hand.yaml,
