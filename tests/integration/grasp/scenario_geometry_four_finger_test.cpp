@@ -705,7 +705,7 @@ TEST(FourFingerGeometry, OnlyTheGraspTipsTouchAndOnlyWhileGrasping) {
 }
 
 // The collision library (what vdr-collision runs) builds the hand with its
-// open meshes, says so once per mesh, and at the grasp pose finds exactly the
+// open meshes, says so once per mesh file, and at the grasp pose finds exactly the
 // designed tip contacts (sphere against cylinder: exact), and nothing else;
 // while the hand closes, no mesh link ever touches the cylinder.
 TEST(FourFingerGeometry, CollisionLibraryFindsTheDesignedContacts) {
@@ -720,7 +720,8 @@ TEST(FourFingerGeometry, CollisionLibraryFindsTheDesignedContacts) {
                                 options);
   if (!dut.load_notes().empty())
     std::cout << "first of the load notes: " << dut.load_notes()[0] << "\n";
-  EXPECT_EQ(dut.load_notes().size(), 13u) << "one note per open collision mesh";
+  // One note per open mesh file (seven), naming every element that uses it.
+  EXPECT_EQ(dut.load_notes().size(), 7u);
   const Isometry3d T_world_table = Isometry3d::Identity();
   collision::ContactSet found;
   auto source = glove::ScenarioSource::from_yaml_file(kScenario);
