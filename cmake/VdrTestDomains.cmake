@@ -8,6 +8,8 @@ set(VDR_VIZ_BROWSER_TEST_DOMAIN 196 CACHE STRING
 set(VDR_TEST_DOMAIN_TABLE
   grasp_pipeline_test_composed 100 1
   grasp_pipeline_test_four_finger 102 3
+  grasp_pipeline_test_secured 110 1
+  security_test 111 5
   cyclone_interop_test 120 6
   dds_exit_budget_test 127 1
   mcap_record_test 130 3
