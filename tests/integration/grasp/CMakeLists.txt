@@ -13,6 +13,8 @@ vdr_test_domains(grasp_pipeline_test TARGET grasp_pipeline_test)
 vdr_test_domains(grasp_pipeline_test_composed TARGET grasp_pipeline_test
                  DEFINE VDR_TEST_DOMAIN_COMPOSED)
 vdr_test_domains(grasp_fault_test TARGET grasp_pipeline_test DEFINE VDR_TEST_DOMAIN_FAULTS)
+vdr_test_domains(grasp_pipeline_test_four_finger TARGET grasp_pipeline_test
+                 DEFINE VDR_TEST_DOMAIN_FOUR_FINGER)
 vdr_test_domains(grasp_pipeline_test_secured TARGET grasp_pipeline_test
                  DEFINE VDR_TEST_DOMAIN_SECURED)
 vdr_test_domains(grasp_two_hosts_test TARGET grasp_pipeline_test DEFINE VDR_TEST_DOMAIN_TWO_HOSTS)
@@ -24,9 +26,10 @@ add_dependencies(grasp_pipeline_test vdr_launch svc_glove svc_kinematics svc_col
                  svc_grasp svc_compose svc_discovery_server)
 
 # How the grasp pose of the scenarios was found (run by hand, not a test):
-# build/<dir>/bin/grasp_pose_design prints the wrist pose and the closed joints.
+# build/<dir>/bin/grasp_pose_design [--hand vdr_hand|four_finger] prints the wrist pose and the
+# closed joints.
 add_executable(grasp_pose_design grasp_pose_design.cpp)
-target_link_libraries(grasp_pose_design PRIVATE vdr_kinematics vdr_model)
+target_link_libraries(grasp_pose_design PRIVATE vdr_kinematics vdr_model vdr_collision)
 target_compile_definitions(grasp_pose_design PRIVATE VDR_MODELS_DIR="${VDR_MODELS_DIR}")
 
 # Exclusive ownership of ObjectState: vdr-grasp, a rival writer with another
@@ -40,3 +43,10 @@ vdr_test_domains(grasp_object_ownership_test TARGET grasp_object_ownership_test)
 target_compile_definitions(grasp_object_ownership_test PRIVATE
   VDR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(grasp_object_ownership_test object_state_rival svc_grasp)
+
+# The same grasp with the four-finger hand (deploy/models/vdr_four_finger_description):
+# design check of deploy/glove/scenario_cylinder_four_finger.yaml (grasp_pose_design --hand four_finger).
+vdr_add_unit_test(grasp_scenario_geometry_four_finger_test
+                  SOURCES scenario_geometry_four_finger_test.cpp
+                  LIBS vdr_glove vdr_kinematics vdr_model vdr_scene vdr_force vdr_grasp
+                       vdr_collision vdr_core)
