@@ -722,6 +722,12 @@ DeploymentPlan plan_deployment(const DeploymentSpec& spec, const LaunchSettings&
                             " is not a directory (create it with deploy/security/vdr-pki --out " +
                             plan.security_dir.string() + " --deployment " + spec.file + ")");
     }
+    if (spec.discovery == DiscoveryMode::kServer) {
+      throw DeploymentError(security_location +
+                            ": DDS Security with 'discovery: server' is not supported yet: the "
+                            "discovery servers have no identity, so no secured participant would "
+                            "discover another (docs/security.md)");
+    }
   }
   if (own_host != nullptr) {
     deployment_scope["VDR_HOST"] = own_host->name;

@@ -689,5 +689,16 @@ TEST_F(LauncherPlanDeployment, SecuredServicesGetTheirIdentity) {
                         (dir_ / "pki" / "identities" / "watcher").string() + " is missing"));
 }
 
+TEST_F(LauncherPlanDeployment, SecurityWithDiscoveryServersIsRefusedNamingTheKey) {
+  fs::create_directories(dir_ / "pki" / "identities" / "a");
+  const std::string yaml =
+      "name: d\nsecurity: {dir: '" + (dir_ / "pki").string() +
+      "'}\ndiscovery: server\nhosts:\n"
+      "  - {name: ground, address: 127.0.0.1, segment: ground, discovery_server: {port: 11811}}\n"
+      "services:\n  - {name: a, program: vdr-tool, host: ground}\n";
+  EXPECT_THAT(plan_error(yaml),
+              HasSubstr("DDS Security with 'discovery: server' is not supported yet"));
+}
+
 }  // namespace
 }  // namespace vdr::launcher
