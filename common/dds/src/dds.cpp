@@ -335,7 +335,9 @@ Participant::Participant(const ParticipantConfig& config) : impl_(std::make_uniq
 
 Participant::~Participant() {
   if (impl_->participant == nullptr) return;
-  impl_->participant->set_listener(nullptr);
+  // The server watch (the only participant listener) lives in impl_ until after the participant
+  // is deleted, so it needs no detaching; DomainParticipant::set_listener() waits for every
+  // discovery callback in progress, and one at shutdown left a service hanging past its grace.
   impl_->participant->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(impl_->participant);
 }
