@@ -1,5 +1,5 @@
 # The robot hand on the far side of the link: a MuJoCo world built from the
 # hand model and the scene (libmujoco-dev). Pure library: no DDS.
-add_library(vdr_robot STATIC src/command_gate.cpp src/robot_sim.cpp)
+add_library(vdr_robot STATIC src/command_gate.cpp src/press_sim.cpp src/robot_sim.cpp)
 target_include_directories(vdr_robot PUBLIC include)
 target_link_libraries(vdr_robot PUBLIC vdr_model Eigen3::Eigen PRIVATE vdr_collision mujoco::mujoco)

@@ -14,3 +14,10 @@ target_link_libraries(validate_force PRIVATE vdr_validation CLI11::CLI11)
 # --package-path (header-only; vdr_service itself would bring DDS along).
 target_include_directories(validate_force PRIVATE ${VDR_SOURCE_DIR}/services/service/include)
 target_compile_definitions(validate_force PRIVATE VDR_MODELS_DIR="${VDR_MODELS_DIR}")
+
+# The MuJoCo reference for the same experiment (docs/validation.md, "MuJoCo
+# reference"): kept apart so vdr_validation stays free of the physics engine.
+add_library(vdr_validation_mujoco STATIC src/mujoco_validation.cpp)
+target_include_directories(vdr_validation_mujoco PUBLIC include)
+target_link_libraries(vdr_validation_mujoco PUBLIC vdr_validation PRIVATE vdr_robot vdr_kinematics)
+target_link_libraries(validate_force PRIVATE vdr_validation_mujoco)

@@ -5,6 +5,7 @@
 
 #include <vdr/service/package_path_option.hpp>
 #include <vdr/validation/force_validation.hpp>
+#include <vdr/validation/mujoco_validation.hpp>
 #include <vdr/validation/report.hpp>
 
 #include <CLI/CLI.hpp>
@@ -34,6 +35,9 @@ int main(int argc, char** argv) {
   double d_max_mm = config.impact.full_damping_depth_m * 1e3;
   double tilt_deg = 0.0;
   bool sensitivity = false;
+  bool mujoco = false;
+  MujocoConfig mujoco_config;
+  double mujoco_step_ms = mujoco_config.timestep_s * 1e3;
 
   CLI::App app{
       "Force validation of the paper's section 7.1: the middle finger presses into a "
@@ -78,6 +82,17 @@ int main(int argc, char** argv) {
   app.add_flag("--sensitivity", sensitivity,
                "Also run the sensitivity table (one change of the experiment at a time) and write "
                "force_sensitivity.md; the exit status stays that of the main run");
+  app.add_flag("--mujoco", mujoco,
+               "Also run the same press in MuJoCo (contact solref = (-k, -b), constant "
+               "impedance), compare its normal force with the reference and the virtual f, and "
+               "write mujoco_samples.csv, mujoco_summary.md and fig7_mujoco.svg; exit status 1 "
+               "also when its bar is missed");
+  app.add_option("--mujoco-step", mujoco_step_ms, "MuJoCo time step, ms (divides --step)")
+      ->capture_default_str();
+  app.add_option("--mujoco-inertia", mujoco_config.contact_inertia_kg,
+                 "1/R of MuJoCo's contact row, kg: the weight of the penetration's acceleration "
+                 "in MuJoCo's force; 0: solref = (-k, -b) exactly as given, 1/R then follows")
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -86,9 +101,13 @@ int main(int argc, char** argv) {
   config.peak_penetration_m = peak_penetration_mm * 1e-3;
   config.impact.full_damping_depth_m = d_max_mm * 1e-3;
   config.paper_axis_tilt_rad = tilt_deg * kPi / 180.0;
+  mujoco_config.timestep_s = mujoco_step_ms * 1e-3;
 
   try {
-    const ExperimentResult result = run_force_validation(config, progress);
+    MujocoResult mujoco_result;
+    if (mujoco) mujoco_result = run_mujoco_validation(config, mujoco_config, progress);
+    const ExperimentResult result =
+        mujoco ? mujoco_result.force : run_force_validation(config, progress);
     const std::filesystem::path dir(out_dir);
     std::filesystem::create_directories(dir);
     const std::string summary = summary_markdown(result);
@@ -103,6 +122,13 @@ int main(int argc, char** argv) {
     write("fig8_total_force.svg", vdr::plot::render_svg(total_force_figure(result)));
     write("force_trajectory.svg", vdr::plot::render_svg(trajectory_figure(result)));
     std::cout << summary;
+    if (mujoco) {
+      const std::string mujoco_summary = mujoco_summary_markdown(mujoco_result);
+      write("mujoco_samples.csv", mujoco_samples_csv(mujoco_result));
+      write("mujoco_summary.md", mujoco_summary);
+      write("fig7_mujoco.svg", vdr::plot::render_svg(mujoco_force_figure(mujoco_result)));
+      std::cout << '\n' << mujoco_summary;
+    }
 
     if (sensitivity) {
       std::vector<std::pair<Variation, ExperimentResult>> runs;
@@ -121,6 +147,7 @@ int main(int argc, char** argv) {
 
     int missed = 0;
     for (const Bar& bar : evaluate_bars(result)) missed += bar.passed ? 0 : 1;
+    if (mujoco && !mujoco_bar_met(mujoco_result)) ++missed;
     if (missed > 0) {
       progress(std::to_string(missed) + " bar(s) missed");
       return 1;
