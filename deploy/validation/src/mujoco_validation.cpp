@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <utility>
 
 namespace vdr::validation {
 namespace {
@@ -78,6 +79,13 @@ MujocoResult run_mujoco_validation(const ExperimentConfig& config, const MujocoC
                           " s) must be a whole number of MuJoCo steps of " +
                           fmt("%g", mujoco.timestep_s) + " s");
   }
+  for (const auto& [name, value] : {std::pair{"stiffness_n_per_m", mujoco.stiffness_n_per_m},
+                                    std::pair{"damping_n_s_per_m", mujoco.damping_n_s_per_m}}) {
+    if (!(std::isfinite(value) && value >= 0.0)) {
+      throw ValidationError(std::string("MuJoCo validation config: ") + name +
+                            " must be >= 0 (0: the force parameters'), got " + fmt("%g", value));
+    }
+  }
   if (!(std::isfinite(mujoco.contact_inertia_kg) && mujoco.contact_inertia_kg >= 0.0)) {
     throw ValidationError("MuJoCo validation config: contact_inertia_kg must be >= 0, got " +
                           fmt("%g", mujoco.contact_inertia_kg));
@@ -113,8 +121,10 @@ MujocoResult run_mujoco_validation(const ExperimentConfig& config, const MujocoC
 
   robot::PressParameters p;
   p.timestep_s = mujoco.timestep_s;
-  p.stiffness_n_per_m = config.force.stiffness_n_per_m;
-  p.damping_n_s_per_m = config.force.damping_n_s_per_m;
+  p.stiffness_n_per_m =
+      mujoco.stiffness_n_per_m > 0.0 ? mujoco.stiffness_n_per_m : config.force.stiffness_n_per_m;
+  p.damping_n_s_per_m =
+      mujoco.damping_n_s_per_m > 0.0 ? mujoco.damping_n_s_per_m : config.force.damping_n_s_per_m;
   p.contact_inertia_kg = mujoco.contact_inertia_kg;
   p.tracking_frequency_rad_s = mujoco.tracking_frequency_rad_s;
   const auto start = std::chrono::steady_clock::now();
@@ -127,8 +137,8 @@ MujocoResult run_mujoco_validation(const ExperimentConfig& config, const MujocoC
          fmt("%.4g", result.diag_approx) + " 1/kg), step " + fmt("%g", mujoco.timestep_s) + " s");
 
   kinematics::Workspace ws(hand);
-  const double k = config.force.stiffness_n_per_m;
-  const double b = config.force.damping_n_s_per_m;
+  const double k = p.stiffness_n_per_m;
+  const double b = p.damping_n_s_per_m;
   Accumulator to_reference, to_reference_after, to_paper, to_exact, to_law;
   const std::size_t paper = variant_of(force::DeformationMode::kPaper);
   const std::size_t exact = variant_of(force::DeformationMode::kExact);

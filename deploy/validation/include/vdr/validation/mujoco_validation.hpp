@@ -21,6 +21,10 @@ struct MujocoConfig {
   // (robot::PressParameters::contact_inertia_kg).
   double contact_inertia_kg{0.0};
   double tracking_frequency_rad_s{200.0};  // the joints' equality constraints
+  // MuJoCo's contact law, N/m and N s/m; 0: the force parameters' k and b
+  // (another value shows what the comparison detects).
+  double stiffness_n_per_m{0.0};
+  double damping_n_s_per_m{0.0};
 };
 
 struct MujocoSample {
