@@ -89,12 +89,12 @@ PressSim::PressSim(const model::Model& hand, const std::string& tip_link,
   if (!(positive(p.timestep_s) && p.timestep_s <= 0.01) || !positive(p.stiffness_n_per_m) ||
       !positive(p.damping_n_s_per_m) ||
       !(std::isfinite(p.contact_inertia_kg) && p.contact_inertia_kg >= 0.0) ||
-      !(std::isfinite(p.friction) && p.friction >= 0.0) || !positive(p.tracking_frequency_rad_s) ||
+      !positive(p.tracking_frequency_rad_s) ||
       !(p.tracking_impedance > 0.0 && p.tracking_impedance < 1.0) || !positive(p.joint_armature) ||
       !positive(p.default_link_mass_kg) || !positive(p.solver_tolerance)) {
     throw RobotError(
         "press parameters: timestep in (0, 0.01] s; k, b, tracking frequency, armature, link "
-        "mass and solver tolerance > 0; contact inertia and friction >= 0; tracking impedance "
+        "mass and solver tolerance > 0; contact inertia >= 0; tracking impedance "
         "in (0, 1)");
   }
   if (p.tracking_frequency_rad_s * p.timestep_s > 0.5) {
@@ -155,7 +155,6 @@ PressSim::PressSim(const model::Model& hand, const std::string& tip_link,
 
   // Placeholders: the contact's solref and solimp are set once the model
   // tells what its regulariser starts from (below).
-  const bool frictionless = p.friction == 0.0;
   const std::string solimp_eq =
       number(p.tracking_impedance) + " " + number(p.tracking_impedance) + " 0.001 0.5 2";
   const double w = p.tracking_frequency_rad_s;
@@ -165,12 +164,10 @@ PressSim::PressSim(const model::Model& hand, const std::string& tip_link,
       << "<option timestep=\"" << number(p.timestep_s)
       << "\" gravity=\"0 0 0\" integrator=\"Euler\" solver=\"Newton\" iterations=\"200\" "
          "tolerance=\""
-      << number(p.solver_tolerance) << "\" cone=\"elliptic\" impratio=\"1\"/>\n"
+      << number(p.solver_tolerance) << "\"/>\n"
       << "<worldbody>\n"
       << world.str() << "</worldbody>\n<contact>\n<pair geom1=\"" << kTipGeom << "\" geom2=\""
-      << kObjectGeom << "\" condim=\"" << (frictionless ? 1 : 3) << "\" friction=\""
-      << number(frictionless ? 1.0 : p.friction) << " " << number(frictionless ? 1.0 : p.friction)
-      << " 0.005 0.0001 0.0001\" solref=\"" << number(-p.stiffness_n_per_m) << " "
+      << kObjectGeom << "\" condim=\"1\" solref=\"" << number(-p.stiffness_n_per_m) << " "
       << number(-p.damping_n_s_per_m) << "\" solimp=\"0.5 0.5 0.001 0.5 2\"/>\n</contact>\n"
       << "<equality>\n";
   // Every actuated joint follows its reference; <mimic> joints their driver.
@@ -375,7 +372,6 @@ PressContact PressSim::contact() {
   c.depth_m = -con.dist;
   c.depth_rate_mps = -s.d->efc_vel[row];
   c.normal_force_n = f[0];
-  c.tangent_force_n = std::hypot(f[1], f[2]);
   // MuJoCo's normal points from geom1 (the tip) to geom2 (the object).
   c.normal_world = -Eigen::Vector3d(con.frame[0], con.frame[1], con.frame[2]);
   const double K = s.d->efc_KBIP[4 * row];

@@ -29,9 +29,6 @@ struct PressParameters {
   // given, d = 1 - 1 / A (A the row's approximate inverse inertia, 1/kg) and
   // 1 / R = d kg. Otherwise d = M A / (1 + M A) and solref = (-k, -b) d / M.
   double contact_inertia_kg{0.0};
-  // Coulomb friction of the pair; 0 is a frictionless contact (condim 1), as
-  // the paper's Fig. 7. Otherwise condim 3, elliptic cone.
-  double friction{0.0};
   // The joints' tracking: each joint equality's reference is a critically
   // damped spring of this natural frequency (rad/s), with impedance
   // tracking_impedance; the moving target carries a feed-forward term so the
@@ -43,13 +40,14 @@ struct PressParameters {
   double solver_tolerance{1e-12};     // MuJoCo's Newton solver
 };
 
-// MuJoCo's view of the tip-object contact at the current instant.
+// MuJoCo's view of the tip-object contact at the current instant. The
+// contact is frictionless (condim 1), as the paper's Fig. 7: MuJoCo's soft
+// friction opposes sliding and is not the paper's F = f / cos(theta).
 struct PressContact {
-  bool active{false};           // MuJoCo generated the contact (distance < 0)
-  double depth_m{0.0};          // -distance of MuJoCo's contact (sphere-sphere: exact)
-  double depth_rate_mps{0.0};   // -velocity of the normal constraint row
-  double normal_force_n{0.0};   // mj_contactForce, normal component
-  double tangent_force_n{0.0};  // |friction force| (0 without friction)
+  bool active{false};          // MuJoCo generated the contact (distance < 0)
+  double depth_m{0.0};         // -distance of MuJoCo's contact (sphere-sphere: exact)
+  double depth_rate_mps{0.0};  // -velocity of the normal constraint row
+  double normal_force_n{0.0};  // mj_contactForce, normal component
   Eigen::Vector3d normal_world{Eigen::Vector3d::Zero()};  // from the object to the tip
   // The law MuJoCo applied, read back from the constraint row: the reference
   // acceleration a_ref = -B v - K I r over R, in N/m, N s/m and kg.
