@@ -306,10 +306,14 @@ PressSim::PressSim(const model::Model& hand, const std::string& tip_link,
   const double R = s.d->efc_R[row];
   const double law_k = s.d->efc_KBIP[4 * row] * s.d->efc_KBIP[4 * row + 2] / R;
   const double law_b = s.d->efc_KBIP[4 * row + 1] / R;
+  const double aref = -s.d->efc_KBIP[4 * row + 1] * s.d->efc_vel[row] -
+                      s.d->efc_KBIP[4 * row] * s.d->efc_KBIP[4 * row + 2] * s.d->efc_pos[row];
   if (std::abs(law_k - p.stiffness_n_per_m) > 1e-9 * p.stiffness_n_per_m ||
-      std::abs(law_b - p.damping_n_s_per_m) > 1e-9 * p.damping_n_s_per_m) {
+      std::abs(law_b - p.damping_n_s_per_m) > 1e-9 * p.damping_n_s_per_m ||
+      std::abs(aref - s.d->efc_aref[row]) > 1e-9 * (std::abs(aref) + 1.0)) {
     throw RobotError("press: MuJoCo's contact law came out as k = " + number(law_k) +
-                     " N/m, b = " + number(law_b) + " N s/m instead of " +
+                     " N/m, b = " + number(law_b) + " N s/m (a_ref " + number(s.d->efc_aref[row]) +
+                     " against -B v - K I r = " + number(aref) + ") instead of " +
                      number(p.stiffness_n_per_m) + ", " + number(p.damping_n_s_per_m));
   }
   for (int k = 0; k < 3; ++k) s.m->body_pos[3 * object_body + k] = saved_pos[k];
