@@ -6,10 +6,10 @@
 //                 cylinder 5 cm over the table, the hand 20 cm away);
 //   Step/resting- the cylinder standing on the table, the hand away;
 //   Step/grasp  - the section 7.2 script (deploy/glove/scenario_cylinder.yaml)
-//                 played into the physics until the three tips have lifted
-//                 the cylinder 25 mm off the table, then holding it there.
+//                 played into the physics up to the lift, three tips closed
+//                 on the cylinder; then each step of the lift and the carry.
 // Counters: hand_contacts, the hand-link contacts at the end of the run, and
-// cylinder_z_m, to show the grasp still held.
+// the cylinder's centre (cylinder_z_m, cylinder_x_m), to show it was carried.
 
 #include <vdr/glove/scenario_source.hpp>
 #include <vdr/model/model.hpp>
@@ -78,30 +78,43 @@ void StepResting(benchmark::State& state) {
 }
 BENCHMARK(StepResting)->Name("Step/resting")->Unit(benchmark::kMicrosecond);
 
+// The lift (1 s) and the carry (3 s) of the script, 4000 steps: the hand's
+// targets follow the script at its 100 Hz (every 10th step), as the robot's
+// commands would, while three tips carry the cylinder.
+constexpr double kLiftStartS = 5.5;  // move 2.0 + approach 1.5 + grasp 1.5 + 0.5
+constexpr int kCarrySteps = 4000;
+
 void StepGrasp(benchmark::State& state) {
   glove::ScenarioSource script = glove::ScenarioSource::from_yaml_file(
       std::string(VDR_SOURCE_DIR) + "/deploy/glove/scenario_cylinder.yaml");
   const auto first = script.sample_at(0.0);
   robot::RobotSim sim(models().hand, first->T_world_wrist, scene(0.06));
   Eigen::VectorXd q = Eigen::VectorXd::Zero(models().hand.num_positions());
-  bool lifted = false;
-  for (double t = 0.0; t <= script.duration_s() && !lifted; t += 0.01) {
+  const auto command = [&](double t) {
     const auto sample = script.sample_at(t);
     for (const auto& j : sample->joints) q[models().hand.joint(j.joint).q_index] = j.position_rad;
     sim.set_joint_targets(q);
     sim.set_wrist_target(sample->T_world_wrist);
-    sim.step(10);
-    lifted = sim.body_pose("cylinder").translation().z() > 0.06 + 0.025;
+  };
+  int step = 0;
+  for (; step < static_cast<int>(kLiftStartS * 1000.0 + 0.5); ++step) {
+    if (step % 10 == 0) command(step * 0.001);
+    sim.step();
   }
-  if (!lifted) {
-    state.SkipWithError("the script did not lift the cylinder");
+  if (sim.link_contacts().size() < 3) {
+    state.SkipWithError("the script did not close three tips on the cylinder");
     return;
   }
-  for (auto _ : state) sim.step();
+  for (auto _ : state) {
+    if (step % 10 == 0) command(step * 0.001);
+    sim.step();
+    ++step;
+  }
   finish(state, sim);
+  state.counters["cylinder_x_m"] = sim.body_pose("cylinder").translation().x();
   if (sim.link_contacts().empty()) state.SkipWithError("the cylinder slipped out of the grasp");
 }
-BENCHMARK(StepGrasp)->Name("Step/grasp")->Unit(benchmark::kMicrosecond);
+BENCHMARK(StepGrasp)->Name("Step/grasp")->Iterations(kCarrySteps)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
