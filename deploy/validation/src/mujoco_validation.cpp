@@ -216,6 +216,58 @@ bool mujoco_bar_met(const MujocoResult& r) {
   return r.vs_reference.samples > 0 && r.vs_reference.mean_abs_n <= kMujocoMeanBarN;
 }
 
+std::vector<MujocoVariation> mujoco_sensitivity_variations(const ExperimentConfig& baseline,
+                                                           const MujocoConfig& mujoco) {
+  std::vector<MujocoVariation> out;
+  const auto add = [&](std::string name, std::string options, auto change) {
+    MujocoVariation v{std::move(name), std::move(options), baseline, mujoco};
+    change(v.config, v.mujoco);
+    out.push_back(std::move(v));
+  };
+  add("baseline", "", [](ExperimentConfig&, MujocoConfig&) {});
+  for (const double step_ms : {0.5, 2.0}) {
+    add("MuJoCo step " + fmt("%g", step_ms) + " ms", "--mujoco-step " + fmt("%g", step_ms),
+        [step_ms](ExperimentConfig&, MujocoConfig& m) { m.timestep_s = step_ms * 1e-3; });
+  }
+  for (const double inertia_kg : {0.1, 1.0}) {
+    add("1/R = " + fmt("%g", inertia_kg) + " kg", "--mujoco-inertia " + fmt("%g", inertia_kg),
+        [inertia_kg](ExperimentConfig&, MujocoConfig& m) { m.contact_inertia_kg = inertia_kg; });
+  }
+  for (const double d_max_mm : {1e-5, 0.1}) {
+    add("IMPACT d_max = " + fmt("%g", d_max_mm) + " mm", "--d-max " + fmt("%g", d_max_mm),
+        [d_max_mm](ExperimentConfig& c, MujocoConfig&) {
+          c.impact.full_damping_depth_m = d_max_mm * 1e-3;
+        });
+  }
+  for (const double duration_s : {2.0, 1.0}) {
+    add("faster: T = " + fmt("%g", duration_s) + " s", "--duration " + fmt("%g", duration_s),
+        [duration_s](ExperimentConfig& c, MujocoConfig&) { c.duration_s = duration_s; });
+  }
+  add("object +x 5° off the approach", "--tilt 5",
+      [](ExperimentConfig& c, MujocoConfig&) { c.paper_axis_tilt_rad = 5.0 * kPi / 180.0; });
+  add("peak penetration 2 mm", "--peak-penetration 2",
+      [](ExperimentConfig& c, MujocoConfig&) { c.peak_penetration_m = 2e-3; });
+  return out;
+}
+
+std::string mujoco_sensitivity_markdown(
+    const std::vector<std::pair<MujocoVariation, MujocoResult>>& runs) {
+  std::ostringstream out;
+  out << "| variation | options | mean / RMS / largest \\|MuJoCo − f_ref\\| (N) | largest after "
+         "the "
+         "first sample (N) | largest \\|f − (k x + b ẋ)\\| (N) | mean \\|MuJoCo − virtual, "
+         "paper\\| (N) | bar |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& [v, r] : runs) {
+    out << "| " << v.name << " | `--mujoco" << (v.options.empty() ? "" : " " + v.options) << "` | "
+        << fmt("%.4f", r.vs_reference.mean_abs_n) << " / " << fmt("%.4f", r.vs_reference.rms_n)
+        << " / " << fmt("%.3f", r.vs_reference.max_abs_n) << " | "
+        << fmt("%.3f", r.vs_reference_after.max_abs_n) << " | "
+        << fmt("%.3f", r.vs_own_law.max_abs_n) << " | " << fmt("%.4f", r.vs_paper.mean_abs_n)
+        << " | " << (mujoco_bar_met(r) ? "pass" : "fail") << " |\n";
+  }
+  return out.str();
+}
+
 std::string mujoco_samples_csv(const MujocoResult& r) {
   std::ostringstream out;
   out << "time_s,contact_exact,contact_mujoco,x_exact_m,x_mujoco_m,xdot_exact_mps,"

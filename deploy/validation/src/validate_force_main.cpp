@@ -79,9 +79,11 @@ int main(int argc, char** argv) {
   app.add_option("--tilt", tilt_deg,
                  "Tilt of the sphere's +x axis (eq. 2) away from the approach, degrees")
       ->capture_default_str();
-  app.add_flag("--sensitivity", sensitivity,
-               "Also run the sensitivity table (one change of the experiment at a time) and write "
-               "force_sensitivity.md; the exit status stays that of the main run");
+  app.add_flag(
+      "--sensitivity", sensitivity,
+      "Also run the sensitivity table (one change of the experiment at a time) and write "
+      "force_sensitivity.md (with --mujoco also mujoco_sensitivity.md); the exit status stays "
+      "that of the main run");
   app.add_flag("--mujoco", mujoco,
                "Also run the same press in MuJoCo (contact solref = (-k, -b), constant "
                "impedance), compare its normal force with the reference and the virtual f, and "
@@ -136,6 +138,21 @@ int main(int argc, char** argv) {
         progress("sensitivity: " + variation.name);
         ExperimentResult run = run_force_validation(variation.config);
         runs.emplace_back(std::move(variation), std::move(run));
+      }
+      if (mujoco) {
+        std::vector<std::pair<MujocoVariation, MujocoResult>> mujoco_runs;
+        for (MujocoVariation& variation : mujoco_sensitivity_variations(config, mujoco_config)) {
+          progress("MuJoCo sensitivity: " + variation.name);
+          MujocoResult run = run_mujoco_validation(variation.config, variation.mujoco);
+          mujoco_runs.emplace_back(std::move(variation), std::move(run));
+        }
+        const std::string mujoco_table = mujoco_sensitivity_markdown(mujoco_runs);
+        write("mujoco_sensitivity.md",
+              "# Force validation: MuJoCo reference, sensitivity\n\nOne change at a time; "
+              "MuJoCo's normal force against the IMPACT reference and the virtual f (paper "
+              "mode, with m).\n\n" +
+                  mujoco_table);
+        std::cout << '\n' << mujoco_table;
       }
       const std::string table = sensitivity_markdown(runs);
       write("force_sensitivity.md",

@@ -11,6 +11,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace vdr::validation {
@@ -80,6 +81,21 @@ MujocoResult run_mujoco_validation(const ExperimentConfig& config, const MujocoC
 // 0.01 N.
 inline constexpr double kMujocoMeanBarN = 0.02;
 bool mujoco_bar_met(const MujocoResult& result);
+
+// A named change of the MuJoCo run or of the experiment, for the table of
+// docs/validation.md; options reproduce it with vdr-validate-force --mujoco.
+struct MujocoVariation {
+  std::string name;
+  std::string options;
+  ExperimentConfig config;
+  MujocoConfig mujoco;
+};
+// The baseline, MuJoCo's step, the contact inertia, IMPACT's d_max, faster
+// presses, the paper axis's tilt and a deeper press, one at a time.
+std::vector<MujocoVariation> mujoco_sensitivity_variations(const ExperimentConfig& baseline,
+                                                           const MujocoConfig& mujoco);
+std::string mujoco_sensitivity_markdown(
+    const std::vector<std::pair<MujocoVariation, MujocoResult>>& runs);
 
 std::string mujoco_samples_csv(const MujocoResult& result);
 std::string mujoco_summary_markdown(const MujocoResult& result);
