@@ -364,6 +364,13 @@ RunResult run_pipeline(const Options& o, const std::string& mode, const std::str
       for (auto& a : stage_args(s, qos_name)) argv.push_back(a);
       argv.push_back("--domain");
       argv.push_back(domain);
+      // The services' default, --dispatch auto, handles stream inputs on the
+      // receive thread (docs/architecture.md, "Dispatch"); this mode keeps them
+      // on the services' own threads, for the comparison.
+      if (mode == "processes-thread") {
+        argv.push_back("--dispatch");
+        argv.push_back("thread");
+      }
       children.push_back(start(argv, o.work_dir + "/" + tag + "-" + s + ".log", pki, id(s)));
       names.push_back(s);
     }
@@ -506,9 +513,11 @@ int main(int argc, char** argv) {
   app.add_option("--classes", o.classes, "QoS classes of the stream topics: stream, lockstep")
       ->delimiter(',')
       ->check(CLI::IsMember({"stream", "lockstep"}));
-  app.add_option("--modes", o.modes, "What to run per rate: raw, processes, composed")
+  app.add_option("--modes", o.modes,
+                 "What to run per rate: raw, processes, composed, processes-thread (processes "
+                 "with --dispatch thread)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"raw", "processes", "composed"}));
+      ->check(CLI::IsMember({"raw", "processes", "composed", "processes-thread"}));
   app.add_option("--duration", o.duration_s, "Seconds per run (the scenario is stretched to it)")
       ->check(CLI::Range(1.0, 3600.0))
       ->capture_default_str();
@@ -603,7 +612,7 @@ int main(int argc, char** argv) {
   }
 
   std::cout << "\n"
-            << std::left << std::setw(10) << "mode" << std::setw(9) << "qos" << std::setw(5)
+            << std::left << std::setw(17) << "mode" << std::setw(9) << "qos" << std::setw(5)
             << "sec" << std::right << std::setw(6) << "Hz" << std::setw(10) << "got Hz"
             << std::setw(7) << "lost" << std::setw(6) << "reord" << std::setw(9) << "p50 ms"
             << std::setw(9) << "p99 ms" << std::setw(10) << "p99.9 ms" << std::setw(8) << "ratio"
@@ -614,7 +623,7 @@ int main(int argc, char** argv) {
     const auto& f = r.figures;
     const bool pipeline = r.mode != "raw";
     const double ratio = pipeline ? f.p99 / (kHops * r.raw_hop_p99) : std::nan("");
-    std::cout << std::left << std::setw(10) << r.mode << std::setw(9) << r.qos << std::setw(5)
+    std::cout << std::left << std::setw(17) << r.mode << std::setw(9) << r.qos << std::setw(5)
               << (r.secured ? "on" : "off") << std::right << std::setw(6) << r.rate << std::setw(10)
               << fmt(f.rate_hz, 1) << std::setw(7) << f.lost << std::setw(6) << f.reordered
               << std::setw(9) << fmt(f.p50) << std::setw(9) << fmt(f.p99) << std::setw(10)
@@ -664,7 +673,7 @@ int main(int argc, char** argv) {
           if (r.mode == mode && r.qos == qos && r.secured == (security == "on") && r.holds)
             best = std::max(best, r.rate);
         }
-        std::cout << "  " << std::left << std::setw(10) << mode << std::setw(9) << qos
+        std::cout << "  " << std::left << std::setw(17) << mode << std::setw(9) << qos
                   << std::setw(5) << security
                   << (best > 0 ? fmt(best, 0) + " Hz" : std::string("none of the rates")) << "\n";
       }

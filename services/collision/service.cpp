@@ -87,6 +87,10 @@ int run(int argc, char** argv) {
     const double feedback_wait_s = feedback_wait_option.value_or(
         svc.stream_class() == dds::QosClass::kLockstep ? kLockstepFeedbackWaitS
                                                        : kStreamFeedbackWaitS);
+    if (feedback_wait_s > 0.0) {
+      svc.handlers_may_block("--feedback-wait " + std::to_string(feedback_wait_s) +
+                             " (each HandState waits for an ObjectState)");
+    }
     FeedbackGate feedback;
     std::optional<std::uint64_t> last_handled;  // the last HandState's sequence number
     std::uint64_t feedback_waits = 0, feedback_timeouts = 0;

@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
     usage(argc < 2 ? std::cerr : std::cout);
     return argc < 2 ? 2 : 0;
   }
+  service::prefer_thread_dispatch();
   std::vector<Instance> instances;
   for (int i = 1; i < argc; ++i) {
     const std::string word = argv[i];

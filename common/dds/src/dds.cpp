@@ -488,9 +488,27 @@ struct ReaderBase::Impl : public fdds::DataReaderListener {
   std::unique_ptr<fdds::TopicDataType> type_support;
   void* scratch{nullptr};
 
+  // ReaderBase::listen()'s lock, held around each take and its callback, and
+  // what is called instead when another thread holds it.
+  std::mutex* lock{nullptr};
+  std::function<void()> busy;
+
   void on_data_available(fdds::DataReader* r) override {
     fdds::SampleInfo info;
-    while (r->take_next_sample(scratch, &info) == ReturnCode_t::RETCODE_OK) {
+    for (;;) {
+      // Per sample, so that the lock's other users get in between samples of a
+      // burst. Only tried: this thread holds the reader's own mutex, which the
+      // lock's holder may need (a take, a status), so waiting here could
+      // deadlock; the holder takes what stays instead (busy()).
+      std::unique_lock<std::mutex> held;
+      if (lock != nullptr) {
+        held = std::unique_lock<std::mutex>(*lock, std::try_to_lock);
+        if (!held.owns_lock()) {
+          busy();
+          return;
+        }
+      }
+      if (r->take_next_sample(scratch, &info) != ReturnCode_t::RETCODE_OK) break;
       if (!info.valid_data) continue;
       received.fetch_add(1, std::memory_order_relaxed);
       try {
@@ -564,6 +582,24 @@ bool ReaderBase::take_erased(void* sample, SampleInfo* info, std::chrono::nanose
     const auto left = deadline - std::chrono::steady_clock::now();
     if (left <= std::chrono::nanoseconds::zero()) return false;
     impl_->reader->wait_for_unread_message(to_duration(left));
+  }
+}
+
+void ReaderBase::listen(ErasedCallback callback, std::mutex* lock, std::function<void()> busy) {
+  if (impl_->callback) {
+    throw DdsError("the reader of topic '" + impl_->topic + "' already has a callback");
+  }
+  if (lock != nullptr && !busy) {
+    throw DdsError("the reader of topic '" + impl_->topic + "': a listen lock needs a busy call");
+  }
+  impl_->callback = std::move(callback);
+  impl_->lock = lock;
+  impl_->busy = std::move(busy);
+  impl_->type_support.reset(impl_->type->make());
+  impl_->scratch = impl_->type_support->createData();
+  if (impl_->reader->set_listener(impl_.get(), fdds::StatusMask::data_available()) !=
+      ReturnCode_t::RETCODE_OK) {
+    throw DdsError("cannot attach a listener to the reader of topic '" + impl_->topic + "'");
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <vdr/core/workspace.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -19,6 +20,13 @@ dds::ParticipantConfig DdsOptions::participant_config(const std::string& program
 dds::QosClass DdsOptions::stream_class() const {
   return *dds::qos_class_from_string(stream_qos);  // validated by add_dds_options
 }
+
+namespace {
+std::atomic<bool> g_thread_dispatch_preferred{false};
+}  // namespace
+
+void prefer_thread_dispatch() { g_thread_dispatch_preferred = true; }
+bool thread_dispatch_preferred() { return g_thread_dispatch_preferred; }
 
 void add_domain_options(CLI::App& app, DdsOptions& options) {
   app.add_option("--domain", options.domain_id,
@@ -38,6 +46,12 @@ void add_dds_options(CLI::App& app, DdsOptions& options, const std::string& defa
       ->check(CLI::IsMember({"stream", "lockstep"}))
       ->capture_default_str();
   app.add_option("--source-id", options.source_id, "Instance key of the samples this writes")
+      ->capture_default_str();
+  app.add_option("--dispatch", options.dispatch,
+                 "Where the main inputs are handled: inline (on the middleware's receive thread: "
+                 "one wake-up per sample; --qos stream only), thread (on the service's own "
+                 "thread), auto (inline for --qos stream in a process of its own)")
+      ->check(CLI::IsMember({"auto", "inline", "thread"}))
       ->capture_default_str();
 }
 

@@ -62,14 +62,38 @@ void Service::report_every(double period_s, std::function<std::string()> line) {
 
 void Service::summary(std::function<std::string()> line) { summary_ = std::move(line); }
 
+void Service::handlers_may_block(std::string why) { blocking_handlers_ = std::move(why); }
+
+bool Service::inline_dispatch() {
+  if (inline_dispatch_) return *inline_dispatch_;
+  const std::string& choice = dds_options_.dispatch;
+  // A reliable write can wait for acknowledgements, and a blocking handler
+  // for samples, that reach this process on the receive thread it would hold.
+  std::string blocks;
+  if (stream_class() != dds::QosClass::kStream) {
+    blocks =
+        "--qos " + dds_options_.stream_qos + " (a reliable write may wait for acknowledgements)";
+  } else if (!blocking_handlers_.empty()) {
+    blocks = blocking_handlers_;
+  }
+  if (choice == "inline" && !blocks.empty()) {
+    throw std::invalid_argument("--dispatch inline: its handlers would block the receive thread: " +
+                                blocks + "; use --dispatch thread or auto");
+  }
+  inline_dispatch_ =
+      choice == "inline" || (choice == "auto" && blocks.empty() && !thread_dispatch_preferred());
+  return *inline_dispatch_;
+}
+
 void Service::add_input(detail::InputBase* input, dds::detail::ReaderBase& reader) {
   if (!waitset_) waitset_ = std::make_unique<dds::WaitSet>();
-  waitset_->attach_erased(reader);
+  // A listening input never wakes the WaitSet: its samples are handled where they arrive.
+  if (!inline_dispatch()) waitset_->attach_erased(reader);
   inputs_.push_back(input);
 }
 
 void Service::remove_input(detail::InputBase* input, dds::detail::ReaderBase& reader) {
-  waitset_->detach_erased(reader);
+  if (!inline_dispatch()) waitset_->detach_erased(reader);
   inputs_.erase(std::remove(inputs_.begin(), inputs_.end(), input), inputs_.end());
 }
 
@@ -140,13 +164,26 @@ void Service::spin() {
       std::chrono::duration<double>(report_period_s_));
   auto next_report = std::chrono::steady_clock::now() + period;
   auto next_assert = std::chrono::steady_clock::now();
+  const bool listening = !inputs_.empty() && inline_dispatch();
+  if (listening) {
+    // From here on the middleware's thread handles each sample as it arrives;
+    // what came before spin() (a service that waited for something first)
+    // is taken by the first drain below, in order, under the same lock.
+    for (auto* input : inputs_) input->listen();
+    dispatch_busy();
+  }
   while (!stopping()) {
     // Round robin, one sample per input per pass, until every input is empty
     // or kMaxPasses passes: under a stream that never pauses, the report and
-    // a listener's failure are still seen.
+    // a listener's failure are still seen. Listening, only what the
+    // middleware's thread left while this thread held the dispatch lock.
     bool more = false;
-    for (int pass = 0; pass < kMaxPasses && !dds::shutdown_requested(); ++pass) {
-      if (!(more = handle_each_once())) break;
+    if (listening) {
+      more = drain_listened();
+    } else {
+      for (int pass = 0; pass < kMaxPasses && !dds::shutdown_requested(); ++pass) {
+        if (!(more = handle_each_once())) break;
+      }
     }
     auto timeout = more ? std::chrono::steady_clock::duration::zero()
                         : std::chrono::steady_clock::duration(kMaxWait);
@@ -166,29 +203,77 @@ void Service::spin() {
     for (auto& p : periodic_) {
       const auto now = std::chrono::steady_clock::now();
       if (now >= p.next) {
-        p.task();
+        {
+          std::lock_guard<std::mutex> lock(dispatch_mutex_);
+          p.task();
+        }
         p.next = now + p.period;
+        if (listening) more = drain_listened() || more;
       }
       timeout = std::min(timeout, p.next - now);
     }
     if (report_ && report_period_s_ > 0) {
       const auto now = std::chrono::steady_clock::now();
       if (now >= next_report) {
-        log(report_());
+        std::string line;
+        {
+          std::lock_guard<std::mutex> lock(dispatch_mutex_);
+          line = report_();
+        }
+        if (listening) more = drain_listened() || more;
+        log(line);
         next_report = now + period;
       }
       timeout = std::min(timeout, next_report - now);
     }
+    if (more) timeout = std::chrono::steady_clock::duration::zero();
     if (dds::shutdown_requested()) break;
     if (timeout > std::chrono::steady_clock::duration::zero()) waitset_->wait(timeout);
   }
   finish();
 }
 
+void Service::dispatch_busy() {
+  dispatch_pending_.store(true);
+  if (waitset_) waitset_->wake();
+}
+
+bool Service::drain_listened() {
+  if (!dispatch_pending_.exchange(false)) return false;
+  std::lock_guard<std::mutex> lock(dispatch_mutex_);
+  bool more = false;
+  for (auto* input : inputs_) {
+    int taken = 0;
+    try {
+      while (!closed_ && taken < kMaxPasses && input->drain_one()) ++taken;
+    } catch (...) {
+      closed_ = true;
+      throw;
+    }
+    more = more || taken == kMaxPasses;
+  }
+  // A stream that never pauses: the rest on the next pass, after the
+  // service's own tasks (the middleware's thread is locked out meanwhile).
+  if (more) dispatch_pending_.store(true);
+  return more;
+}
+
 void Service::finish(std::optional<std::chrono::milliseconds> ack_wait) {
   if (finished_) return;
   finished_ = true;
   while (dds::exit_ack_budget_left().count() > 0 && handle_each_once()) {
+  }
+  {
+    // Listening inputs: what the middleware's thread left is handled here,
+    // and nothing after it: as with the drain above, the end is what arrived
+    // before it.
+    std::lock_guard<std::mutex> lock(dispatch_mutex_);
+    for (auto* input : inputs_) {
+      while (inline_dispatch_.value_or(false) && !closed_ &&
+             dds::exit_ack_budget_left().count() > 0 && input->drain_one()) {
+      }
+    }
+    closed_ = true;
   }
   // A reader that never acknowledges is the exit budget's case, not an error.
   const auto deadline =

@@ -9,13 +9,14 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 
-#include <vdr/dds/security.hpp>
 #include <vdr/dds/discovery_server.hpp>
+#include <vdr/dds/security.hpp>
 #include <vdr/dds/shutdown.hpp>
 #include <vdr/link/link.hpp>
 #include <vdr/topics/topics.hpp>
@@ -169,6 +170,15 @@ class ReaderBase {
   ReaderBase& operator=(const ReaderBase&) = delete;
 
   bool take_erased(void* sample, SampleInfo* info, std::chrono::nanoseconds timeout);
+  // Hands every sample from now on to `callback` on the middleware's thread,
+  // as a reader made with one does. With `lock`, each take and its callback
+  // happen under it, so that another thread taking under it sees the samples
+  // in order; the middleware's thread only tries it (it holds the reader's own
+  // mutex, which the lock's holder may need): while another thread holds it,
+  // the samples stay in the reader and `busy` is called, for that thread to
+  // take them (take_erased). For a reader made without a callback: once only.
+  // Samples already waiting stay for take_erased().
+  void listen(ErasedCallback callback, std::mutex* lock = nullptr, std::function<void()> busy = {});
   ReaderStats stats() const;
   bool wait_for_writers(int count, std::chrono::milliseconds timeout) const;
   const std::string& topic() const;
@@ -261,6 +271,15 @@ class Reader : public detail::ReaderEndpoint {
   // Waits up to `timeout` for a sample and takes the oldest one. False on timeout.
   bool take(T& sample, SampleInfo* info, std::chrono::nanoseconds timeout) {
     return base_.take_erased(&sample, info, timeout);
+  }
+  // A reader made without a callback: every sample from now on goes to
+  // `callback` on the middleware's thread (ReaderBase::listen).
+  void listen(Callback callback, std::mutex* lock = nullptr, std::function<void()> busy = {}) {
+    base_.listen(
+        [cb = std::move(callback)](const void* sample, const SampleInfo& info) {
+          cb(*static_cast<const T*>(sample), info);
+        },
+        lock, std::move(busy));
   }
 };
 

@@ -23,6 +23,10 @@ struct DdsOptions {
   std::string profiles_file;
   std::string stream_qos{"stream"};  // QoS class of the stream topics: stream or lockstep
   std::string source_id;
+  // Where a service's main inputs are handled (docs/architecture.md, "Dispatch"):
+  // "inline" on the middleware's receive thread, "thread" on the service's own,
+  // "auto" inline for the best-effort stream class in a process of its own.
+  std::string dispatch{"auto"};
 
   dds::ParticipantConfig participant_config(const std::string& program) const;
   // The class for stream topics; throws CLI::ValidationError text on a bad name.
@@ -31,6 +35,12 @@ struct DdsOptions {
 
 // Adds the shared options to `app`; `default_source_id` names the service.
 void add_dds_options(CLI::App& app, DdsOptions& options, const std::string& default_source_id);
+// Under --dispatch auto, the services of this process handle their inputs on
+// their own threads (vdr-compose: intraprocess delivery runs a reader's
+// listener on the writer's thread, so inline handlers would chain the stages
+// of the process into one call stack).
+void prefer_thread_dispatch();
+bool thread_dispatch_preferred();
 // Only --domain and --qos-file, for tools that choose their QoS per topic
 // and write nothing of their own (vdr-monitor).
 void add_domain_options(CLI::App& app, DdsOptions& options);

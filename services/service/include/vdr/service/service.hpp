@@ -27,6 +27,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <exception>
 #include <functional>
@@ -45,8 +46,15 @@ namespace detail {
 class InputBase {
  public:
   virtual ~InputBase() = default;
-  // Takes and handles at most one sample; false when none was there.
+  // Takes and handles at most one sample; false when none was there, and
+  // always once the input listens (its samples are handled as they arrive).
   virtual bool handle_one() = 0;
+  // From now on each sample is handled on the middleware's thread, under the
+  // service's dispatch lock (Service::dispatch_mutex); what waits already stays
+  // for drain_one().
+  virtual void listen() = 0;
+  // Takes and handles at most one sample, listening or not.
+  virtual bool drain_one() = 0;
 };
 class OutputBase {
  public:
@@ -89,6 +97,16 @@ class Service {
   // its writers' class, the stream topics following --qos. Throws
   // std::invalid_argument for a topic the list lacks.
   dds::QosClass qos_of(const std::string& topic) const;
+  // True when the main inputs are handled on the middleware's receive thread
+  // (--dispatch; docs/architecture.md, "Dispatch"). Decided at the first
+  // Input; throws std::invalid_argument for --dispatch inline where a handler
+  // may block (--qos lockstep, or handlers_may_block()).
+  bool inline_dispatch();
+  // The service's handlers wait for other samples (collision's feedback
+  // wait): under --dispatch auto they run on the service's own thread, as a
+  // wait on the receive thread would hold back the very sample it waits for.
+  // Call before the first Input.
+  void handlers_may_block(std::string why);
   // The instance key of the samples this service writes (--source-id).
   const std::string& source_id() const { return dds_options_.source_id; }
   // The participant, created on first use (after parse()).
@@ -118,6 +136,28 @@ class Service {
   // end) — and logs the summary. spin() calls it; later calls do nothing.
   void finish(std::optional<std::chrono::milliseconds> ack_wait = std::nullopt);
 
+  // Internal, for Input. The dispatch lock: a listening input takes and
+  // handles each sample under it, and the service's own thread holds it around
+  // its periodic tasks, reports and drains, so a handler on the middleware's
+  // thread never runs beside them and samples are handled in order. The
+  // middleware's thread only tries it: what it cannot take then, this
+  // service's thread takes right after (dispatch_busy(), drain_listened()).
+  std::mutex& dispatch_mutex() { return dispatch_mutex_; }
+  // Under the dispatch lock: runs `handle` unless the service finished or a
+  // handler failed; an exception it throws stops the service (fail()).
+  template <class F>
+  void handle_listened(const std::string& topic, F&& handle) {
+    if (closed_) return;
+    try {
+      handle();
+    } catch (...) {
+      closed_ = true;
+      fail(topic, std::current_exception());
+    }
+  }
+  // Internal, for Input: a listening input's samples wait for this service's
+  // thread, which held the dispatch lock when they came (see drain_listened).
+  void dispatch_busy();
   // Internal, for Input, Listener and Output.
   void add_input(detail::InputBase* input, dds::detail::ReaderBase& reader);
   void remove_input(detail::InputBase* input, dds::detail::ReaderBase& reader);
@@ -133,6 +173,9 @@ class Service {
   void rethrow_failure();
   // One sample of each input that has one; false when none had.
   bool handle_each_once();
+  // Takes and handles, under the dispatch lock, what listening inputs left
+  // since the last call (at most kMaxPasses per input); true when more is left.
+  bool drain_listened();
 
   std::string program_;
   CLI::App app_;
@@ -151,7 +194,12 @@ class Service {
   std::vector<Periodic> periodic_;
   std::function<std::string()> summary_;
   bool finished_{false};
-  std::mutex failure_mutex_;  // guards the two members below
+  std::optional<bool> inline_dispatch_;
+  std::string blocking_handlers_;              // why handlers may block; empty: they never do
+  std::mutex dispatch_mutex_;                  // see dispatch_mutex()
+  bool closed_{false};                         // guarded by dispatch_mutex_
+  std::atomic<bool> dispatch_pending_{false};  // set by dispatch_busy()
+  std::mutex failure_mutex_;                   // guards the two members below
   std::exception_ptr failure_;
   std::string failure_topic_;
 };
@@ -198,7 +246,7 @@ class Input final : public detail::InputBase {
   // With the sample's info (its writer, its stamps).
   using InfoHandler = std::function<void(const T& sample, const dds::SampleInfo& info)>;
   Input(Service& service, const std::string& topic, dds::QosClass qos, InfoHandler handle)
-      : service_(service), reader_(service.participant(), topic, qos), handle_(std::move(handle)) {
+      : service_(service), handle_(std::move(handle)), reader_(service.participant(), topic, qos) {
     service_.add_input(this, reader_.erased());
   }
   Input(Service& service, const std::string& topic, dds::QosClass qos, Handler handle)
@@ -213,20 +261,31 @@ class Input final : public detail::InputBase {
   Input(const Input&) = delete;
   Input& operator=(const Input&) = delete;
 
-  bool handle_one() override {
+  bool handle_one() override { return !listening_ && drain_one(); }
+  bool drain_one() override {
     if (!reader_.take(sample_, &info_, std::chrono::nanoseconds::zero())) return false;
     handle_(sample_, info_);
     return true;
+  }
+  void listen() override {
+    listening_ = true;
+    reader_.listen(
+        [this](const T& sample, const dds::SampleInfo& info) {
+          service_.handle_listened(reader_.topic(), [&] { handle_(sample, info); });
+        },
+        &service_.dispatch_mutex(), [this] { service_.dispatch_busy(); });
   }
   dds::ReaderStats stats() const { return reader_.stats(); }
   dds::Reader<T>& reader() { return reader_; }
 
  private:
   Service& service_;
-  dds::Reader<T> reader_;
+  // Before the reader: a listening reader's callback uses it until the reader is gone.
   InfoHandler handle_;
+  dds::Reader<T> reader_;
   T sample_;
   dds::SampleInfo info_;
+  bool listening_{false};
 };
 
 // A side input: `handle` runs on the middleware's thread for every sample
