@@ -13,4 +13,4 @@ add_library(vdr_collision STATIC
   src/tessellation.cpp)
 target_include_directories(vdr_collision PUBLIC include)
 # fcl is public: geometry.hpp hands out the FCL geometry of a shape.
-target_link_libraries(vdr_collision PUBLIC vdr_model vdr_kinematics Eigen3::Eigen fcl PRIVATE assimp::assimp Qhull::qhull_r)
+target_link_libraries(vdr_collision PUBLIC vdr_model vdr_kinematics Eigen3::Eigen fcl PRIVATE vdr_core assimp::assimp Qhull::qhull_r)

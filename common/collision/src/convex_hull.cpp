@@ -1,4 +1,5 @@
 #include <vdr/collision/mesh.hpp>
+#include <vdr/core/memory_stream.hpp>
 
 #include <libqhull_r/libqhull_r.h>
 
@@ -15,35 +16,6 @@
 
 namespace vdr::collision {
 
-namespace {
-
-// Qhull reports to a FILE*; its messages end up in the exception.
-class MemoryStream {
- public:
-  MemoryStream() : file_(open_memstream(&buffer_, &size_)) {}
-  ~MemoryStream() {
-    if (file_ != nullptr) std::fclose(file_);
-    std::free(buffer_);
-  }
-  MemoryStream(const MemoryStream&) = delete;
-  MemoryStream& operator=(const MemoryStream&) = delete;
-  FILE* file() const { return file_; }
-  std::string first_line() {
-    if (file_ == nullptr) return {};
-    std::fflush(file_);
-    const std::string text(buffer_ == nullptr ? "" : buffer_, size_);
-    const auto end = text.find('\n');
-    return text.substr(0, end);
-  }
-
- private:
-  char* buffer_{nullptr};
-  std::size_t size_{0};
-  FILE* file_{nullptr};
-};
-
-}  // namespace
-
 TriangleMesh convex_hull_mesh(const std::vector<Eigen::Vector3d>& points,
                               const std::string& source) {
   if (points.size() < 4) {
@@ -57,7 +29,7 @@ TriangleMesh convex_hull_mesh(const std::vector<Eigen::Vector3d>& points,
     if (!p.allFinite()) throw CollisionError(source + ": a vertex is not finite");
     coordinates.insert(coordinates.end(), {p.x(), p.y(), p.z()});
   }
-  MemoryStream errors;
+  core::MemoryStream errors;  // Qhull reports to a FILE*; its messages end up in the exception
   qhT qh_storage;
   qhT* qh = &qh_storage;
   qh_zero(qh, errors.file());

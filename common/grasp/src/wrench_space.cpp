@@ -1,5 +1,7 @@
 #include <vdr/grasp/wrench_space.hpp>
 
+#include <vdr/core/memory_stream.hpp>
+
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 
@@ -17,36 +19,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kDim = 6;
-
-// Collects Qhull's diagnostics in memory instead of letting them reach stderr.
-class MemoryStream {
- public:
-  MemoryStream() : file_(open_memstream(&buffer_, &size_)) {}
-  ~MemoryStream() {
-    if (file_ != nullptr) std::fclose(file_);
-    std::free(buffer_);
-  }
-  MemoryStream(const MemoryStream&) = delete;
-  MemoryStream& operator=(const MemoryStream&) = delete;
-
-  FILE* file() const { return file_; }
-  std::string text() {
-    if (file_ == nullptr) return {};
-    std::fflush(file_);
-    return buffer_ == nullptr ? std::string{} : std::string(buffer_, size_);
-  }
-
- private:
-  char* buffer_{nullptr};
-  std::size_t size_{0};
-  FILE* file_;
-};
-
-// First line of Qhull's message, for a short note.
-std::string first_line(const std::string& text) {
-  const auto end = text.find('\n');
-  return text.substr(0, end);
-}
 
 }  // namespace
 
@@ -140,7 +112,7 @@ GraspQuality hull_quality(const std::vector<Wrench>& wrenches, HullSummary& summ
   for (Eigen::Index i = 0; i < count; ++i) {
     for (int d = 0; d < kDim; ++d) points[static_cast<std::size_t>(i * kDim + d)] = W(d, i);
   }
-  MemoryStream errors;
+  core::MemoryStream errors;
   if (errors.file() == nullptr)
     throw std::runtime_error("hull_quality: cannot open a memory stream");
   // First without pre-merging (Q0: several times faster; Qhull stops with a
@@ -181,12 +153,12 @@ GraspQuality hull_quality(const std::vector<Wrench>& wrenches, HullSummary& summ
   if (!hull_ok) {
     if (exit_code == qh_ERRmem || exit_code == qh_ERRqhull) {
       throw std::runtime_error("hull_quality: Qhull failed (code " + std::to_string(exit_code) +
-                               "): " + first_line(errors.text()));
+                               "): " + errors.first_line());
     }
     // Input that Qhull finds flat (qh_ERRinput, qh_ERRsingular) or too
     // degenerate for its precision: no ball around the origin fits inside.
     quality.facet_count = 0;
-    quality.note = "no full-dimensional hull: " + first_line(errors.text());
+    quality.note = "no full-dimensional hull: " + errors.first_line();
     return quality;
   }
   summary.hull_built = true;
