@@ -3,7 +3,7 @@
 # one library: vdr_idl. Nothing generated is committed.
 # One fastddsgen run for all files: fastddsgen also regenerates every included
 # file, so per-file runs in parallel would overwrite each other's output.
-set(VDR_IDL_FILES common glove hand contact force grasp)
+set(VDR_IDL_FILES common glove hand contact force grasp robot)
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated/vdr_idl)
 file(MAKE_DIRECTORY ${gen_dir})
 

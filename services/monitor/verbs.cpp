@@ -49,6 +49,9 @@ void with_topic(const std::string& topic, F&& f) {
   if (topic == t::kGraspStatus) return f(Tag<msg::GraspStatus>{}, QosClass::kMonitor, 4);
   if (topic == t::kGraspEvent) return f(Tag<msg::GraspEvent>{}, QosClass::kEvent, 4);
   if (topic == t::kObjectState) return f(Tag<msg::ObjectState>{}, QosClass::kState, 4);
+  // The robot is no pipeline stage: its headers carry the command's glove stamp.
+  if (topic == t::kRobotState) return f(Tag<msg::RobotState>{}, QosClass::kMonitor, 0);
+  if (topic == t::kCommandAck) return f(Tag<msg::CommandAck>{}, QosClass::kMonitor, 0);
   throw std::invalid_argument("unknown topic '" + topic + "'");
 }
 

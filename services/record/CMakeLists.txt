@@ -2,7 +2,7 @@
 # (docs/recording.md). vdr_recording holds what both share: the topic table
 # and the omgidl schemas, i.e. idl/*.idl embedded at configure time.
 set(idl_entries "")
-foreach(name IN ITEMS common glove hand contact force grasp)
+foreach(name IN ITEMS common glove hand contact force grasp robot)
   set(idl_file ${VDR_SOURCE_DIR}/idl/${name}.idl)
   file(READ ${idl_file} idl_text)
   string(APPEND idl_entries "    {\"${name}.idl\", R\"vdridl(${idl_text})vdridl\"},\n")

@@ -30,6 +30,7 @@
 #include <vdr_idl/glovePubSubTypes.h>
 #include <vdr_idl/graspPubSubTypes.h>
 #include <vdr_idl/handPubSubTypes.h>
+#include <vdr_idl/robotPubSubTypes.h>
 #if VDR_TYPE_INTROSPECTION
 #include <vdr_idl/commonTypeObject.h>
 #include <vdr_idl/contactTypeObject.h>
@@ -37,6 +38,7 @@
 #include <vdr_idl/gloveTypeObject.h>
 #include <vdr_idl/graspTypeObject.h>
 #include <vdr_idl/handTypeObject.h>
+#include <vdr_idl/robotTypeObject.h>
 #endif
 
 #include <array>
@@ -105,6 +107,7 @@ void register_type_objects() {
     registercontactTypes();
     registerforceTypes();
     registergraspTypes();
+    registerrobotTypes();
   });
 #endif
 }

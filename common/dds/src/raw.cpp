@@ -12,6 +12,7 @@
 #include <vdr_idl/glovePubSubTypes.h>
 #include <vdr_idl/graspPubSubTypes.h>
 #include <vdr_idl/handPubSubTypes.h>
+#include <vdr_idl/robotPubSubTypes.h>
 
 #include <algorithm>
 #include <cstring>

@@ -46,6 +46,12 @@ std::string event_kind_name(msg::GraspEventKind kind, EnumStyle style) {
   return name(known ? short_name.c_str() : nullptr, i, "EVENT_", style);
 }
 
+std::string command_status_name(msg::CommandStatus status, EnumStyle style) {
+  static constexpr std::array<const char*, 3> kNames{"accepted", "executing", "rejected"};
+  const auto i = static_cast<std::uint32_t>(status);
+  return name(i < kNames.size() ? kNames[i] : nullptr, i, "COMMAND_", style);
+}
+
 Json to_json(msg::Segment segment, const Options& o) {
   if (o.enums == EnumStyle::kNumber) return static_cast<int>(segment);
   return segment_name(segment, o.enums);
@@ -54,6 +60,11 @@ Json to_json(msg::Segment segment, const Options& o) {
 Json to_json(msg::GraspEventKind kind, const Options& o) {
   if (o.enums == EnumStyle::kNumber) return static_cast<int>(kind);
   return event_kind_name(kind, o.enums);
+}
+
+Json to_json(msg::CommandStatus status, const Options& o) {
+  if (o.enums == EnumStyle::kNumber) return static_cast<int>(status);
+  return command_status_name(status, o.enums);
 }
 
 Json to_json(const msg::Vector3& v) { return {{"x", v.x()}, {"y", v.y()}, {"z", v.z()}}; }
@@ -109,6 +120,26 @@ Json to_json(const msg::ContactForce& f) {
           {"mu", f.mu()},
           {"cone_satisfied", f.cone_satisfied()},
           {"samples", f.samples()}};
+}
+
+Json to_json(const msg::JointMeasurement& j) {
+  return {{"joint", j.joint().to_string()},
+          {"position_rad", j.position_rad()},
+          {"velocity_rad_s", j.velocity_rad_s()}};
+}
+
+Json to_json(const msg::LinkContactForce& c) {
+  return {{"link", c.link().to_string()},
+          {"body", c.body().to_string()},
+          {"point_world_m", to_json(c.point_world_m())},
+          {"normal_force_n", c.normal_force_n()}};
+}
+
+Json to_json(const msg::MeasuredObject& m) {
+  return {{"object", m.object().to_string()},
+          {"T_world_object", to_json(m.T_world_object())},
+          {"linear_velocity_mps", to_json(m.linear_velocity_mps())},
+          {"angular_velocity_rad_s", to_json(m.angular_velocity_rad_s())}};
 }
 
 Json to_json(const msg::Header& h, const Options& o) {
@@ -201,6 +232,33 @@ Json to_json(const msg::ObjectState& m, const Options& o) {
           {"linear_velocity_mps", to_json(m.linear_velocity_mps())},
           {"attached", m.attached()},
           {"resting", m.resting()}};
+}
+
+Json to_json(const msg::RobotState& m, const Options& o) {
+  return {{"source_id", m.source_id().to_string()},
+          {"header", to_json(m.header(), o)},
+          {"last_command_sequence", u64(m.last_command_sequence(), o)},
+          {"telemetry_sequence", u64(m.telemetry_sequence(), o)},
+          {"measured_ns", u64(m.measured_ns(), o)},
+          {"sim_time_s", m.sim_time_s()},
+          {"holding", m.holding()},
+          {"joints", array_of(m.joints())},
+          {"links", array_of(m.links())},
+          {"contacts", array_of(m.contacts())},
+          {"objects", array_of(m.objects())}};
+}
+
+Json to_json(const msg::CommandAck& m, const Options& o) {
+  return {{"source_id", m.source_id().to_string()},
+          {"header", to_json(m.header(), o)},
+          {"command_sequence", u64(m.command_sequence(), o)},
+          {"status", to_json(m.status(), o)},
+          {"reason", m.reason().to_string()},
+          {"acked_ns", u64(m.acked_ns(), o)},
+          {"accepted_count", u64(m.accepted_count(), o)},
+          {"rejected_count", u64(m.rejected_count(), o)},
+          {"last_rejected_sequence", u64(m.last_rejected_sequence(), o)},
+          {"last_rejected_reason", m.last_rejected_reason().to_string()}};
 }
 
 }  // namespace vdr::msg_json

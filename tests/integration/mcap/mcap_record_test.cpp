@@ -83,7 +83,7 @@ class McapRecord : public ::testing::Test {
     test::Process recorder({kBin + "/vdr-record", "--out", file_, "--domain",
                             std::to_string(VDR_TEST_DOMAIN), "--qos", "lockstep"},
                            dir_ + "/record.log");
-    ASSERT_TRUE(wait_for_log(recorder, "recording 7 topics", 20s)) << recorder.log();
+    ASSERT_TRUE(wait_for_log(recorder, "recording 9 topics", 20s)) << recorder.log();
 
     dds::ParticipantConfig config;
     config.domain_id = VDR_TEST_DOMAIN;
@@ -97,10 +97,13 @@ class McapRecord : public ::testing::Test {
     dds::Writer<msg::GraspStatus> statuses(participant, topics::kGraspStatus, L);
     dds::Writer<msg::GraspEvent> events(participant, topics::kGraspEvent, dds::QosClass::kEvent);
     dds::Writer<msg::ObjectState> objects(participant, topics::kObjectState, dds::QosClass::kState);
+    dds::Writer<msg::RobotState> robot_states(participant, topics::kRobotState, L);
+    dds::Writer<msg::CommandAck> acks(participant, topics::kCommandAck, L);
     ASSERT_TRUE(commands.wait_for_readers(1, 20s) && states.wait_for_readers(1, 20s) &&
                 contacts.wait_for_readers(1, 20s) && forces.wait_for_readers(1, 20s) &&
                 statuses.wait_for_readers(1, 20s) && events.wait_for_readers(1, 20s) &&
-                objects.wait_for_readers(1, 20s))
+                objects.wait_for_readers(1, 20s) && robot_states.wait_for_readers(1, 20s) &&
+                acks.wait_for_readers(1, 20s))
         << "vdr-record did not match every topic\n"
         << recorder.log();
 
@@ -120,6 +123,8 @@ class McapRecord : public ::testing::Test {
       publish(statuses, msg::GraspStatus{});
       publish(events, msg::GraspEvent{});
       publish(objects, msg::ObjectState{});
+      publish(robot_states, msg::RobotState{});
+      publish(acks, msg::CommandAck{});
       // State is keep-last-1: each update must reach the recorder before
       // the next replaces it.
       ASSERT_TRUE(objects.wait_for_acknowledgments(5s));
@@ -127,7 +132,8 @@ class McapRecord : public ::testing::Test {
     }
     ASSERT_TRUE(commands.wait_for_acknowledgments(10s) && states.wait_for_acknowledgments(10s) &&
                 contacts.wait_for_acknowledgments(10s) && forces.wait_for_acknowledgments(10s) &&
-                statuses.wait_for_acknowledgments(10s) && events.wait_for_acknowledgments(10s));
+                statuses.wait_for_acknowledgments(10s) && events.wait_for_acknowledgments(10s) &&
+                robot_states.wait_for_acknowledgments(10s) && acks.wait_for_acknowledgments(10s));
     recorder.signal(SIGINT);
     const auto status = recorder.wait(30s);
     std::cout << recorder.log();
@@ -158,7 +164,7 @@ TEST_F(McapRecord, ReferenceReadersReadEveryRecordAndDecodeThePublishedValues) {
             << " -> " << report["compressed_chunk_bytes"] << "\n";
   std::cout << "ObjectState recorded: " << report["topics"][topics::kObjectState]["messages"]
             << " of " << kSamples << "\n";
-  ASSERT_EQ(report["topics"].size(), 7U);
+  ASSERT_EQ(report["topics"].size(), topics::kAll.size());
   for (const auto& [topic, values] : expected_) {
     const json& t = report["topics"][topic];
     if (topic == topics::kObjectState) {
@@ -195,7 +201,9 @@ TEST_F(McapRecord, PayloadsAreTheSerializedSamplesWithTheirTimes) {
       {topics::kContactForces, &reencode<msg::ContactForces>},
       {topics::kGraspStatus, &reencode<msg::GraspStatus>},
       {topics::kGraspEvent, &reencode<msg::GraspEvent>},
-      {topics::kObjectState, &reencode<msg::ObjectState>}};
+      {topics::kObjectState, &reencode<msg::ObjectState>},
+      {topics::kRobotState, &reencode<msg::RobotState>},
+      {topics::kCommandAck, &reencode<msg::CommandAck>}};
   mcap::Reader reader(file_);
   std::map<std::string, std::size_t> count, next;  // messages read; index of the next published
   reader.messages([&](const mcap::MessageView& m) {
@@ -259,6 +267,8 @@ TEST_F(McapRecord, ReplayReachesTypedReadersWithTheSameSamples) {
                                   keep(topics::kGraspEvent));
   dds::Reader<msg::ObjectState> r7(participant, topics::kObjectState, dds::QosClass::kState,
                                    keep(topics::kObjectState));
+  dds::Reader<msg::RobotState> r8(participant, topics::kRobotState, L, keep(topics::kRobotState));
+  dds::Reader<msg::CommandAck> r9(participant, topics::kCommandAck, L, keep(topics::kCommandAck));
 
   const auto [code, log] =
       run({kBin + "/vdr-replay", file_, "--domain", std::to_string(domain), "--qos", "lockstep",
@@ -266,7 +276,7 @@ TEST_F(McapRecord, ReplayReachesTypedReadersWithTheSameSamples) {
           dir_ + "/replay.log");
   std::cout << log;
   ASSERT_EQ(code, 0) << log;
-  EXPECT_NE(log.find("summary: 280 messages"), std::string::npos) << log;
+  EXPECT_NE(log.find("summary: 360 messages"), std::string::npos) << log;
   std::this_thread::sleep_for(500ms);
   std::lock_guard<std::mutex> lock(mutex);
   for (const auto& [topic, samples] : published_) {

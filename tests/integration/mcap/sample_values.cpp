@@ -148,4 +148,52 @@ void fill(msg::ObjectState& s, ValueGen& g) {
   s.resting(g.flag());
 }
 
+void fill(msg::RobotState& s, ValueGen& g) {
+  s.source_id("robot");
+  fill(s.header(), g);
+  s.last_command_sequence(g.u64());
+  s.telemetry_sequence(g.u64());
+  s.measured_ns(g.u64());
+  s.sim_time_s(g.real());
+  s.holding(g.flag());
+  s.joints().resize(g.pick(6));
+  for (auto& j : s.joints()) {
+    j.joint(g.name("joint_"));
+    j.position_rad(g.real());
+    j.velocity_rad_s(g.real());
+  }
+  s.links().resize(g.pick(5));
+  for (auto& l : s.links()) {
+    l.link(g.name("link_"));
+    fill(l.T_world_link(), g);
+  }
+  s.contacts().resize(g.pick(4));
+  for (auto& c : s.contacts()) {
+    c.link(g.name("link_"));
+    c.body(g.name("body_"));
+    fill(c.point_world_m(), g);
+    c.normal_force_n(g.real());
+  }
+  s.objects().resize(g.pick(2) + 1);
+  for (auto& o : s.objects()) {
+    o.object(g.name("object_"));
+    fill(o.T_world_object(), g);
+    fill(o.linear_velocity_mps(), g);
+    fill(o.angular_velocity_rad_s(), g);
+  }
+}
+
+void fill(msg::CommandAck& s, ValueGen& g) {
+  s.source_id("robot");
+  fill(s.header(), g);
+  s.command_sequence(g.u64());
+  s.status(static_cast<msg::CommandStatus>(g.pick(3)));
+  s.reason(g.name("joint index_mcp: target 9 rad outside [0, 1.6] "));
+  s.acked_ns(g.u64());
+  s.accepted_count(g.u64());
+  s.rejected_count(g.u64());
+  s.last_rejected_sequence(g.u64());
+  s.last_rejected_reason(g.name("stale: "));
+}
+
 }  // namespace vdr::test

@@ -37,6 +37,8 @@ void fill(msg::ContactForces& s, ValueGen& g);
 void fill(msg::GraspStatus& s, ValueGen& g);
 void fill(msg::GraspEvent& s, ValueGen& g);
 void fill(msg::ObjectState& s, ValueGen& g);
+void fill(msg::RobotState& s, ValueGen& g);
+void fill(msg::CommandAck& s, ValueGen& g);
 
 inline constexpr msg_json::Options kMcapJson{msg_json::EnumStyle::kNumber,
                                              msg_json::U64Style::kText};

@@ -423,7 +423,7 @@ async function main() {
   for (const topic of Object.keys(kExpectedChannels)) {
     check((out.counts[topic] ?? 0) > 0, `nothing on ${topic}`);
   }
-  check(out.last_topic_stats?.topics?.length === 7, "topic stats without the seven topics");
+  check(out.last_topic_stats?.topics?.length === 9, "topic stats without the nine topics of vdr::topics::kAll");
   check(out.schemas_compared >= 2, `only ${out.schemas_compared} schemas compared with @foxglove/schemas`);
   check(out.grasp_states.some((g) => g.object.attached) && out.grasp_states.some((g) => g.status && !g.object.attached),
     "no grasp state with the object attached and none with it free");

@@ -69,7 +69,9 @@ const STOP_GRACE_MS = 30_000;
 const SERVICE_GRACE_S = 20; // vdr-launch --grace: SIGTERM to SIGKILL, for a busy machine
 const LAUNCH_TIMEOUT_S = 150; // vdr-launch --timeout: it never outlives a killed test for long
 const SERVICES = ['vdr-launch', 'vdr-viz', 'vdr-glove', 'vdr-kinematics', 'vdr-collision', 'vdr-force', 'vdr-grasp', 'vdr-monitor'];
-const DDS_TOPICS = 7; // HandCommand, HandState, ContactSet, ContactForces, GraspStatus, GraspEvent, ObjectState
+const DDS_TOPICS = 9; // HandCommand, HandState, ContactSet, ContactForces, GraspStatus, GraspEvent, ObjectState, RobotState, CommandAck
+// The robot's topics (vdr-robot) have no writer in this run: the VE's topics must all have samples.
+const ROBOT_TOPICS = /RobotState|CommandAck/;
 const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking',
   '--disable-quic', '--no-first-run', '--disable-component-update', '--disable-sync'];
 
@@ -617,8 +619,8 @@ async function run(options) {
     }));
     check(hand.joints.every((j) => panel.joints.includes(j)), `the joint table has a row for each of the ${hand.joints.length} hand joints`,
       `missing: ${hand.joints.filter((j) => !panel.joints.includes(j)).join(', ')}`);
-    check(panel.topics.length === DDS_TOPICS && panel.topics.every((t) => t.samples > 0),
-      `the topic table lists ${DDS_TOPICS} DDS topics, each with samples`, JSON.stringify(panel.topics));
+    check(panel.topics.length === DDS_TOPICS && panel.topics.every((t) => ROBOT_TOPICS.test(t.topic) || t.samples > 0),
+      `the topic table lists ${DDS_TOPICS} DDS topics, each of the VE's with samples`, JSON.stringify(panel.topics));
     check(panel.events.includes('attached') && panel.events.includes('detached') && panel.events.includes('segment_changed'),
       'the event list shows segment changes, the attach and the detach',
       `events: ${panel.events.join(', ')}; vdr-viz's count: ${JSON.stringify(panel.topics.find((t) => /GraspEvent/.test(t.topic)))}`);

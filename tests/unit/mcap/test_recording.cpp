@@ -2,6 +2,7 @@
 // IDL text stands alone, and topic lists are checked.
 
 #include <vdr/record/recording.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <gtest/gtest.h>
 
@@ -30,7 +31,7 @@ TEST(RecordingSchemas, IncludesAreResolvedOnceAndTheTypeIsThere) {
 }
 
 TEST(RecordingTopics, FullAndShortNamesAndClearErrors) {
-  EXPECT_EQ(select_topics("").size(), 7U);
+  EXPECT_EQ(select_topics("").size(), topics::kAll.size());
   const auto two = select_topics("HandState,vdr/GraspEvent,HandState");
   ASSERT_EQ(two.size(), 2U);
   EXPECT_EQ(two[0].topic, "vdr/HandState");

@@ -8,6 +8,7 @@
 #include <vdr_idl/glovePubSubTypes.h>
 #include <vdr_idl/graspPubSubTypes.h>
 #include <vdr_idl/handPubSubTypes.h>
+#include <vdr_idl/robotPubSubTypes.h>
 
 #include <gtest/gtest.h>
 
@@ -46,10 +47,13 @@ TEST(Topics, TypeNamesAreTheGeneratedOnes) {
   EXPECT_EQ(type_of(kGraspStatus), msg::GraspStatusPubSubType().getName());
   EXPECT_EQ(type_of(kGraspEvent), msg::GraspEventPubSubType().getName());
   EXPECT_EQ(type_of(kObjectState), msg::ObjectStatePubSubType().getName());
+  EXPECT_EQ(type_of(kRobotState), msg::RobotStatePubSubType().getName());
+  EXPECT_EQ(type_of(kCommandAck), msg::CommandAckPubSubType().getName());
 }
 
 TEST(Topics, WriterClassesOfDocsTopics) {
-  for (const char* stream : {kHandCommand, kHandState, kContactSet, kContactForces, kGraspStatus}) {
+  for (const char* stream : {kHandCommand, kHandState, kContactSet, kContactForces, kGraspStatus,
+                             kRobotState, kCommandAck}) {
     EXPECT_EQ(find(stream)->qos, QosClass::kStream) << stream;
   }
   EXPECT_EQ(find(kGraspEvent)->qos, QosClass::kEvent);

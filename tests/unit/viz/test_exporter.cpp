@@ -8,6 +8,7 @@
 
 #include <vdr/model/model.hpp>
 #include <vdr/scene/scene.hpp>
+#include <vdr/topics/topics.hpp>
 
 #include <gtest/gtest.h>
 
@@ -365,7 +366,7 @@ TEST_F(VizExporter, TopicStatsCountEveryTopicAndTheLatencyFromTheGloveSample) {
   auto frames = round();
   ASSERT_EQ(frames.count(kTopicStatsChannel), 1u);
   const json& topics = frames.find(kTopicStatsChannel)->second.second["topics"];
-  ASSERT_EQ(topics.size(), 7u);
+  ASSERT_EQ(topics.size(), vdr::topics::kAll.size());
   EXPECT_EQ(topics[0]["topic"], "vdr/HandCommand");
   EXPECT_EQ(topics[0]["received"], 1);
   EXPECT_DOUBLE_EQ(topics[0]["latency_ms_last"].get<double>(), 2.0);

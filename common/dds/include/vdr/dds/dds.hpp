@@ -14,14 +14,14 @@
 #include <string>
 #include <string_view>
 
-#include <vdr/dds/security.hpp>
 #include <vdr/dds/discovery_server.hpp>
+#include <vdr/dds/security.hpp>
 #include <vdr/dds/shutdown.hpp>
 #include <vdr/link/link.hpp>
 #include <vdr/topics/topics.hpp>
 
 // Every IDL type that has a topic, for code that must name each one:
-// VDR_DDS_MESSAGE_TYPES(X) expands X(HandCommand) ... X(ObjectState).
+// VDR_DDS_MESSAGE_TYPES(X) expands X(HandCommand) ... X(CommandAck).
 #define VDR_DDS_MESSAGE_TYPES(X) \
   X(HandCommand)                 \
   X(HandState)                   \
@@ -29,7 +29,9 @@
   X(ContactForces)               \
   X(GraspStatus)                 \
   X(GraspEvent)                  \
-  X(ObjectState)
+  X(ObjectState)                 \
+  X(RobotState)                  \
+  X(CommandAck)
 
 namespace vdr::msg {
 #define VDR_DDS_DECLARE(Msg) class Msg;

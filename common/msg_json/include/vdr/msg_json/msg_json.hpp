@@ -13,6 +13,7 @@
 #include <vdr_idl/glove.h>
 #include <vdr_idl/grasp.h>
 #include <vdr_idl/hand.h>
+#include <vdr_idl/robot.h>
 
 #include <nlohmann/json.hpp>
 
@@ -40,9 +41,12 @@ struct Options {
 // The name of an enum value in a name style (kNumber is taken as kIdlName).
 std::string segment_name(msg::Segment segment, EnumStyle style = EnumStyle::kIdlName);
 std::string event_kind_name(msg::GraspEventKind kind, EnumStyle style = EnumStyle::kIdlName);
+// "COMMAND_REJECTED" / "rejected".
+std::string command_status_name(msg::CommandStatus status, EnumStyle style = EnumStyle::kIdlName);
 
 Json to_json(msg::Segment segment, const Options& options = {});
 Json to_json(msg::GraspEventKind kind, const Options& options = {});
+Json to_json(msg::CommandStatus status, const Options& options = {});
 
 Json to_json(const msg::Vector3& v);
 Json to_json(const msg::Quaternion& q);
@@ -53,6 +57,9 @@ Json to_json(const msg::JointPosition& p);
 Json to_json(const msg::LinkPose& l);
 Json to_json(const msg::Contact& c);
 Json to_json(const msg::ContactForce& f);
+Json to_json(const msg::JointMeasurement& j);
+Json to_json(const msg::LinkContactForce& c);
+Json to_json(const msg::MeasuredObject& o);
 Json to_json(const msg::Header& h, const Options& options = {});
 
 Json to_json(const msg::HandCommand& m, const Options& options = {});
@@ -62,5 +69,7 @@ Json to_json(const msg::ContactForces& m, const Options& options = {});
 Json to_json(const msg::GraspStatus& m, const Options& options = {});
 Json to_json(const msg::GraspEvent& m, const Options& options = {});
 Json to_json(const msg::ObjectState& m, const Options& options = {});
+Json to_json(const msg::RobotState& m, const Options& options = {});
+Json to_json(const msg::CommandAck& m, const Options& options = {});
 
 }  // namespace vdr::msg_json

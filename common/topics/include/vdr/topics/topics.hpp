@@ -30,6 +30,10 @@ inline constexpr const char* kContactForces = "vdr/ContactForces";
 inline constexpr const char* kGraspStatus = "vdr/GraspStatus";
 inline constexpr const char* kGraspEvent = "vdr/GraspEvent";
 inline constexpr const char* kObjectState = "vdr/ObjectState";
+// The robot across the link (vdr-robot): what it measures, and its verdict
+// on each command. Topics of their own, never read by the VE's services.
+inline constexpr const char* kRobotState = "vdr/RobotState";
+inline constexpr const char* kCommandAck = "vdr/CommandAck";
 
 struct Topic {
   const char* name;       // "vdr/HandState"
@@ -40,8 +44,8 @@ struct Topic {
   QosClass qos;
 };
 
-// Every topic, in pipeline order.
-inline constexpr std::array<Topic, 7> kAll{{
+// Every topic, in pipeline order, then the robot's.
+inline constexpr std::array<Topic, 9> kAll{{
     {kHandCommand, "vdr::msg::HandCommand", "glove.idl", QosClass::kStream},
     {kHandState, "vdr::msg::HandState", "hand.idl", QosClass::kStream},
     {kContactSet, "vdr::msg::ContactSet", "contact.idl", QosClass::kStream},
@@ -49,6 +53,8 @@ inline constexpr std::array<Topic, 7> kAll{{
     {kGraspStatus, "vdr::msg::GraspStatus", "grasp.idl", QosClass::kStream},
     {kGraspEvent, "vdr::msg::GraspEvent", "grasp.idl", QosClass::kEvent},
     {kObjectState, "vdr::msg::ObjectState", "grasp.idl", QosClass::kState},
+    {kRobotState, "vdr::msg::RobotState", "robot.idl", QosClass::kStream},
+    {kCommandAck, "vdr::msg::CommandAck", "robot.idl", QosClass::kStream},
 }};
 
 // The topic of kAll named `name` ("vdr/HandState"); null if none.
