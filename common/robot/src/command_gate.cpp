@@ -31,10 +31,11 @@ CommandGate::CommandGate(const model::Model& hand, const SafetyLimits& limits,
       T_wrist_target_(T_world_wrist_start) {
   if (!positive(limits.max_joint_speed_rad_s) || !positive(limits.max_wrist_speed_m_s) ||
       !positive(limits.max_wrist_turn_rad_s) || !positive(limits.lifespan_s) ||
-      !positive(limits.deadline_s)) {
+      !positive(limits.deadline_s) || !std::isfinite(limits.joint_limit_margin_rad) ||
+      limits.joint_limit_margin_rad < 0.0) {
     throw std::invalid_argument(
         "safety limits: every speed, the lifespan and the deadline must "
-        "be positive and finite");
+        "be positive and finite, the joint limit margin finite and not negative");
   }
   if (q_goal_.size() != hand.num_positions() || !q_goal_.allFinite() ||
       !T_world_wrist_start.matrix().allFinite()) {
@@ -62,18 +63,23 @@ CommandVerdict CommandGate::submit(const RobotCommand& command, std::int64_t now
     return refuse("wrist orientation is not a rotation");
   }
   Eigen::VectorXd goal = q_goal_;
+  std::uint64_t clamped = 0;
+  const double margin = limits_.joint_limit_margin_rad;
   for (const auto& [name, value] : command.joints) {
     const int index = hand_.joint_index(name);
     if (index < 0) return refuse("unknown joint '" + name + "'");
     const int q = hand_.joints()[static_cast<std::size_t>(index)].q_index;
     if (q < 0) return refuse("joint '" + name + "' is fixed or coupled (mimic)");
     if (!std::isfinite(value)) return refuse("joint '" + name + "': target is not finite");
-    if (value < lower_[q] || value > upper_[q]) {
+    if (value < lower_[q] - margin || value > upper_[q] + margin) {
       return refuse("joint '" + name + "': target " + number(value) + " outside its limits [" +
-                    number(lower_[q]) + ", " + number(upper_[q]) + "]");
+                    number(lower_[q]) + ", " + number(upper_[q]) + "]" +
+                    (margin > 0.0 ? " by more than " + number(margin) : std::string()));
     }
-    goal[q] = value;
+    goal[q] = std::clamp(value, lower_[q], upper_[q]);
+    if (goal[q] != value) ++clamped;
   }
+  clamped_ += clamped;
   q_goal_ = std::move(goal);
   T_wrist_goal_ = T;
   last_sequence_ = command.sequence;

@@ -104,5 +104,29 @@ TEST_F(RobotCommandGate, HoldsWhenCommandsStopAndResumesWhenTheyReturn) {
   EXPECT_GT(gate_.joint_targets()[q("index_mcp")], held);
 }
 
+// With a margin, a target just beyond a limit is clamped onto it (as the VE's
+// kinematics does) and counted; one beyond the margin is still refused.
+TEST(RobotCommandGateMargin, ClampsWithinTheMarginAndRefusesBeyondIt) {
+  const model::Model hand =
+      model::Model::from_urdf_file(std::string(VDR_MODELS_DIR) + "/vdr_hand.urdf");
+  SafetyLimits limits;
+  limits.joint_limit_margin_rad = 0.25;
+  CommandGate dut(hand, limits, Eigen::VectorXd::Zero(hand.num_positions()),
+                  Eigen::Isometry3d::Identity());
+  RobotCommand c;
+  c.sequence = 1;
+  c.joints = {{"thumb_ip", 1.596}};  // the operator model at closure 1.2; the limit is 1.4
+  ASSERT_TRUE(dut.submit(c, 0).accepted);
+  EXPECT_EQ(dut.clamped(), 1u);
+  for (int i = 0; i < 1000; ++i) dut.advance(i * kMs / 10, 0.001);
+  EXPECT_NEAR(dut.joint_targets()[hand.joint("thumb_ip").q_index], 1.4, 1e-12);
+  c.sequence = 2;
+  c.joints = {{"thumb_ip", 1.7}};
+  const CommandVerdict v = dut.submit(c, 0);
+  EXPECT_FALSE(v.accepted);
+  EXPECT_EQ(v.reason, "joint 'thumb_ip': target 1.7 outside its limits [0, 1.4] by more than 0.25");
+  EXPECT_EQ(dut.clamped(), 1u);
+}
+
 }  // namespace
 }  // namespace vdr::robot

@@ -25,6 +25,10 @@ struct SafetyLimits {
   double max_wrist_turn_rad_s{3.0};   // the wrist target's rotation
   double lifespan_s{2.0};  // a command older than this (source stamp to arrival) is refused
   double deadline_s{0.1};  // no accepted command for this long: hold
+  // A joint target beyond a limit by at most this much is clamped onto the
+  // limit (counted in clamped()), as the VE's kinematics clamps it; further
+  // out it is refused. 0: every target outside the limits is refused.
+  double joint_limit_margin_rad{0.0};
 };
 
 struct RobotCommand {
@@ -63,6 +67,8 @@ class CommandGate {
   std::optional<std::uint64_t> last_accepted() const { return last_sequence_; }
   // Times holding began (a deadline missed), since construction.
   std::uint64_t holds() const { return holds_; }
+  // Joint targets clamped onto a limit (within the margin), since construction.
+  std::uint64_t clamped() const { return clamped_; }
 
  private:
   const model::Model& hand_;
@@ -74,6 +80,7 @@ class CommandGate {
   std::int64_t last_accept_ns_{0};
   bool holding_{true};  // nothing to follow until the first command
   std::uint64_t holds_{0};
+  std::uint64_t clamped_{0};
 };
 
 }  // namespace vdr::robot
