@@ -3,11 +3,13 @@
 # beside the operator, who grasps the virtual object with undelayed feedback; only the commands
 # travel to the robot in space, which receives them a one-way delay later.
 #
-# The robot stands in as `robot`, a vdr-monitor in the space segment: a consumer of HandCommand
-# (and of the other topics) across the link that measures what arrives there, written to
-# robot.json in the run directory. (A second vdr-kinematics would be the more literal robot, but
-# its HandState would reach the ground collision and grasp services, which take every HandState
-# they receive whatever its source.)
+# The robot is `robot`, vdr-robot in the space segment (docs/robot.md): the same hand and scene in
+# its own physics (MuJoCo), every command checked by its gate and acknowledged (CommandAck), its
+# measurements on RobotState. Its topics are its own: the VE's services never read them
+# (docs/topics.md, "Separate topics, not partitions"). It is not critical and not restarted: a
+# restarted robot would begin with the object back at its start. Beside it `space-monitor`, a
+# vdr-monitor in the space segment, measures what arrives there (space-monitor.json in the run
+# directory: vdr-experiment's command latency in space).
 #
 # The glove is the closed-loop operator model (deploy/glove/operator_cylinder.yaml,
 # docs/operator_model.md); it ends the deployment once it has perceived the feedback of its last
@@ -17,8 +19,8 @@
 #     build/<dir>/bin/vdr-launch run deploy/deployments/local.yaml --domain 42 &
 #   VDR_SEGMENT=ground VDR_LINK=custom:delay=0.5,jitter=0.02,loss=0.01 \
 #     build/<dir>/bin/vdr-monitor --domain 42 --until-quiet 5
-# The glove waits for three HandCommand readers: kinematics, the robot and one more (the monitor
-# above, or the recorder of vdr-experiment, which runs this file for every delay).
+# The glove waits for four HandCommand readers: kinematics, the robot, the space monitor and one
+# more (the monitor above, or the recorder of vdr-experiment, which runs this file for every delay).
 # The stages come back from a crash or a kill (restart: on-failure), the grasp service from its
 # checkpoint in the run directory (--state-file, docs/grasp.md): `vdr-experiment --chaos N` kills
 # them at random during the carry (docs/experiments.md, "Chaos"). The glove does not restart:
@@ -55,15 +57,23 @@ services:
     restart: on-failure
 
   - name: robot
+    program: vdr-robot
+    args: ["--scene", "${VDR_DEPLOY}/scenes/cylinder_on_table.yaml", "--models-dir", "${VDR_MODELS}",
+           "--config", "${VDR_DEPLOY}/config/robot.yaml", "--qos", "stream", "--report-period", "0"]
+    segment: space
+    critical: false
+
+  - name: space-monitor
     program: vdr-monitor
-    args: ["--source-id", "robot", "--interval", "5", "--json", "${VDR_RUN_DIR}/robot.json"]
+    args: ["--source-id", "space-monitor", "--interval", "5", "--json",
+           "${VDR_RUN_DIR}/space-monitor.json"]
     segment: space
     critical: false
 
   - name: glove
     program: vdr-glove
     args: ["--source", "operator", "--operator", "${VDR_DEPLOY}/glove/operator_cylinder.yaml",
-           "--rate", "100", "--qos", "stream", "--wait-readers", "3", "--wait-timeout", "120",
+           "--rate", "100", "--qos", "stream", "--wait-readers", "4", "--wait-timeout", "120",
            "--report-period", "0"]
     segment: ground
     exit_ends_deployment: true

@@ -46,7 +46,7 @@ constexpr int kExitBadInput = 2;
 
 struct Options {
   std::string delays{"0,0.1,0.27,0.5,1.28,3.5"};
-  std::string topologies{"direct,local"};
+  std::string topologies{"ve-in-space,local"};
   int repeats{3};
   std::optional<double> jitter_s;
   double loss{0.01};
@@ -73,11 +73,12 @@ std::string read_text(const fs::path& path) {
 }
 
 // The HandCommand latency in the space segment: the recorder's own when it
-// is there, else the robot monitor's (robot.json in the run directory).
+// is there, else that of the monitor beside the robot (space-monitor.json in
+// the run directory).
 double uplink_latency_s(experiment::Recorder& recorder, const experiment::Topology& t,
                         const fs::path& run_dir) {
   if (t.recorder_segment == "space") return recorder.median_command_latency_s();
-  const fs::path json = run_dir / "robot.json";
+  const fs::path json = run_dir / "space-monitor.json";
   if (!fs::exists(json)) return std::nan("");
   try {
     const auto j = nlohmann::json::parse(read_text(json));

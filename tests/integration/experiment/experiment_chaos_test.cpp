@@ -1,5 +1,5 @@
 // The chaos sweep through the real programs: vdr-experiment --chaos 2 runs the
-// direct topology once at no delay and sends SIGKILL twice to a random stage
+// ve-in-space topology once at no delay and sends SIGKILL twice to a random stage
 // during the carry (from the attach until the cylinder is put down); the
 // launcher restarts each. The seed (2, so the run's schedule is seed 3's)
 // kills vdr-collision 0.48 s and vdr-grasp 3.94 s after the attach: the two
@@ -32,10 +32,11 @@ using namespace std::chrono_literals;
 TEST(ExperimentChaosSweep, TwoKillsPerRunAreSurvivedWithTheSameOutcome) {
   const std::string dir = test::make_temp_dir("vdr-experiment-chaos-test");
   const std::string out = dir + "/out";
-  test::Process sweep({VDR_EXPERIMENT, "--delays", "0", "--topologies", "direct", "--repeats", "1",
-                       "--chaos", "2", "--chaos-seed", "2", "--out", out, "--bin-dir", VDR_BIN_DIR,
-                       "--domain-base", std::to_string(VDR_TEST_DOMAIN_BASE), "--timeout", "120"},
-                      dir + "/experiment.log");
+  test::Process sweep(
+      {VDR_EXPERIMENT, "--delays", "0", "--topologies", "ve-in-space", "--repeats", "1", "--chaos",
+       "2", "--chaos-seed", "2", "--out", out, "--bin-dir", VDR_BIN_DIR, "--domain-base",
+       std::to_string(VDR_TEST_DOMAIN_BASE), "--timeout", "120"},
+      dir + "/experiment.log");
   const auto status = sweep.wait(280s);
   ASSERT_TRUE(status.has_value()) << "vdr-experiment did not finish:\n" << sweep.log();
   std::cout << sweep.log();
@@ -53,7 +54,7 @@ TEST(ExperimentChaosSweep, TwoKillsPerRunAreSurvivedWithTheSameOutcome) {
 
   // Every kill hit a running process of its service, and the launcher
   // restarted exactly the services killed, once per kill.
-  const std::string run_dir = out + "/runs/direct_d0_r1";
+  const std::string run_dir = out + "/runs/ve-in-space_d0_r1";
   const auto kills = test::read_csv(run_dir + "/kills.csv");
   ASSERT_EQ(kills.size(), 2U);
   std::map<std::string, int> killed;
@@ -101,15 +102,15 @@ TEST(ExperimentChaosOptions, BadValuesAreRefusedNamingTheOption) {
        "--chaos-services 'grasp,,force': item 2 is empty"},
       {{"--chaos", "1", "--chaos-services", "glove"},
        "service glove has no restart policy (restart: never)"},
-      {{"--chaos", "1", "--chaos-services", "robot"}, "direct.yaml: no service 'robot'"},
+      {{"--chaos", "1", "--chaos-services", "robot"}, "ve-in-space.yaml: no service 'robot'"},
       {{"--chaos", "1", "--chaos-from", "release"}, "--chaos-from"},
       {{"--chaos-from", "contact"}, "--chaos-from: applies only with --chaos N (N > 0)"},
       {{"--chaos-seed", "5"}, "--chaos-seed: applies only with --chaos N (N > 0)"},
       {{"--chaos-services", "grasp"}, "--chaos-services: applies only with --chaos N (N > 0)"},
   };
   for (std::size_t i = 0; i < cases.size(); ++i) {
-    std::vector<std::string> argv{VDR_EXPERIMENT, "--out",        dir + "/out",  "--bin-dir",
-                                  VDR_BIN_DIR,    "--topologies", "direct,local"};
+    std::vector<std::string> argv{VDR_EXPERIMENT, "--out",        dir + "/out",       "--bin-dir",
+                                  VDR_BIN_DIR,    "--topologies", "ve-in-space,local"};
     argv.insert(argv.end(), cases[i].args.begin(), cases[i].args.end());
     test::Process p(argv, dir + "/case" + std::to_string(i) + ".log");
     const auto status = p.wait(20s);

@@ -1,9 +1,9 @@
-// The space-link experiment, short: vdr-experiment runs the direct and the
+// The space-link experiment, short: vdr-experiment runs the ve-in-space and the
 // local topology at one-way delays of 0 and 0.5 s (one repeat each) through
 // the real services, and the test reads its runs.csv. It asserts outcomes:
 // every run ends by itself; the local topology (the operator beside the
 // virtual environment) succeeds at both delays with the same force overshoot;
-// the direct topology (the operator a round trip away from it) overshoots
+// the ve-in-space topology (the operator a round trip away from it) overshoots
 // more at 0.5 s than at 0.
 
 #include "csv.hpp"
@@ -34,10 +34,10 @@ double number(const Row& row, const std::string& key) {
   return std::stod(it->second);
 }
 
-TEST(ExperimentShortSweep, DirectOvershootGrowsWithDelayLocalDoesNot) {
+TEST(ExperimentShortSweep, VeInSpaceOvershootGrowsWithDelayLocalDoesNot) {
   const std::string dir = test::make_temp_dir("vdr-experiment-test");
   const std::string out = dir + "/out";
-  test::Process sweep({VDR_EXPERIMENT, "--delays", "0,0.5", "--topologies", "direct,local",
+  test::Process sweep({VDR_EXPERIMENT, "--delays", "0,0.5", "--topologies", "ve-in-space,local",
                        "--repeats", "1", "--out", out, "--bin-dir", VDR_BIN_DIR, "--domain-base",
                        std::to_string(VDR_TEST_DOMAIN_BASE), "--timeout", "120"},
                       dir + "/experiment.log");
@@ -60,9 +60,9 @@ TEST(ExperimentShortSweep, DirectOvershootGrowsWithDelayLocalDoesNot) {
   ASSERT_EQ(by_run.size(), 4U);
   const Row& local0 = by_run.at({"local", 0.0});
   const Row& local5 = by_run.at({"local", 0.5});
-  const Row& direct0 = by_run.at({"direct", 0.0});
-  const Row& direct5 = by_run.at({"direct", 0.5});
-  for (const Row* r : {&local0, &local5, &direct0, &direct5}) {
+  const Row& remote0 = by_run.at({"ve-in-space", 0.0});
+  const Row& remote5 = by_run.at({"ve-in-space", 0.5});
+  for (const Row* r : {&local0, &local5, &remote0, &remote5}) {
     std::cout << r->at("topology") << " delay " << r->at("delay_s") << " s: success "
               << r->at("success") << ", force overshoot " << r->at("force_overshoot_n")
               << " N, penetration overshoot " << r->at("penetration_overshoot_mm")
@@ -92,18 +92,18 @@ TEST(ExperimentShortSweep, DirectOvershootGrowsWithDelayLocalDoesNot) {
   EXPECT_EQ(local5.at("spurious_transitions"), "0");
 
   // Without a delay the two topologies are the same system.
-  EXPECT_EQ(direct0.at("success"), "1") << direct0.at("failure");
-  EXPECT_NEAR(number(direct0, "force_overshoot_n"), local_overshoot0, kToleranceN);
+  EXPECT_EQ(remote0.at("success"), "1") << remote0.at("failure");
+  EXPECT_NEAR(number(remote0, "force_overshoot_n"), local_overshoot0, kToleranceN);
 
-  // The direct topology at 0.5 s: the operator perceives the force a round
+  // The ve-in-space topology at 0.5 s: the operator perceives the force a round
   // trip late and keeps closing meanwhile: a larger overshoot, by more than
   // the tolerance above.
-  const double direct_overshoot5 = number(direct5, "force_overshoot_n");
-  ASSERT_FALSE(std::isnan(direct_overshoot5));
-  EXPECT_GT(direct_overshoot5, number(direct0, "force_overshoot_n") + kToleranceN);
-  EXPECT_GT(number(direct5, "penetration_overshoot_mm"),
-            number(direct0, "penetration_overshoot_mm"));
-  EXPECT_GT(number(direct5, "stop_closure"), number(direct0, "stop_closure"));
+  const double remote_overshoot5 = number(remote5, "force_overshoot_n");
+  ASSERT_FALSE(std::isnan(remote_overshoot5));
+  EXPECT_GT(remote_overshoot5, number(remote0, "force_overshoot_n") + kToleranceN);
+  EXPECT_GT(number(remote5, "penetration_overshoot_mm"),
+            number(remote0, "penetration_overshoot_mm"));
+  EXPECT_GT(number(remote5, "stop_closure"), number(remote0, "stop_closure"));
 
   // The summary and the plots are there.
   EXPECT_TRUE(std::filesystem::exists(out + "/summary.csv"));

@@ -21,7 +21,9 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -219,6 +221,57 @@ std::string altered_copy(const std::string& pki, const std::string& name,
   fs::copy(pki, copy, fs::copy_options::recursive);
   change(copy);
   return copy;
+}
+
+// The topics a permissions file grants under <publish> or <subscribe>.
+std::set<std::string> granted(const std::string& permissions_xml, const std::string& what) {
+  std::set<std::string> out;
+  const std::string open = "<" + what + ">", close = "</" + what + ">";
+  for (auto at = permissions_xml.find(open); at != std::string::npos;
+       at = permissions_xml.find(open, at + 1)) {
+    const auto end = permissions_xml.find(close, at);
+    const std::string block = permissions_xml.substr(at, end - at);
+    for (auto t = block.find("<topic>"); t != std::string::npos; t = block.find("<topic>", t + 1)) {
+      const auto e = block.find("</topic>", t);
+      out.insert(block.substr(t + 7, e - t - 7));
+    }
+  }
+  return out;
+}
+
+// The robot's grants (docs/security.md): in local.yaml it publishes its telemetry and
+// acknowledgements only, and no VE service is granted them; in direct.yaml (no VE,
+// vdr-robot --operator-feedback) it also publishes ContactForces and GraspStatus.
+TEST_F(Security, RobotRolesGrantItsTopicsAndKeepItOffTheVes) {
+  const std::string deployments = std::string(VDR_SOURCE_DIR) + "/deploy/deployments/";
+  std::map<std::string, std::string> pki;
+  for (const char* name : {"local", "direct"}) {
+    pki[name] = dir_ + "/pki-" + name;
+    ASSERT_EQ(run_to_end({"/bin/bash", VDR_PKI, "--out", pki[name], "--quiet", "--deployment",
+                          deployments + name + ".yaml", "--identity", "viewer=observer"},
+                         dir_ + "/pki-" + name + ".log"),
+              0)
+        << read_file(dir_ + "/pki-" + name + ".log");
+  }
+  const auto permissions = [&](const std::string& deployment, const std::string& identity) {
+    return read_file(pki[deployment] + "/identities/" + identity + "/permissions.xml");
+  };
+  const std::set<std::string> robot_topics{"vdr/RobotState", "vdr/CommandAck"};
+  EXPECT_EQ(granted(permissions("local", "robot"), "publish"), robot_topics);
+  EXPECT_EQ(granted(permissions("local", "robot"), "subscribe"),
+            std::set<std::string>{"vdr/HandCommand"});
+  for (const char* ve : {"kinematics", "collision", "force", "grasp", "glove"}) {
+    for (const std::string& t : robot_topics) {
+      EXPECT_EQ(granted(permissions("local", ve), "subscribe").count(t), 0u)
+          << ve << " reads " << t;
+    }
+  }
+  for (const std::string& t : robot_topics) {
+    EXPECT_EQ(granted(permissions("local", "viewer"), "subscribe").count(t), 1u) << t;
+  }
+  EXPECT_EQ(granted(permissions("direct", "robot"), "publish"),
+            (std::set<std::string>{"vdr/RobotState", "vdr/CommandAck", "vdr/ContactForces",
+                                   "vdr/GraspStatus"}));
 }
 
 TEST_F(Security, TamperedPermissionsAndForeignCertificatesAreRefusedAtStart) {

@@ -29,7 +29,7 @@ class Topologies : public ::testing::Test {
     fs::remove_all(root_);
     fs::create_directories(root_ / "bin");
     for (const char* p : {"vdr-glove", "vdr-kinematics", "vdr-collision", "vdr-force", "vdr-grasp",
-                          "vdr-monitor", "vdr-launch"}) {
+                          "vdr-monitor", "vdr-robot", "vdr-launch"}) {
       std::ofstream(root_ / "bin" / p) << "#!/bin/sh\n";
       fs::permissions(root_ / "bin" / p, fs::perms::owner_all);
     }
@@ -45,12 +45,12 @@ class Topologies : public ::testing::Test {
 };
 
 TEST_F(Topologies, ShippedTopologiesAreOperatorExperiments) {
-  const Topology direct = load_topology("direct", folders_, env_);
-  EXPECT_EQ(direct.file, folders_.deploy_dir / "deployments" / "direct.yaml");
-  EXPECT_EQ(direct.recorder_segment, "space");
-  EXPECT_FALSE(direct.operator_file.empty());
-  EXPECT_GT(direct.task.target_force_n, 0.0);
-  EXPECT_EQ(direct.task.target_force_n, direct.op.target_force_n);
+  const Topology remote = load_topology("ve-in-space", folders_, env_);
+  EXPECT_EQ(remote.file, folders_.deploy_dir / "deployments" / "ve-in-space.yaml");
+  EXPECT_EQ(remote.recorder_segment, "space");
+  EXPECT_FALSE(remote.operator_file.empty());
+  EXPECT_GT(remote.task.target_force_n, 0.0);
+  EXPECT_EQ(remote.task.target_force_n, remote.op.target_force_n);
   const Topology local = load_topology("local", folders_, env_);
   EXPECT_EQ(local.recorder_segment, "ground");
 }
@@ -69,10 +69,19 @@ TEST_F(Topologies, RefusesWhatIsNoOperatorExperiment) {
   } catch (const OptionError& e) {
     EXPECT_NE(std::string(e.what()).find("grasp.yaml: "), std::string::npos) << e.what();
   }
+  // Direct teleoperation of the robot: no VE, so no grasp service whose truth the recorder reads.
+  try {
+    load_topology("direct", folders_, env_);
+    ADD_FAILURE() << "direct.yaml accepted";
+  } catch (const OptionError& e) {
+    EXPECT_NE(std::string(e.what()).find("direct.yaml: needs a vdr-glove and a vdr-grasp"),
+              std::string::npos)
+        << e.what();
+  }
   // A deployment that fixes the link of a service.
   const fs::path own = root_ / "fixed-link.yaml";
   {
-    std::ifstream in(folders_.deploy_dir / "deployments" / "direct.yaml");
+    std::ifstream in(folders_.deploy_dir / "deployments" / "ve-in-space.yaml");
     std::ofstream out(own);
     for (std::string line; std::getline(in, line);) {
       out << line << "\n";
@@ -96,11 +105,11 @@ TEST_F(Topologies, RefusesWhatIsNoOperatorExperiment) {
 // cannot resume) and a deployment without restart policies are refused.
 TEST_F(Topologies, ChaosNeedsARestartPolicyForEveryServiceItKills) {
   const auto defaults = parse_names(kDefaultChaosServices, "--chaos-services");
-  const Topology direct = load_topology("direct", folders_, env_);
+  const Topology remote = load_topology("ve-in-space", folders_, env_);
   const Topology local = load_topology("local", folders_, env_);
-  EXPECT_NO_THROW(check_chaos_services(direct, defaults));
+  EXPECT_NO_THROW(check_chaos_services(remote, defaults));
   EXPECT_NO_THROW(check_chaos_services(local, defaults));
-  EXPECT_TRUE(direct.operator_loop_crosses_link);
+  EXPECT_TRUE(remote.operator_loop_crosses_link);
   EXPECT_FALSE(local.operator_loop_crosses_link);
   const auto message = [](const Topology& t, const std::vector<std::string>& services) {
     try {
@@ -111,17 +120,21 @@ TEST_F(Topologies, ChaosNeedsARestartPolicyForEveryServiceItKills) {
     ADD_FAILURE() << "accepted";
     return std::string();
   };
-  EXPECT_EQ(message(direct, {"glove"}),
-            "--chaos-services: " + direct.file.string() +
+  EXPECT_EQ(message(remote, {"glove"}),
+            "--chaos-services: " + remote.file.string() +
                 ": service glove has no restart policy (restart: never); a killed glove would "
                 "stay down: give it restart: on-failure");
-  EXPECT_EQ(message(direct, {"grasp", "robot"}),
-            "--chaos-services: " + direct.file.string() + ": no service 'robot'");
+  EXPECT_EQ(message(remote, {"grasp", "robot"}),
+            "--chaos-services: " + remote.file.string() + ": no service 'robot'");
+  // local's robot is not restarted: a restarted robot would begin with the object back at its
+  // start.
+  EXPECT_NE(message(local, {"robot"}).find("service robot has no restart policy"),
+            std::string::npos);
 
-  // direct.yaml without its restart policies.
+  // ve-in-space.yaml without its restart policies.
   const fs::path own = root_ / "no-restarts.yaml";
   {
-    std::ifstream in(folders_.deploy_dir / "deployments" / "direct.yaml");
+    std::ifstream in(folders_.deploy_dir / "deployments" / "ve-in-space.yaml");
     std::ofstream out(own);
     for (std::string line; std::getline(in, line);) {
       if (line.find("restart:") == std::string::npos) out << line << "\n";
@@ -132,15 +145,15 @@ TEST_F(Topologies, ChaosNeedsARestartPolicyForEveryServiceItKills) {
 }
 
 TEST_F(Topologies, LaunchRequestCarriesTheRunsLinkDomainAndFolders) {
-  const Topology direct = load_topology("direct", folders_, env_);
-  const auto runs = plan_runs({"direct"}, {0.5}, 1, std::nullopt, 0.01, 120);
+  const Topology remote = load_topology("ve-in-space", folders_, env_);
+  const auto runs = plan_runs({"ve-in-space"}, {0.5}, 1, std::nullopt, 0.01, 120);
   ASSERT_EQ(runs.size(), 1u);
-  const launcher::SpawnRequest r = launch_request(runs[0], direct, folders_, 90.0, env_);
+  const launcher::SpawnRequest r = launch_request(runs[0], remote, folders_, 90.0, env_);
   EXPECT_EQ(r.executable, folders_.bin_dir / "vdr-launch");
   ASSERT_GE(r.argv.size(), 3u);
   EXPECT_EQ(r.argv[0], r.executable.string());
   EXPECT_EQ(r.argv[1], "run");
-  EXPECT_EQ(r.argv[2], direct.file.string());
+  EXPECT_EQ(r.argv[2], remote.file.string());
   const auto after = [&](const std::string& option) {
     const auto it = std::find(r.argv.begin(), r.argv.end(), option);
     return it == r.argv.end() || it + 1 == r.argv.end() ? std::string("(none)") : *(it + 1);

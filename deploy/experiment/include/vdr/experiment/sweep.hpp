@@ -30,7 +30,7 @@ inline constexpr double kMaxDelayS = 10.0;
 // "0,0.1,0.27": one-way delays in s, in the order given. Each finite, in
 // [0, kMaxDelayS], none twice. Throws OptionError naming `option` and the item.
 std::vector<double> parse_delays(const std::string& text, const std::string& option);
-// "direct,local": non-empty items without blanks, none twice.
+// "ve-in-space,local": non-empty items without blanks, none twice.
 std::vector<std::string> parse_names(const std::string& text, const std::string& option);
 
 // The link's jitter for a delay: `jitter_s` if given, else 5 % of the delay
@@ -116,7 +116,7 @@ struct RunResult {
   std::string restarts_by_service;  // "force=1;grasp=1": the services restarted
 };
 
-// "[3/36] direct delay=0.27 s repeat 2: success, overshoot 1.4 N, 12.3 s"; with
+// "[3/36] ve-in-space delay=0.27 s repeat 2: success, overshoot 1.4 N, 12.3 s"; with
 // chaos also ", kills 2/2 (force@1.23s, grasp@3.40s), restarts 2, events 1..8 ok".
 std::string progress_line(const RunResult& result, int total_runs);
 
