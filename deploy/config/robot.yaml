@@ -21,6 +21,11 @@ safety:                         # the command gate (common/robot, CommandGate)
   # The operator model closes up to closure 1.2 (deploy/glove/operator_cylinder.yaml), which asks
   # the thumb IP 0.196 rad beyond its 1.4 rad limit; the VE's kinematics clamps it there.
   joint_limit_margin_rad: 0.25
+  # Each command is played out at its source stamp plus the smallest delay seen plus this much,
+  # the motion interpolated between commands: the link's jitter (Moon: +-20 ms, docs/space_link.md)
+  # does not reach the hand. Executed on arrival, the Moon link's jittered commands shook the
+  # cylinder in the grasp: put down 5.6 mm from the VE's, 3.8 mm without jitter. Below deadline_s.
+  playout_delay_s: 0.05
 
 home:                           # where the hand waits for the first command, joints at zero
   wrist_position_m: [0.0, 0.0, 0.5]   # the palm in the world, m: clear of the scene

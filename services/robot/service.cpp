@@ -338,7 +338,7 @@ int run(int argc, char** argv) {
       std::ostringstream line;
       line << "commands=" << received << " accepted=" << counts.accepted
            << " rejected=" << counts.rejected << " clamped=" << gate.clamped()
-           << " holds=" << gate.holds() << " steps=" << steps
+           << " late=" << gate.late() << " holds=" << gate.holds() << " steps=" << steps
            << " skipped_steps=" << late_steps << " telemetry=" << telemetry << " " << cost.text()
            << std::fixed << std::setprecision(3) << " sim_s=" << sim.time_s()
            << " wall_s=" << wall_s << " rss_kb=" << rss << " peak_rss_kb=" << peak;

@@ -26,23 +26,27 @@ CommandGate::CommandGate(const model::Model& hand, const SafetyLimits& limits,
       limits_(limits),
       lower_(hand.lower_limits()),
       upper_(hand.upper_limits()),
-      q_goal_(std::move(q_start)),
-      T_wrist_goal_(T_world_wrist_start),
-      T_wrist_target_(T_world_wrist_start) {
+      q_target_(std::move(q_start)),
+      T_wrist_target_(T_world_wrist_start),
+      T_wrist_reference_(T_world_wrist_start) {
   if (!positive(limits.max_joint_speed_rad_s) || !positive(limits.max_wrist_speed_m_s) ||
       !positive(limits.max_wrist_turn_rad_s) || !positive(limits.lifespan_s) ||
       !positive(limits.deadline_s) || !std::isfinite(limits.joint_limit_margin_rad) ||
-      limits.joint_limit_margin_rad < 0.0) {
+      limits.joint_limit_margin_rad < 0.0 || !std::isfinite(limits.playout_delay_s) ||
+      limits.playout_delay_s < 0.0 || limits.playout_delay_s >= limits.deadline_s) {
     throw std::invalid_argument(
         "safety limits: every speed, the lifespan and the deadline must "
-        "be positive and finite, the joint limit margin finite and not negative");
+        "be positive and finite, the joint limit margin finite and not negative, the playout "
+        "delay not negative and less than the deadline");
   }
-  if (q_goal_.size() != hand.num_positions() || !q_goal_.allFinite() ||
+  if (q_target_.size() != hand.num_positions() || !q_target_.allFinite() ||
       !T_world_wrist_start.matrix().allFinite()) {
     throw std::invalid_argument("safety: the start posture must be finite, one value per joint");
   }
-  q_goal_ = q_goal_.cwiseMax(lower_).cwiseMin(upper_);
-  q_target_ = q_goal_;
+  q_target_ = q_target_.cwiseMax(lower_).cwiseMin(upper_);
+  q_reference_ = q_target_;
+  playout_ns_ = static_cast<std::int64_t>(std::llround(limits.playout_delay_s * 1e9));
+  plan_.push_back({0, q_target_, T_wrist_target_});
 }
 
 CommandVerdict CommandGate::submit(const RobotCommand& command, std::int64_t now_ns) {
@@ -62,7 +66,7 @@ CommandVerdict CommandGate::submit(const RobotCommand& command, std::int64_t now
   if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0.0) {
     return refuse("wrist orientation is not a rotation");
   }
-  Eigen::VectorXd goal = q_goal_;
+  Eigen::VectorXd goal = plan_.back().q;
   std::uint64_t clamped = 0;
   const double margin = limits_.joint_limit_margin_rad;
   for (const auto& [name, value] : command.joints) {
@@ -80,8 +84,21 @@ CommandVerdict CommandGate::submit(const RobotCommand& command, std::int64_t now
     if (goal[q] != value) ++clamped;
   }
   clamped_ += clamped;
-  q_goal_ = std::move(goal);
-  T_wrist_goal_ = T;
+  const std::int64_t delay_ns = now_ns - command.source_stamp_ns;
+  if (holding_) {
+    // The motion (re)starts from where the targets are, a playout delay
+    // before this command's turn.
+    plan_.clear();
+    plan_.push_back({command.source_stamp_ns - playout_ns_, q_target_, T_wrist_target_});
+    min_delay_ns_ = delay_ns;
+  } else if (delay_ns < min_delay_ns_) {
+    min_delay_ns_ = delay_ns;
+  }
+  if (delay_ns - min_delay_ns_ > playout_ns_) ++late_;
+  // Source stamps out of order would run the time line backwards: a command
+  // stamped before the previous one takes its turn with it.
+  plan_.push_back({std::max(command.source_stamp_ns, plan_.back().stamp_ns), std::move(goal), T});
+  if (plan_.size() > kMaxWaypoints) plan_.pop_front();
   last_sequence_ = command.sequence;
   last_accept_ns_ = now_ns;
   holding_ = false;
@@ -94,14 +111,36 @@ void CommandGate::advance(std::int64_t now_ns, double dt_s) {
     ++holds_;
   }
   if (holding_ || !(dt_s > 0.0)) return;
+  // The reference: the plan at source time `now - min delay - playout`,
+  // interpolated between the waypoint passed last and the next one.
+  const std::int64_t at_ns = now_ns - min_delay_ns_ - playout_ns_;
+  while (plan_.size() > 1 && plan_[1].stamp_ns <= at_ns) plan_.pop_front();
+  const Waypoint& passed = plan_.front();
+  if (plan_.size() == 1 || at_ns <= passed.stamp_ns) {
+    q_reference_ = passed.q;
+    T_wrist_reference_ = passed.T_world_wrist;
+  } else {
+    const Waypoint& next = plan_[1];
+    const double s = static_cast<double>(at_ns - passed.stamp_ns) /
+                     static_cast<double>(next.stamp_ns - passed.stamp_ns);
+    q_reference_ = passed.q + s * (next.q - passed.q);
+    T_wrist_reference_.translation() =
+        passed.T_world_wrist.translation() +
+        s * (next.T_world_wrist.translation() - passed.T_world_wrist.translation());
+    T_wrist_reference_.linear() = Eigen::Quaterniond(passed.T_world_wrist.linear())
+                                      .slerp(s, Eigen::Quaterniond(next.T_world_wrist.linear()))
+                                      .normalized()
+                                      .toRotationMatrix();
+  }
+
   const double joint_step = limits_.max_joint_speed_rad_s * dt_s;
-  q_target_ += (q_goal_ - q_target_).cwiseMax(-joint_step).cwiseMin(joint_step);
-  const Eigen::Vector3d dp = T_wrist_goal_.translation() - T_wrist_target_.translation();
+  q_target_ += (q_reference_ - q_target_).cwiseMax(-joint_step).cwiseMin(joint_step);
+  const Eigen::Vector3d dp = T_wrist_reference_.translation() - T_wrist_target_.translation();
   const double reach = limits_.max_wrist_speed_m_s * dt_s;
   T_wrist_target_.translation() +=
       dp.norm() > reach ? Eigen::Vector3d(dp * (reach / dp.norm())) : dp;
   const Eigen::Quaterniond from(T_wrist_target_.linear());
-  const Eigen::Quaterniond to(T_wrist_goal_.linear());
+  const Eigen::Quaterniond to(T_wrist_reference_.linear());
   const double angle = from.angularDistance(to);
   const double turn = limits_.max_wrist_turn_rad_s * dt_s;
   T_wrist_target_.linear() =

@@ -51,6 +51,18 @@ const yaml::ParameterFile<RobotConfig, RobotError>& file() {
       safety("deadline_s", &SafetyLimits::deadline_s, Bounds{1e-3, 60.0, "s"}),
       safety("joint_limit_margin_rad", &SafetyLimits::joint_limit_margin_rad,
              Bounds{0.0, 1.0, "rad"}),
+      F{"safety.playout_delay_s",
+        [](const yaml::Reader& r, const YAML::Node& v, const std::string& path, C& c) {
+          c.safety.playout_delay_s = r.number(v, path, Bounds{0.0, 60.0, "s"});
+        },
+        [](const yaml::Reader& r, const C& c) {
+          r.check_range(c.safety.playout_delay_s, Bounds{0.0, 60.0, "s"}, "safety.playout_delay_s");
+          // Played out within the deadline: holding never cuts off a command in the buffer.
+          if (!(c.safety.playout_delay_s < c.safety.deadline_s)) {
+            r.fail("safety.playout_delay_s", "must be less than safety.deadline_s (" +
+                                                 yaml::format_number(c.safety.deadline_s) + " s)");
+          }
+        }},
       F{"home.wrist_position_m",
         [](const yaml::Reader& r, const YAML::Node& v, const std::string& path, C& c) {
           c.home_position_m = r.vector3(v, path);

@@ -30,7 +30,9 @@ TEST(RobotConfig, TheShippedFileHoldsTheDefaults) {
   EXPECT_EQ(dut.safety.deadline_s, defaults.safety.deadline_s);
   EXPECT_EQ(dut.safety.max_wrist_speed_m_s, defaults.safety.max_wrist_speed_m_s);
   EXPECT_EQ(dut.telemetry_rate_hz, defaults.telemetry_rate_hz);
-  EXPECT_EQ(dut.safety.joint_limit_margin_rad, 0.25);  // the one key that differs
+  // The two keys that differ: the margin for the operator model's closure and the playout.
+  EXPECT_EQ(dut.safety.joint_limit_margin_rad, 0.25);
+  EXPECT_EQ(dut.safety.playout_delay_s, 0.05);
   EXPECT_EQ(dut.home_position_m, defaults.home_position_m);
   EXPECT_EQ(dut.attach_min_links, defaults.attach_min_links);
 }
@@ -58,6 +60,13 @@ TEST(RobotConfig, BadKeysAndValuesAreRefusedNamingThem) {
             std::string::npos)
       << message_of("physics: {timestep_s: 0.01}\n");
   EXPECT_NE(message_of("safety: {lifespan_s: .nan}\n").find("safety.lifespan_s"),
+            std::string::npos);
+  // Played out within the deadline, or holding would cut off buffered commands.
+  EXPECT_NE(message_of("safety: {playout_delay_s: 0.2, deadline_s: 0.1}\n")
+                .find("safety.playout_delay_s: must be less than safety.deadline_s (0.1 s)"),
+            std::string::npos)
+      << message_of("safety: {playout_delay_s: 0.2, deadline_s: 0.1}\n");
+  EXPECT_NE(message_of("safety: {playout_delay_s: -0.01}\n").find("safety.playout_delay_s"),
             std::string::npos);
   EXPECT_NE(message_of("telemetry: {rate_hz: fast}\n").find("telemetry.rate_hz"),
             std::string::npos);
