@@ -226,14 +226,20 @@ int run(int argc, char** argv) {
 
     timespec start{};
     clock_gettime(CLOCK_MONOTONIC, &start);
+    // Step k is due at start + k * step on the monotonic clock, and stands
+    // for system time start_system + k * step: the gate moves its targets on
+    // the steps' own times, so that steps made up late move the hand as they
+    // would have on time.
+    const auto start_system = static_cast<std::int64_t>(service::now_ns());
     const auto wall_start = std::chrono::steady_clock::now();
     std::int64_t tick = 0;
     std::int64_t next_telemetry_ns = 0;
     auto last_report = wall_start;
-    // Steps behind schedule that are made up at once; beyond them the
-    // schedule is moved on (the physics runs slower than the wall clock, and
-    // the skipped steps are counted).
-    constexpr std::int64_t kMaxCatchUpSteps = 50;
+    // Steps behind schedule that are made up at once (0.5 s at 1 kHz: a
+    // process the machine did not run for that long, at some 60 us a step);
+    // beyond them the schedule is moved on (the physics runs slower than the
+    // wall clock, and the skipped steps are counted).
+    const std::int64_t max_catch_up_steps = std::max<std::int64_t>(50, 500'000'000 / step_ns);
     while (!svc.stopping()) {
       const timespec due = add_ns(start, tick * step_ns);
       while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &due, nullptr) == EINTR) {
@@ -267,7 +273,8 @@ int run(int argc, char** argv) {
       }
       taken.clear();
 
-      gate.advance(now_system, dt_s);
+      // Commands are judged on their arrival (now), the motion on the step's time.
+      gate.advance(start_system + tick * step_ns, dt_s);
       if (gate.holds() != holds_logged) {
         holds_logged = gate.holds();
         svc.log("no command accepted within " + std::to_string(config.safety.deadline_s) +
@@ -312,7 +319,7 @@ int run(int argc, char** argv) {
       timespec now{};
       clock_gettime(CLOCK_MONOTONIC, &now);
       const std::int64_t behind = diff_ns(now, start) / step_ns - tick;
-      if (behind > kMaxCatchUpSteps) {
+      if (behind > max_catch_up_steps) {
         late_steps += static_cast<std::uint64_t>(behind);
         tick += behind;  // sim time no longer equals wall time; counted
         next_telemetry_ns = std::max(next_telemetry_ns, (tick + 1) * step_ns);
