@@ -32,6 +32,8 @@ set(VDR_TEST_DOMAIN_TABLE
   command_source_test 211 1
   force_stamps_test 212 1
   experiment_chaos_test 213 1
+  robot_pipeline_test 214 3
+  robot_pipeline_test_gate 217 2
   grasp_fault_test 220 9
   grasp_two_hosts_test 229 1
   link_outage_test 230 1
