@@ -22,7 +22,7 @@
 #include <vdr/topics/topics.hpp>
 
 // Every IDL type that has a topic, for code that must name each one:
-// VDR_DDS_MESSAGE_TYPES(X) expands X(HandCommand) ... X(ObjectState).
+// VDR_DDS_MESSAGE_TYPES(X) expands X(HandCommand) ... X(CommandAck).
 #define VDR_DDS_MESSAGE_TYPES(X) \
   X(HandCommand)                 \
   X(HandState)                   \
@@ -30,7 +30,9 @@
   X(ContactForces)               \
   X(GraspStatus)                 \
   X(GraspEvent)                  \
-  X(ObjectState)
+  X(ObjectState)                 \
+  X(RobotState)                  \
+  X(CommandAck)
 
 namespace vdr::msg {
 #define VDR_DDS_DECLARE(Msg) class Msg;
