@@ -8,6 +8,7 @@ add_library(vdr_viz STATIC
   src/conversions.cpp
   src/exporter.cpp
   src/hub.cpp
+  src/predictive.cpp
   src/protocol.cpp
   src/scene_builder.cpp
   src/server.cpp

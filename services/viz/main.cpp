@@ -2,7 +2,9 @@
 // the web viewer (static files of services/viz/web, three.js, the models'
 // meshes) over HTTP, and the Foxglove WebSocket protocol v1 with the hand's
 // and the objects' frames (/tf), their geometry (/scene, links in contact in
-// red) and the vdr topics as JSON. The DDS readers (monitor QoS class;
+// red) and the vdr topics as JSON; the robot's telemetry as a ghost of hand
+// and object under robot/ (/robot/tf, /robot/scene) with the round trip and
+// the divergence from the VE (/robot/predictive). The DDS readers (monitor QoS class;
 // ObjectState and GraspEvent: their own classes, see below) only
 // convert and hand samples to the hub; a client that reads slowly, or not
 // at all, fills only its own bounded queue (docs/viz.md). It listens on
@@ -28,6 +30,7 @@
 #include <vdr_idl/glove.h>
 #include <vdr_idl/grasp.h>
 #include <vdr_idl/hand.h>
+#include <vdr_idl/robot.h>
 
 #include <sys/stat.h>
 
@@ -232,6 +235,18 @@ int main(int argc, char** argv) {
                                           [&](const msg::ObjectState& s, const SampleInfo& i) {
                                             exporter.on_object_state(s, i.reception_stamp_ns);
                                           });
+
+    // The robot across the link: its telemetry becomes the ghost and the
+    // predictive display's figures (docs/viz.md). Both are stream topics
+    // (docs/qos.md); the monitor class asks nothing of their writer.
+    dds::Reader<msg::RobotState> robot_states(participant, topics::kRobotState, qos,
+                                              [&](const msg::RobotState& s, const SampleInfo& i) {
+                                                exporter.on_robot_state(s, i.reception_stamp_ns);
+                                              });
+    dds::Reader<msg::CommandAck> acks(participant, topics::kCommandAck, qos,
+                                      [&](const msg::CommandAck& s, const SampleInfo& i) {
+                                        exporter.on_command_ack(s, i.reception_stamp_ns);
+                                      });
 
     viz::ServerConfig server_config;
     server_config.bind_address = bind_address;

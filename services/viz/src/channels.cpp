@@ -94,14 +94,13 @@ json condition(const char* description) {
                 description);
 }
 
-std::string frame_transforms_schema() {
+std::string frame_transforms_schema(const char* stamp, const char* parent, const char* child) {
   const json transform =
-      object("foxglove.FrameTransform",
-             {{"timestamp", time_schema("the glove sample's source stamp")},
-              {"parent_frame_id", string("world, or the palm link for a held object")},
-              {"child_frame_id", string("a hand link, an object or a support")},
-              {"translation", vector3("T_parent_child, m")},
-              {"rotation", quaternion("T_parent_child")}});
+      object("foxglove.FrameTransform", {{"timestamp", time_schema(stamp)},
+                                         {"parent_frame_id", string(parent)},
+                                         {"child_frame_id", string(child)},
+                                         {"translation", vector3("T_parent_child, m")},
+                                         {"rotation", quaternion("T_parent_child")}});
   return object("foxglove.FrameTransforms", {{"transforms", array_of(transform)}}).dump();
 }
 
@@ -169,7 +168,9 @@ std::string scene_update_schema() {
        {"id", string("the link, object or support")},
        {"lifetime", duration_schema("0: forever")},
        {"frame_locked", boolean()},
-       {"metadata", array_of(key_value, "kind: hand|object|support; in_contact: true|false")},
+       {"metadata", array_of(key_value,
+                             "kind: hand|object|support (/scene), robot_hand|robot_object "
+                             "(/robot/scene); in_contact: true|false (false on /robot/scene)")},
        {"arrows", array_of(arrow, "always empty")},
        {"cubes", array_of(cube)},
        {"spheres", array_of(sphere)},
@@ -277,6 +278,77 @@ std::string grasp_state_schema() {
       .dump();
 }
 
+json nullable_number(const char* description) {
+  return described({{"type", json::array({"number", "null"})}}, description);
+}
+
+std::string robot_state_schema() {
+  const json joint = object(nullptr, {{"joint", string()},
+                                      {"position_rad", number("measured (m: prismatic)")},
+                                      {"velocity_rad_s", number("measured (m/s: prismatic)")}});
+  const json contact = object(nullptr, {{"link", string("hand link")},
+                                        {"body", string("the object or support it touches")},
+                                        {"point_world_m", xyz(nullptr, nullptr)},
+                                        {"normal_force_n", number(">= 0")}});
+  const json measured = object(nullptr, {{"object", string()},
+                                         {"T_world_object", pose(nullptr)},
+                                         {"linear_velocity_mps", xyz(nullptr, "world frame")},
+                                         {"angular_velocity_rad_s", xyz(nullptr, "world frame")}});
+  return object("vdr.RobotState",
+                {{"telemetry_sequence", integer("1, 2, 3, ... per sample of the robot")},
+                 {"command_sequence", integer("of the last command executed; 0: none yet")},
+                 {"command_source_stamp_ns", integer("its glove stamp")},
+                 {"measured_ns", integer("robot's system clock")},
+                 {"sim_time_s", number("physics time since the robot started")},
+                 {"holding", boolean("no command within the deadline")},
+                 {"joints", array_of(joint)},
+                 {"contacts", array_of(contact)},
+                 {"objects", array_of(measured)}})
+      .dump();
+}
+
+json command_ack_schema() {
+  json status = string();
+  status["enum"] = {"accepted", "executing", "rejected"};
+  return object("vdr.CommandAck", {{"command_sequence", integer()},
+                                   {"status", status},
+                                   {"reason", string("why it was rejected; empty otherwise")},
+                                   {"acked_ns", integer("robot's system clock")},
+                                   {"accepted_count", integer("since the robot started")},
+                                   {"rejected_count", integer()},
+                                   {"last_rejected_sequence", integer("0: none")},
+                                   {"last_rejected_reason", string()}});
+}
+
+std::string predictive_schema() {
+  const json divergence = object(
+      nullptr, {{"object", string()},
+                {"sequence", described({{"type", json::array({"integer", "null"})}, {"minimum", 0}},
+                                       "glove sample whose VE pose was compared (same command)")},
+                {"position_m", nullable_number("VE vs robot for the same command")},
+                {"angle_rad", nullable_number("VE vs robot for the same command")},
+                {"now_position_m", number("the newest of each, as shown")},
+                {"now_angle_rad", number("the newest of each, as shown")}});
+  json ack = command_ack_schema();
+  ack["type"] = json::array({"object", "null"});
+  ack["description"] = "the last CommandAck; null before the first";
+  return object(
+             "vdr.PredictiveDisplay",
+             {{"round_trip_ms",
+               nullable_number("HandCommand N received -> first RobotState executing N received")},
+              {"round_trip_ms_p50", nullable_number("median of the last 256")},
+              {"round_trips", integer("commands timed")},
+              {"ack_round_trip_ms", nullable_number("HandCommand N -> CommandAck N received")},
+              {"ack_round_trip_ms_p50", nullable_number("median of the last 256")},
+              {"ack_round_trips", integer()},
+              {"command_sequence", integer("the last command the robot executed")},
+              {"telemetry_sequence", integer()},
+              {"holding", boolean()},
+              {"ack", ack},
+              {"divergence", array_of(divergence)}})
+      .dump();
+}
+
 std::string topic_stats_schema() {
   const json topic = object(nullptr, {{"topic", string("DDS topic, e.g. vdr/HandState")},
                                       {"received", integer()},
@@ -302,7 +374,10 @@ HubChannel make(std::uint32_t id, const char* topic, const char* schema_name, st
 
 std::vector<HubChannel> channel_table() {
   return {
-      make(kTfChannel, "/tf", "foxglove.FrameTransforms", frame_transforms_schema()),
+      make(kTfChannel, "/tf", "foxglove.FrameTransforms",
+           frame_transforms_schema("the glove sample's source stamp",
+                                   "world, or the palm link for a held object",
+                                   "a hand link, an object or a support")),
       make(kSceneChannel, "/scene", "foxglove.SceneUpdate", scene_update_schema()),
       make(kHandStateChannel, "/vdr/hand_state", "vdr.HandState", hand_state_schema()),
       make(kContactSetChannel, "/vdr/contact_set", "vdr.ContactSet", contact_set_schema()),
@@ -315,6 +390,13 @@ std::vector<HubChannel> channel_table() {
            object_state_schema().dump()),
       make(kTopicStatsChannel, "/vdr/topic_stats", "vdr.TopicStats", topic_stats_schema()),
       make(kGraspStateChannel, "/vdr/grasp_state", "vdr.GraspState", grasp_state_schema()),
+      make(kRobotTfChannel, "/robot/tf", "foxglove.FrameTransforms",
+           frame_transforms_schema("when the robot measured it (RobotState measured_ns)", "world",
+                                   "robot/<hand link> or robot/<object>")),
+      make(kRobotSceneChannel, "/robot/scene", "foxglove.SceneUpdate", scene_update_schema()),
+      make(kRobotStateChannel, "/robot/state", "vdr.RobotState", robot_state_schema()),
+      make(kCommandAckChannel, "/robot/command_ack", "vdr.CommandAck", command_ack_schema().dump()),
+      make(kPredictiveChannel, "/robot/predictive", "vdr.PredictiveDisplay", predictive_schema()),
   };
 }
 

@@ -70,6 +70,22 @@ json object_transform(const msg::ObjectState& s) {
                          s.object_id().to_string(), s.T_parent_object());
 }
 
+std::string robot_frame(const std::string& name) { return kRobotFramePrefix + name; }
+
+json robot_transforms(const msg::RobotState& s) {
+  json out = json::array();
+  const std::uint64_t stamp = s.measured_ns();
+  for (const auto& l : s.links()) {
+    out.push_back(
+        frame_transform(stamp, "world", robot_frame(l.link().to_string()), l.T_world_link()));
+  }
+  for (const auto& o : s.objects()) {
+    out.push_back(
+        frame_transform(stamp, "world", robot_frame(o.object().to_string()), o.T_world_object()));
+  }
+  return out;
+}
+
 json hand_state_json(const msg::HandState& s) {
   json joints = json::array();
   for (const auto& j : s.joints()) joints.push_back(json(msg_json::to_json(j)));
@@ -122,6 +138,36 @@ json object_state_json(const msg::ObjectState& s) {
   out["T_world_object"] = to_json(s.T_world_object());
   out["T_parent_object"] = to_json(s.T_parent_object());
   return out;
+}
+
+json robot_state_json(const msg::RobotState& s) {
+  json joints = json::array();
+  for (const auto& j : s.joints()) joints.push_back(json(msg_json::to_json(j)));
+  json contacts = json::array();
+  for (const auto& c : s.contacts()) contacts.push_back(json(msg_json::to_json(c)));
+  json objects = json::array();
+  for (const auto& o : s.objects()) {
+    objects.push_back(
+        {{"object", o.object().to_string()},
+         {"T_world_object", to_json(o.T_world_object())},
+         {"linear_velocity_mps", json(msg_json::to_json(o.linear_velocity_mps()))},
+         {"angular_velocity_rad_s", json(msg_json::to_json(o.angular_velocity_rad_s()))}});
+  }
+  return {{"telemetry_sequence", s.telemetry_sequence()},
+          {"command_sequence", s.last_command_sequence()},
+          {"command_source_stamp_ns", s.header().source_stamp_ns()},
+          {"measured_ns", s.measured_ns()},
+          {"sim_time_s", s.sim_time_s()},
+          {"holding", s.holding()},
+          {"joints", std::move(joints)},
+          {"contacts", std::move(contacts)},
+          {"objects", std::move(objects)}};
+}
+
+json command_ack_json(const msg::CommandAck& s) {
+  return pick(msg_json::to_json(s, kOptions),
+              {"command_sequence", "status", "reason", "acked_ns", "accepted_count",
+               "rejected_count", "last_rejected_sequence", "last_rejected_reason"});
 }
 
 std::string dump_payload(const json& payload) {

@@ -21,6 +21,15 @@ template <typename Map>
 void keep_newest(Map& pending) {
   while (pending.size() > kMaxPending) pending.erase(pending.begin());
 }
+
+Eigen::Isometry3d to_isometry(const msg::Pose& pose) {
+  const auto& p = pose.position_m();
+  const auto& q = pose.orientation();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized().toRotationMatrix();
+  T.translation() = Eigen::Vector3d(p.x(), p.y(), p.z());
+  return T;
+}
 }  // namespace
 
 Exporter::Exporter(Hub& hub, const SceneBuilder& scene, std::int64_t start_ns)
@@ -62,6 +71,8 @@ void Exporter::publish_tf(std::uint64_t frame_ns, std::uint64_t data_ns) {
 
 void Exporter::on_hand_command(const msg::HandCommand& s, std::int64_t reception_ns) {
   stats_.record(topics::kHandCommand, reception_ns, s.header().source_stamp_ns());
+  std::lock_guard<std::mutex> lock(mutex_);
+  predictive_.on_command(s.header().sequence_number(), s.header().source_stamp_ns(), reception_ns);
 }
 
 void Exporter::on_hand_state(const msg::HandState& s, std::int64_t reception_ns) {
@@ -132,6 +143,10 @@ void Exporter::on_object_state(const msg::ObjectState& s, std::int64_t reception
   stats_.record(topics::kObjectState, reception_ns, s.header().source_stamp_ns());
   std::lock_guard<std::mutex> lock(mutex_);
   const std::uint64_t frame_ns = frame_stamp(reception_ns);
+  // Every VE state, also one a newer state shown already supersedes: the
+  // robot's telemetry is compared with the VE's state of its command.
+  predictive_.on_ve_object(s.object_id().to_string(), sequence, s.header().source_stamp_ns(),
+                           to_isometry(s.T_world_object()));
   // The grasp service's first state comes from no glove sample (stamp 0):
   // its transform is stamped like the newest sample seen.
   const std::uint64_t stamp = s.header().source_stamp_ns() != 0 ? s.header().source_stamp_ns()
@@ -192,6 +207,32 @@ void Exporter::publish_state(std::uint64_t sequence, const PendingStatus* status
                 {"status", status != nullptr ? status->payload : json(nullptr)},
                 {"object", object.payload},
                 {"transform", object.transform}});
+}
+
+void Exporter::on_robot_state(const msg::RobotState& s, std::int64_t reception_ns) {
+  stats_.record(topics::kRobotState, reception_ns, s.header().source_stamp_ns());
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::uint64_t frame_ns = frame_stamp(reception_ns);
+  const json predictive = predictive_.on_robot_state(s, reception_ns);
+  if (!ghost_published_) {
+    ghost_published_ = true;
+    publish_json(kRobotSceneChannel, frame_ns, scene_.ghost_scene_update(s.measured_ns()));
+  }
+  publish_json(kRobotTfChannel, frame_ns, {{"transforms", robot_transforms(s)}});
+  if (hub_.wanted(kRobotStateChannel)) {
+    publish_json(kRobotStateChannel, frame_ns, robot_state_json(s));
+  }
+  publish_json(kPredictiveChannel, frame_ns, predictive);
+}
+
+void Exporter::on_command_ack(const msg::CommandAck& s, std::int64_t reception_ns) {
+  stats_.record(topics::kCommandAck, reception_ns, s.header().source_stamp_ns());
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::uint64_t frame_ns = frame_stamp(reception_ns);
+  predictive_.on_ack(s, reception_ns);
+  if (hub_.wanted(kCommandAckChannel)) {
+    publish_json(kCommandAckChannel, frame_ns, command_ack_json(s));
+  }
 }
 
 void Exporter::publish_topic_stats(std::int64_t now_ns) {

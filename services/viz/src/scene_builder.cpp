@@ -178,6 +178,29 @@ SceneBuilder::SceneBuilder(const model::Model& hand, const scene::Scene& scene,
   for (const auto& b : scene.supports) add_body(b, Kind::kSupport, supports_);
 }
 
+json SceneBuilder::entity_json(const Entity& e, const std::string& id, const char* kind,
+                               bool touching, const json& stamp,
+                               const Eigen::Vector4d* rgba) const {
+  json entity = {{"timestamp", stamp},
+                 {"frame_id", id},
+                 {"id", id},
+                 {"lifetime", {{"sec", 0}, {"nsec", 0}}},
+                 {"frame_locked", true},
+                 {"metadata",
+                  {{{"key", "kind"}, {"value", kind}},
+                   {{"key", "in_contact"}, {"value", touching ? "true" : "false"}}}}};
+  for (const char* list :
+       {"arrows", "cubes", "spheres", "cylinders", "lines", "triangles", "texts", "models"}) {
+    entity[list] = json::array();
+  }
+  for (const auto& p : e.primitives) {
+    json body = p.body;
+    body["color"] = rgba_json(rgba != nullptr ? *rgba : p.rgba);
+    entity[p.list].push_back(std::move(body));
+  }
+  return entity;
+}
+
 json SceneBuilder::scene_update(const std::set<std::string>& in_contact,
                                 std::uint64_t stamp_ns) const {
   static const Eigen::Vector4d kRed(1.0, 0.0, 0.0, 1.0);
@@ -185,24 +208,20 @@ json SceneBuilder::scene_update(const std::set<std::string>& in_contact,
   const json stamp = to_time_json(stamp_ns);
   for (const auto& e : entities_) {
     const bool touching = in_contact.count(e.id) != 0;
-    json entity = {{"timestamp", stamp},
-                   {"frame_id", e.id},
-                   {"id", e.id},
-                   {"lifetime", {{"sec", 0}, {"nsec", 0}}},
-                   {"frame_locked", true},
-                   {"metadata",
-                    {{{"key", "kind"}, {"value", kind_name(e.kind)}},
-                     {{"key", "in_contact"}, {"value", touching ? "true" : "false"}}}}};
-    for (const char* list :
-         {"arrows", "cubes", "spheres", "cylinders", "lines", "triangles", "texts", "models"}) {
-      entity[list] = json::array();
-    }
-    for (const auto& p : e.primitives) {
-      json body = p.body;
-      body["color"] = rgba_json(touching && e.kind == Kind::kHand ? kRed : p.rgba);
-      entity[p.list].push_back(std::move(body));
-    }
-    entities.push_back(std::move(entity));
+    const bool red = touching && e.kind == Kind::kHand;
+    entities.push_back(
+        entity_json(e, e.id, kind_name(e.kind), touching, stamp, red ? &kRed : nullptr));
+  }
+  return {{"deletions", json::array()}, {"entities", entities}};
+}
+
+json SceneBuilder::ghost_scene_update(std::uint64_t stamp_ns) const {
+  json entities = json::array();
+  const json stamp = to_time_json(stamp_ns);
+  for (const auto& e : entities_) {
+    if (e.kind == Kind::kSupport) continue;
+    const char* kind = e.kind == Kind::kHand ? "robot_hand" : "robot_object";
+    entities.push_back(entity_json(e, robot_frame(e.id), kind, false, stamp, &kGhostRgba));
   }
   return {{"deletions", json::array()}, {"entities", entities}};
 }

@@ -57,6 +57,11 @@ const kExpectedChannels = {
   "/vdr/object_state": "vdr.ObjectState",
   "/vdr/topic_stats": "vdr.TopicStats",
   "/vdr/grasp_state": "vdr.GraspState",
+  "/robot/tf": "foxglove.FrameTransforms",
+  "/robot/scene": "foxglove.SceneUpdate",
+  "/robot/state": "vdr.RobotState",
+  "/robot/command_ack": "vdr.CommandAck",
+  "/robot/predictive": "vdr.PredictiveDisplay",
 };
 const kRed = { r: 1, g: 0, b: 0, a: 1 };
 
@@ -420,7 +425,8 @@ async function main() {
   for (const kind of ["attached", "detached"]) {
     check(out.event_kinds.includes(kind), `no '${kind}' grasp event (${out.event_kinds.join(", ")})`);
   }
-  for (const topic of Object.keys(kExpectedChannels)) {
+  // The robot's channels carry frames only when a vdr-robot runs; this pipeline has none.
+  for (const topic of Object.keys(kExpectedChannels).filter((t) => !t.startsWith("/robot/"))) {
     check((out.counts[topic] ?? 0) > 0, `nothing on ${topic}`);
   }
   check(out.last_topic_stats?.topics?.length === 9, "topic stats without the nine topics of vdr::topics::kAll");

@@ -33,6 +33,8 @@ using namespace std::chrono_literals;
 
 constexpr double kMaxRateHz = 20.0;
 constexpr std::size_t kQueueLimit = 4;
+// Every channel vdr-viz advertises (docs/viz.md, "Channels"); the robot's five stay empty here.
+constexpr std::size_t kChannels = 15;
 
 // Handshake, serverInfo and advertise, then a subscription to `topics`
 // (all when empty) with subscription id = channel id. Blocking.
@@ -169,7 +171,7 @@ void run(int domain, bool with_stalled_client, RunResult& out) {
     bool ready = r && (*r)["subscriptions"] == 2;
     if (stalled) {
       const auto st = client_stats(s, stalled->remote_name());
-      ready = ready && st && (*st)["subscriptions"] == 10;
+      ready = ready && st && (*st)["subscriptions"] == kChannels;
     }
     if (ready) break;
     ASSERT_LT(std::chrono::steady_clock::now(), subscribed_deadline) << s.dump(2);
@@ -177,7 +179,7 @@ void run(int domain, bool with_stalled_client, RunResult& out) {
   }
   ASSERT_EQ(reader.subscriptions(), 2u);
   if (stalled) {
-    ASSERT_EQ(stalled->subscriptions(), 10u);
+    ASSERT_EQ(stalled->subscriptions(), kChannels);
   }
 
   pipeline.release_glove();

@@ -70,11 +70,11 @@ TEST(VizFoxglove, FrameTransformsMatchThePipelinesHandStates) {
        out_path, "--quiet-s", "3", "--max-s", "120"},
       pipeline.dir() + "/client.log");
   const auto subscribed_deadline = std::chrono::steady_clock::now() + 30s;
-  while (client.log().find("subscribed to 10 channels") == std::string::npos &&
+  while (client.log().find("subscribed to 15 channels") == std::string::npos &&
          std::chrono::steady_clock::now() < subscribed_deadline && client.running()) {
     std::this_thread::sleep_for(50ms);
   }
-  ASSERT_NE(client.log().find("subscribed to 10 channels"), std::string::npos) << client.log();
+  ASSERT_NE(client.log().find("subscribed to 15 channels"), std::string::npos) << client.log();
 
   pipeline.release_glove();
   // The client ends by itself once /tf is quiet after the run.

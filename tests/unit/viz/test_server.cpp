@@ -167,7 +167,7 @@ TEST_F(VizServer, HandshakeEchoesTheSubprotocolThenServerInfoAndAdvertise) {
   EXPECT_FALSE(info.contains("supportedEncodings"));
   const json advertise = client.read_json();
   EXPECT_EQ(advertise["op"], "advertise");
-  ASSERT_EQ(advertise["channels"].size(), 10u);
+  ASSERT_EQ(advertise["channels"].size(), 15u);
   std::vector<std::string> topics;
   for (const auto& c : advertise["channels"]) {
     topics.push_back(c["topic"]);
@@ -175,10 +175,12 @@ TEST_F(VizServer, HandshakeEchoesTheSubprotocolThenServerInfoAndAdvertise) {
     EXPECT_EQ(c["schemaEncoding"], "jsonschema");
     EXPECT_TRUE(json::parse(c["schema"].get<std::string>()).is_object()) << c["topic"];
   }
-  EXPECT_EQ(topics, (std::vector<std::string>{
-                        "/tf", "/scene", "/vdr/hand_state", "/vdr/contact_set",
-                        "/vdr/contact_forces", "/vdr/grasp_status", "/vdr/grasp_event",
-                        "/vdr/object_state", "/vdr/topic_stats", "/vdr/grasp_state"}));
+  EXPECT_EQ(topics,
+            (std::vector<std::string>{"/tf", "/scene", "/vdr/hand_state", "/vdr/contact_set",
+                                      "/vdr/contact_forces", "/vdr/grasp_status",
+                                      "/vdr/grasp_event", "/vdr/object_state", "/vdr/topic_stats",
+                                      "/vdr/grasp_state", "/robot/tf", "/robot/scene",
+                                      "/robot/state", "/robot/command_ack", "/robot/predictive"}));
 }
 
 TEST_F(VizServer, HandshakeWithoutTheSubprotocolIsRefused) {

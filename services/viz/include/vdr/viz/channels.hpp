@@ -1,5 +1,5 @@
 #pragma once
-// The ten channels vdr-viz advertises (docs/viz.md): ids, topics, schema
+// The fifteen channels vdr-viz advertises (docs/viz.md): ids, topics, schema
 // names and JSON Schemas, and how each one queues.
 
 #include <vdr/viz/hub.hpp>
@@ -21,6 +21,13 @@ enum ChannelId : std::uint32_t {
   kObjectStateChannel = 8,    // /vdr/object_state    vdr.ObjectState
   kTopicStatsChannel = 9,     // /vdr/topic_stats     vdr.TopicStats
   kGraspStateChannel = 10,    // /vdr/grasp_state     vdr.GraspState (status + object, one sample)
+  // The robot across the link (vdr-robot's RobotState and CommandAck), its
+  // frames under robot/ (docs/viz.md, "Predictive display").
+  kRobotTfChannel = 11,     // /robot/tf           foxglove.FrameTransforms
+  kRobotSceneChannel = 12,  // /robot/scene        foxglove.SceneUpdate (the ghost)
+  kRobotStateChannel = 13,  // /robot/state        vdr.RobotState
+  kCommandAckChannel = 14,  // /robot/command_ack  vdr.CommandAck
+  kPredictiveChannel = 15,  // /robot/predictive   vdr.PredictiveDisplay
 };
 
 // Every channel, in id order. Events queue; every other channel coalesces

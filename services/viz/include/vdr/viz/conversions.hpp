@@ -8,6 +8,7 @@
 #include <vdr_idl/force.h>
 #include <vdr_idl/grasp.h>
 #include <vdr_idl/hand.h>
+#include <vdr_idl/robot.h>
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
@@ -34,6 +35,15 @@ nlohmann::json hand_transforms(const msg::HandState& s);
 // parent frame -> object with T_parent_object.
 nlohmann::json object_transform(const msg::ObjectState& s);
 
+// The robot's frames are the VE's names under this prefix ("robot/palm",
+// "robot/cylinder"), children of the one "world" both share: in a Foxglove
+// 3D panel the ghost and the VE hand are two trees side by side.
+inline constexpr const char* kRobotFramePrefix = "robot/";
+std::string robot_frame(const std::string& name);
+// world -> robot/<link> for every link, then world -> robot/<object> for
+// every object the robot measures, stamped with the RobotState's measured_ns.
+nlohmann::json robot_transforms(const msg::RobotState& s);
+
 // The vdr.* payloads.
 nlohmann::json hand_state_json(const msg::HandState& s);
 nlohmann::json contact_set_json(const msg::ContactSet& s);
@@ -41,6 +51,10 @@ nlohmann::json contact_forces_json(const msg::ContactForces& s);
 nlohmann::json grasp_status_json(const msg::GraspStatus& s);
 nlohmann::json grasp_event_json(const msg::GraspEvent& s);
 nlohmann::json object_state_json(const msg::ObjectState& s);
+// The robot's: /robot/state (the link poses are in /robot/tf) and
+// /robot/command_ack.
+nlohmann::json robot_state_json(const msg::RobotState& s);
+nlohmann::json command_ack_json(const msg::CommandAck& s);
 
 // The payload text of a channel. Names from the wire that are not UTF-8
 // are written with U+FFFD in place of the bad bytes rather than refused;

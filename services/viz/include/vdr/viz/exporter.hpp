@@ -19,8 +19,16 @@
 // everything this exporter publishes: on every channel, and on every
 // connection, they never go backwards. The data keeps its own time: the
 // transforms' and entities' `timestamp`s are the glove sample's source stamp.
+//
+// The robot across the link (RobotState, CommandAck of vdr-robot) goes to
+// channels of its own, its frames under robot/: /robot/tf, the ghost's
+// geometry on /robot/scene (once, with the first RobotState), /robot/state,
+// /robot/command_ack, and /robot/predictive with the round trip, the last
+// acknowledgement and the objects' divergence (PredictiveDisplay). The
+// robot's data time is its measured_ns.
 
 #include <vdr/viz/hub.hpp>
+#include <vdr/viz/predictive.hpp>
 #include <vdr/viz/scene_builder.hpp>
 #include <vdr/viz/topic_stats.hpp>
 
@@ -29,6 +37,7 @@
 #include <vdr_idl/glove.h>
 #include <vdr_idl/grasp.h>
 #include <vdr_idl/hand.h>
+#include <vdr_idl/robot.h>
 
 #include <nlohmann/json.hpp>
 
@@ -49,7 +58,8 @@ class Exporter {
   Exporter(Hub& hub, const SceneBuilder& scene, std::int64_t start_ns);
 
   // `reception_ns`: when the sample arrived (system clock, ns since the Unix
-  // epoch): the topic statistics, and the frames' timestamps.
+  // epoch): the topic statistics, the round trips, and the frames' timestamps.
+  // A command is only counted and remembered for the round trip.
   void on_hand_command(const msg::HandCommand& s, std::int64_t reception_ns);
   // /tf (every link, and the objects and supports) and /vdr/hand_state.
   void on_hand_state(const msg::HandState& s, std::int64_t reception_ns);
@@ -60,6 +70,10 @@ class Exporter {
   // The grasp state: see above.
   void on_grasp_status(const msg::GraspStatus& s, std::int64_t reception_ns);
   void on_object_state(const msg::ObjectState& s, std::int64_t reception_ns);
+  // /robot/tf, /robot/scene (the first time), /robot/state, /robot/predictive.
+  void on_robot_state(const msg::RobotState& s, std::int64_t reception_ns);
+  // /robot/command_ack; the acknowledgement /robot/predictive shows next.
+  void on_command_ack(const msg::CommandAck& s, std::int64_t reception_ns);
   // /vdr/topic_stats, stamped `now_ns` (clamped like the rest).
   void publish_topic_stats(std::int64_t now_ns);
 
@@ -108,6 +122,8 @@ class Exporter {
   std::uint64_t state_sequence_{0};         // of the last grasp state published; 0: none yet
   std::uint64_t state_source_stamp_ns_{0};  // its glove sample's source stamp
   bool status_seen_{false};                 // a GraspStatus arrived: from now on only pairs
+  PredictiveDisplay predictive_;
+  bool ghost_published_{false};  // /robot/scene went out (with the first RobotState)
 };
 
 }  // namespace vdr::viz

@@ -36,6 +36,11 @@ std::string model_url(const std::string& file, const std::string& models_dir);
 // the models folder, the index-th such file of a scene.
 std::string listed_mesh_url(std::size_t index, const std::filesystem::path& file);
 
+// The ghost's colour (r, g, b, a in 0..1): a violet far in hue from the
+// hand's grey and blue, the object's green and the contact and near-contact
+// colours, and see-through, so that the VE hand stays visible inside it.
+inline const Eigen::Vector4d kGhostRgba{0.58, 0.36, 0.86, 0.35};
+
 class SceneBuilder {
  public:
   enum class Kind { kHand, kObject, kSupport };
@@ -57,6 +62,15 @@ class SceneBuilder {
   // otherwise. `stamp_ns`: the entities' timestamp.
   nlohmann::json scene_update(const std::set<std::string>& in_contact,
                               std::uint64_t stamp_ns) const;
+
+  // The robot's ghost (/robot/scene): every hand link and object entity
+  // again, id and frame "robot/<name>" (kRobotFramePrefix), all drawn in the
+  // translucent kGhostRgba; metadata kind robot_hand or robot_object,
+  // in_contact false. No supports: the robot's table stands where the VE's
+  // does. The robot's contacts are not coloured: in its physics they come
+  // and go from one telemetry sample to the next, and each change would send
+  // the whole ghost again (the page rebuilds every entity of an update).
+  nlohmann::json ghost_scene_update(std::uint64_t stamp_ns) const;
 
   // world -> support (fixed poses from the scene), as foxglove.FrameTransform.
   nlohmann::json support_transforms(std::uint64_t stamp_ns) const;
@@ -84,6 +98,10 @@ class SceneBuilder {
     Eigen::Isometry3d T_world_body;
   };
 
+  // One foxglove.SceneEntity of `e`, with `id` for its id and frame.
+  nlohmann::json entity_json(const Entity& e, const std::string& id, const char* kind,
+                             bool touching, const nlohmann::json& stamp,
+                             const Eigen::Vector4d* rgba) const;
   // The shapes of one link, placed by T_frame_link, appended to `out`.
   void add_shapes(const model::Model& model, const model::Link& link,
                   const Eigen::Isometry3d& T_frame_link, std::vector<Primitive>& out);
