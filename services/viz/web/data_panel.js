@@ -9,6 +9,11 @@
 // so the page never shows a status with another sample's parent frame. #grasp-sequence names
 // that sample. Events only add to the list (a 'detached' event marks the object as released
 // once a state says it is no longer attached).
+//
+// The robot's card comes from /robot/predictive (vdr-viz's PredictiveDisplay): the round trip
+// measured from the data (#robot-rtt, its median in ms also in data-ms), the last command the
+// robot executed, the last acknowledgement and each object's divergence between the VE and
+// the robot.
 
 import { ForcePlot } from './force_plot.js';
 
@@ -17,6 +22,11 @@ const RAD_TO_DEG = 180 / Math.PI;
 
 function number(value, digits) {
   return Number.isFinite(value) ? value.toFixed(digits) : '–';
+}
+
+// value × factor, or '–' when value is not a number (null stays null, not 0).
+function scaled(value, factor, digits) {
+  return typeof value === 'number' ? number(value * factor, digits) : '–';
 }
 
 function yesNo(value) {
@@ -47,6 +57,11 @@ export class DataPanel {
       this.conditions_[name] = { row, sat: row.querySelector('.sat'), margin: row.querySelector('.margin') };
     }
     this.el_.graspSequence = $('grasp-sequence');
+    this.robot_ = {
+      rtt: $('robot-rtt'), ackRtt: $('robot-ack-rtt'), command: $('robot-command'), holding: $('robot-holding'),
+      ack: $('robot-ack'), ackCounts: $('robot-ack-counts'), lastRejected: $('robot-last-rejected'),
+      divergence: $('divergence').tBodies[0],
+    };
     this.plot = new ForcePlot($('force-plot'), { windowS: 10 });
     this.state_ = null;         // the /vdr/grasp_state shown, null before the first
     this.everAttached_ = false; // a state was attached, or a 'detached' event came, this session
@@ -65,6 +80,14 @@ export class DataPanel {
     this.jointRows_.clear();
     this.topicRows_.clear();
     this.el_.contactLinks.textContent = '';
+    this.robot_.divergence.replaceChildren();
+    for (const key of ['rtt', 'ackRtt', 'command', 'holding', 'ack', 'ackCounts']) {
+      this.robot_[key].textContent = '–';
+      delete this.robot_[key].dataset.ms;
+      delete this.robot_[key].dataset.status;
+      delete this.robot_[key].dataset.holding;
+    }
+    this.robot_.lastRejected.textContent = 'none';
     for (const key of ['object', 'objectPosition', 'resting', 'stable', 'forceClosure', 'epsilon',
       'contactCount']) this.el_[key].textContent = '–';
     for (const c of Object.values(this.conditions_)) {
@@ -120,6 +143,7 @@ export class DataPanel {
       case '/vdr/hand_state':
       case '/vdr/contact_set':
       case '/vdr/topic_stats':
+      case '/robot/predictive':
         break;
       default:
         return;
@@ -136,6 +160,7 @@ export class DataPanel {
         case '/vdr/contact_forces': this.contactForces_(m); break;
         case '/vdr/grasp_state': this.graspState_(m); break;
         case '/vdr/topic_stats': this.topicStats_(m); break;
+        case '/robot/predictive': this.predictive_(m); break;
         default: break;
       }
     }
@@ -246,6 +271,47 @@ export class DataPanel {
       this.el_.objectPosition.textContent = `x ${(p.x * 1e3).toFixed(1)}, y ${(p.y * 1e3).toFixed(1)}, z ${(p.z * 1e3).toFixed(1)}`;
     }
     this.el_.resting.textContent = yesNo(m.resting);
+  }
+
+  predictive_(m) {
+    const r = this.robot_;
+    const roundTrip = (el, median, last) => {
+      el.textContent = Number.isFinite(median) ? `${median.toFixed(1)} ms (last ${number(last, 1)})` : '–';
+      if (Number.isFinite(median)) el.dataset.ms = String(median);
+      else delete el.dataset.ms;
+    };
+    roundTrip(r.rtt, m.round_trip_ms_p50, m.round_trip_ms);
+    roundTrip(r.ackRtt, m.ack_round_trip_ms_p50, m.ack_round_trip_ms);
+    r.command.textContent = Number.isFinite(m.command_sequence) && m.command_sequence > 0 ? `#${m.command_sequence}` : '–';
+    r.holding.textContent = yesNo(m.holding);
+    r.holding.dataset.holding = String(m.holding === true);
+    const ack = m.ack;
+    if (ack && typeof ack === 'object') {
+      const status = typeof ack.status === 'string' ? ack.status : '?';
+      r.ack.textContent = `#${ack.command_sequence ?? '?'} ${status}${ack.reason ? `: ${ack.reason}` : ''}`;
+      r.ack.dataset.status = status;
+      r.ack.title = String(ack.reason ?? '');
+      r.ackCounts.textContent = `${ack.accepted_count ?? '?'} / ${ack.rejected_count ?? '?'}`;
+      r.lastRejected.textContent = Number.isFinite(ack.last_rejected_sequence) && ack.last_rejected_sequence > 0
+        ? `#${ack.last_rejected_sequence}: ${ack.last_rejected_reason ?? ''}` : 'none';
+    }
+    const rows = Array.isArray(m.divergence) ? m.divergence : [];
+    const body = r.divergence;
+    while (body.rows.length > rows.length) body.deleteRow(-1);
+    while (body.rows.length < rows.length) {
+      const row = body.insertRow();
+      for (let i = 0; i < 5; ++i) cell(row, '', i > 0 ? 'num' : '');
+    }
+    rows.forEach((d, i) => {
+      const c = body.rows[i].cells;
+      body.rows[i].dataset.object = String(d.object ?? '');
+      c[0].textContent = String(d.object ?? '?');
+      c[0].title = Number.isFinite(d.sequence) ? `same command: glove sample ${d.sequence}` : '';
+      c[1].textContent = scaled(d.position_m, 1e3, 1);
+      c[2].textContent = scaled(d.angle_rad, RAD_TO_DEG, 1);
+      c[3].textContent = scaled(d.now_position_m, 1e3, 1);
+      c[4].textContent = scaled(d.now_angle_rad, RAD_TO_DEG, 1);
+    });
   }
 
   topicStats_(m) {

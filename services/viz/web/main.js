@@ -1,6 +1,9 @@
 // The vdr-viz page: connects to ws://<page host>/ with the Foxglove WebSocket protocol
 // (subprotocol foxglove.websocket.v1), subscribes to every channel the server advertises, and
 // shows them in the VR window (three.js: /scene entities placed by /tf) and the data window.
+// The robot across the link is a translucent ghost of hand and object beside the VE's solid
+// ones: /robot/scene entities (frames robot/<name>) placed by /robot/tf, as the robot's
+// telemetry reaches the viewer, a round trip late; /robot/predictive fills the robot's card.
 // When the server goes away the page shows "disconnected" and keeps trying to reconnect; a
 // server with a new session id starts the page afresh.
 //
@@ -25,6 +28,15 @@
 //     .framesReceived    message data frames received, over every connection
 //     .entityIds()       ids of the scene entities
 //     .frameParent(name) parent frame of a /tf frame, null when unknown
+//     .onFrame(listener) listener(topic, message, timestampNs) after each message data frame has
+//                        been taken in (a /tf or /robot/tf is in the frame tree by then);
+//                        timestampNs: the message time (BigInt, ns), vdr-viz's reception of
+//                        the sample. Returns a function that removes the listener
+//     .opacity(name)     opacity of the material the entity is drawn with (1: solid), null when
+//                        the scene has no such entity; the ghost's are "robot/<link>"
+//     .predictive()      the robot's card as shown: {roundTripMs, ackRoundTripMs (medians, ms,
+//                        null before any), command, holding, ack, ackCounts, lastRejected,
+//                        divergence: [{object, mm, deg, nowMm, nowDeg} as text]}
 //     .graspState()      {sequence, status, parentFrame, attached, segment, objectParent}: what
 //                        the page shows of the grasp, and the object's parent in the 3D view
 //     .nearLinks()       hand links drawn as near contact (within the near distance, not in
@@ -75,14 +87,23 @@ document.getElementById('legend-near').style.background = NEAR_CONTACT_COLOR;
 document.getElementById('legend-near-mm').textContent = String(NEAR_CONTACT_M * 1e3);
 function updateLegend() {
   // A fingertip not in contact now (in contact it is drawn in the contact colour).
-  const tip = view.entityIds().find((id) => id.endsWith('_tip') && view.baseColor(id) !== null);
+  const tip = view.entityIds().find((id) => id.endsWith('_tip') && view.kindOf(id) === 'hand' && view.baseColor(id) !== null);
   for (const [id, name] of [['legend-tip', tip], ['legend-hand', 'palm']]) {
     const colour = name ? view.baseColor(name) : null;
     if (colour) document.getElementById(id).style.background = colour;
   }
+  // The ghost, once the robot's telemetry has come.
+  const ghost = view.entityIds().find((id) => view.kindOf(id) === 'robot_hand' && view.baseColor(id) !== null);
+  document.getElementById('legend-ghost-item').hidden = ghost === undefined;
+  if (ghost !== undefined) {
+    const swatch = document.getElementById('legend-ghost');
+    swatch.style.background = view.baseColor(ghost);
+    swatch.style.opacity = String(view.opacity(ghost));
+  }
 }
 
 let sessionId = null; // of the server last connected to
+const frameListeners = new Set(); // window.vdrViewer.onFrame
 
 // The newest /vdr/grasp_state not shown yet. It is shown on the panel's timer, in one step with
 // the object's pose in the 3D view, so that the view and the panel always show the same state.
@@ -132,11 +153,19 @@ const client = new FoxgloveClient({
   onMessage: (channel, message, timestampNs) => {
     try {
       if (channel.topic === '/tf') view.applyFrameTransforms(withoutStateObjects(message));
-      else if (channel.topic === '/scene') view.applySceneUpdate(message);
+      else if (channel.topic === '/scene' || channel.topic === '/robot/scene') view.applySceneUpdate(message);
+      else if (channel.topic === '/robot/tf') view.applyFrameTransforms(message);
       else if (channel.topic === '/vdr/grasp_state') pendingState = message;
       else panel.handle(channel.topic, message, timestampNs);
     } catch (error) {
       problem(`${channel.topic}: ${error.message}`);
+    }
+    for (const listener of frameListeners) {
+      try {
+        listener(channel.topic, message, timestampNs);
+      } catch (error) {
+        problem(`frame listener: ${error.message}`);
+      }
     }
   },
 });
@@ -147,6 +176,28 @@ window.vdrViewer = {
   get framesReceived() { return client.framesReceived; },
   entityIds: () => view.entityIds(),
   frameParent: (name) => view.frames.parentOf(name),
+  onFrame: (listener) => {
+    frameListeners.add(listener);
+    return () => frameListeners.delete(listener);
+  },
+  opacity: (name) => view.opacity(name),
+  predictive: () => {
+    const el = (id) => document.getElementById(id);
+    const ms = (id) => (el(id).dataset.ms === undefined ? null : Number(el(id).dataset.ms));
+    return {
+      roundTripMs: ms('robot-rtt'),
+      ackRoundTripMs: ms('robot-ack-rtt'),
+      command: el('robot-command').textContent,
+      holding: el('robot-holding').textContent,
+      ack: el('robot-ack').textContent,
+      ackCounts: el('robot-ack-counts').textContent,
+      lastRejected: el('robot-last-rejected').textContent,
+      divergence: [...el('divergence').tBodies[0].rows].map((r) => ({
+        object: r.cells[0].textContent, mm: r.cells[1].textContent, deg: r.cells[2].textContent,
+        nowMm: r.cells[3].textContent, nowDeg: r.cells[4].textContent,
+      })),
+    };
+  },
   graspState: () => {
     const text = (id) => document.getElementById(id).textContent;
     const objectId = panel.state_?.object?.object_id;

@@ -257,7 +257,8 @@ export class SceneView {
     const materials = []; // made here, disposed with the entity (loaded files' own are shared)
     const addPrimitive = (geometry, primitive, scale) => {
       const mesh = new THREE.Mesh(geometry, makeMaterial(primitive.color));
-      mesh.castShadow = true;
+      // A see-through body (the robot's ghost) casts no shadow of a solid one.
+      mesh.castShadow = !mesh.material.transparent;
       mesh.receiveShadow = true;
       materials.push(mesh.material);
       mesh.matrixAutoUpdate = false;
@@ -340,7 +341,7 @@ export class SceneView {
       copy.traverse((node) => {
         if (!node.isMesh) return;
         if (entryColour || !node.material) node.material = material;
-        node.castShadow = true;
+        node.castShadow = !node.material.transparent;
         node.receiveShadow = true;
         first ??= node;
       });
@@ -412,6 +413,20 @@ export class SceneView {
 
   entityIds() {
     return [...this.entities_.keys()];
+  }
+
+  // The entity's metadata kind (hand, object, support, robot_hand, robot_object), null when
+  // there is no such entity.
+  kindOf(name) {
+    return this.entities_.get(name)?.kind ?? null;
+  }
+
+  // Opacity of the material the entity is drawn with (1: solid), null when there is no such
+  // entity.
+  opacity(name) {
+    const mesh = this.entities_.get(name)?.meshes[0];
+    if (!mesh) return null;
+    return mesh.material.transparent ? mesh.material.opacity : 1;
   }
 
   // "#rrggbb" of the entity's own colour (its first primitive, from /scene) while it is not in
