@@ -28,6 +28,7 @@ set(VDR_TEST_DOMAIN_TABLE
   viz_backpressure_test 192 2
   viz_browser_test ${VDR_VIZ_BROWSER_TEST_DOMAIN} 1
   viz_security_test 197 1
+  viz_ghost_test 198 2
   experiment_sweep_test 201 10
   command_source_test 211 1
   force_stamps_test 212 1

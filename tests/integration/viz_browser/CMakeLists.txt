@@ -19,7 +19,28 @@ add_test(NAME viz_browser_test
                  --bin-dir ${CMAKE_BINARY_DIR}/bin
                  --domain ${viz_browser_domain}
                  --out-dir ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
-set_tests_properties(viz_browser_test PROPERTIES LABELS integration TIMEOUT 180)
+# One headless Chromium at a time: its software WebGL takes a core of the machine's two.
+set_tests_properties(viz_browser_test PROPERTIES LABELS integration TIMEOUT 180 RESOURCE_LOCK vdr_chromium)
+
+# viz_ghost_test: the predictive display. viz_ghost_test.mjs starts the VE on the ground with
+# vdr-viz and vdr-robot in space (viz_robot.yaml) across a link of a fixed one-way delay, opens
+# the page and checks that the robot's translucent ghost lags the VE hand by the round trip and
+# that the robot's card reads it: with 0.5 s each way on the first domain of its range, with
+# 0.25 s on the second (viz_ghost_test_short), so that the lag is seen to follow the link.
+vdr_test_domains(viz_ghost_test FIRST viz_ghost_domain)
+math(EXPR viz_ghost_short_domain "${viz_ghost_domain} + 1")
+foreach(run "viz_ghost_test;0.5;${viz_ghost_domain}" "viz_ghost_test_short;0.25;${viz_ghost_short_domain}")
+  list(GET run 0 name)
+  list(GET run 1 delay)
+  list(GET run 2 domain)
+  add_test(NAME ${name}
+           COMMAND ${VDR_NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/viz_ghost_test.mjs
+                   --bin-dir ${CMAKE_BINARY_DIR}/bin
+                   --domain ${domain}
+                   --one-way-delay-s ${delay}
+                   --out-dir ${CMAKE_CURRENT_BINARY_DIR}/artifacts/${name})
+  set_tests_properties(${name} PROPERTIES LABELS integration TIMEOUT 200 RESOURCE_LOCK vdr_chromium)
+endforeach()
 
 # The page's modules that need no browser (Foxglove client, frame tree, force plot), under
 # node's test runner.
@@ -31,7 +52,7 @@ set_tests_properties(viz_web_modules_test PROPERTIES LABELS unit TIMEOUT 60)
 # viz_browser_test_programs` builds just those.
 add_custom_target(viz_browser_test_programs)
 foreach(program vdr_launch svc_viz svc_glove svc_kinematics svc_collision svc_force svc_grasp
-                svc_monitor)
+                svc_monitor svc_robot)
   if(TARGET ${program})
     add_dependencies(viz_browser_test_programs ${program})
   else()
