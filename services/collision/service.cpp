@@ -41,8 +41,8 @@ int run(int argc, char** argv) {
   svc.cli()
       .add_option("--object-state-wait", object_state_wait_s,
                   "Before the first HandState, wait up to this long for the objects' owner's "
-                  "current ObjectState while an ObjectState writer is matched (0.5 s when none "
-                  "is), s")
+                  "current ObjectState while an ObjectState writer is matched (1.5 s when none "
+                  "is: the time to discover it under load), s")
       ->check(cli::finite_range(0.0, 60.0))
       ->capture_default_str();
   std::optional<double> feedback_wait_option;
@@ -170,7 +170,7 @@ int run(int argc, char** argv) {
     // (transient local) but from another writer than the HandStates, so wait
     // for it while an owner is matched.
     if (bodies.num_objects > 0 && object_state_wait_s > 0.0) {
-      constexpr double kOwnerDiscoveryS = 0.5;
+      constexpr double kOwnerDiscoveryS = 1.5;
       const auto started = std::chrono::steady_clock::now();
       double waited_s = 0.0;
       while (!have_state && !svc.stopping()) {
