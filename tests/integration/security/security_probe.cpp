@@ -21,6 +21,7 @@
 #include <vdr_idl/glove.h>
 #include <vdr_idl/grasp.h>
 #include <vdr_idl/hand.h>
+#include <vdr_idl/robot.h>
 
 #include <CLI/CLI.hpp>
 
@@ -112,6 +113,8 @@ int run(int argc, char** argv) {
       // Exclusive ownership: only a state reader matches ObjectState's writers.
       readers.push_back(count_reader<msg::ObjectState>(p, topics::kObjectState, counts, source_id,
                                                        QosClass::kState));
+      readers.push_back(count_reader<msg::RobotState>(p, topics::kRobotState, counts, source_id));
+      readers.push_back(count_reader<msg::CommandAck>(p, topics::kCommandAck, counts, source_id));
     } catch (const dds::DdsError& e) {
       std::cout << "reader refused: " << e.what() << std::endl;
     }

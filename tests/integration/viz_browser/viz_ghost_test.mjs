@@ -25,8 +25,10 @@
 //     runs late, by up to 50 steps (50 ms) before it skips steps instead (services/robot), and
 //     commands wait in its inbox meanwhile. (The telemetry's round trip hides most of that: of
 //     the commands that waited together, it times only the newest, which a RobotState reports.)
-//   ghost lag in [2d - 10 ms, 2d + T + 2 tau + 20 ms]: the telemetry's round trip (up to T of
-//     waiting for a telemetry sample, T/2 on average), plus the robot hand's lag behind its
+//   ghost lag in [2d + P - 10 ms, 2d + P + T + 2 tau + 20 ms]: the telemetry's round trip (up to
+//     T of waiting for a telemetry sample, T/2 on average), plus the robot's playout delay P
+//     (safety.playout_delay_s: each command is played out at its stamp plus the smallest delay
+//     seen plus P, docs/robot.md), plus the robot hand's lag behind its
 //     target: its base is welded to the commanded pose by a critically damped constraint of time
 //     constant tau (physics.wrist_time_constant_s), which trails a steady motion by 2 tau; less
 //     the VE's own latency (a few ms: glove to kinematics to viewer; /tf goes out again with each
@@ -338,12 +340,14 @@ async function run(options) {
   const roundTripMs = 2 * options.oneWayDelayMs;
   const telemetryMs = 1e3 / robotParameter('telemetry', 'rate_hz');
   const weldMs = 1e3 * robotParameter('physics', 'wrist_time_constant_s');
+  const playoutMs = 1e3 * robotParameter('safety', 'playout_delay_s');
   const bounds = {
     rtt: [roundTripMs - 1, roundTripMs + telemetryMs + 10],
     ack: [roundTripMs - 1, roundTripMs + 51],
-    lag: [roundTripMs - 10, roundTripMs + telemetryMs + 2 * weldMs + 20],
+    lag: [roundTripMs + playoutMs - 10, roundTripMs + playoutMs + telemetryMs + 2 * weldMs + 20],
   };
-  console.log(`one-way delay ${options.oneWayDelayMs} ms, telemetry every ${telemetryMs} ms, weld ${weldMs} ms; ` +
+  console.log(`one-way delay ${options.oneWayDelayMs} ms, telemetry every ${telemetryMs} ms, weld ${weldMs} ms, ` +
+    `playout ${playoutMs} ms; ` +
     `domain ${options.domain}`);
 
   const browser = await chromium.launch({ executablePath: options.chromium, args: [...CHROMIUM_ARGS, ...WITHOUT_WEBGL] });
