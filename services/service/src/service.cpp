@@ -268,10 +268,15 @@ void Service::finish(std::optional<std::chrono::milliseconds> ack_wait) {
     // and nothing after it: as with the drain above, the end is what arrived
     // before it.
     std::lock_guard<std::mutex> lock(dispatch_mutex_);
-    for (auto* input : inputs_) {
-      while (inline_dispatch_.value_or(false) && !closed_ &&
-             dds::exit_ack_budget_left().count() > 0 && input->drain_one()) {
+    try {
+      for (auto* input : inputs_) {
+        while (inline_dispatch_.value_or(false) && !closed_ &&
+               dds::exit_ack_budget_left().count() > 0 && input->drain_one()) {
+        }
       }
+    } catch (...) {
+      closed_ = true;  // nothing more on the middleware's thread either
+      throw;
     }
     closed_ = true;
   }
